@@ -1,0 +1,58 @@
+cmake_minimum_required(VERSION 3.18)
+project(lincov VERSION 0.1.0 LANGUAGES CXX)
+
+# lincov: linear covariance analysis of spacecraft midcourse guidance.
+# Layout (see ../shared/DESIGN.md): models/ (physics), transition/ (STMs, targeting),
+# lincov/ (covariance engine, CLI), reports/ (tables, figures), tests/ mirrors them.
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(LINCOV_BUILD_TESTS "Build the unit tests" ON)
+option(LINCOV_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(LINCOV_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(Ceres REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(fmt REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(Boost 1.74 REQUIRED)
+find_package(Threads REQUIRED)
+find_library(ERFA_LIBRARY NAMES erfa REQUIRED)
+find_path(ERFA_INCLUDE_DIR erfa.h REQUIRED)
+add_library(erfa::erfa UNKNOWN IMPORTED)
+set_target_properties(erfa::erfa PROPERTIES IMPORTED_LOCATION "${ERFA_LIBRARY}"
+                                            INTERFACE_INCLUDE_DIRECTORIES "${ERFA_INCLUDE_DIR}")
+
+# Warnings on and clean for our own targets.
+add_library(lincov_warnings INTERFACE)
+target_compile_options(lincov_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow)
+if(LINCOV_SANITIZE)
+  target_compile_options(lincov_warnings INTERFACE -fsanitize=address,undefined
+                                                   -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  target_link_options(lincov_warnings INTERFACE -fsanitize=address,undefined)
+endif()
+
+add_subdirectory(models)
+add_subdirectory(transition)
+add_subdirectory(lincov)
+add_subdirectory(reports)
+
+if(LINCOV_BUILD_TESTS)
+  enable_testing()
+  include(cmake/lincov_add_test.cmake)
+  add_subdirectory(tests)
+endif()
+if(LINCOV_BUILD_BENCH)
+  find_package(benchmark QUIET)
+  if(benchmark_FOUND)
+    add_subdirectory(bench)
+  endif()
+endif()

@@ -1,0 +1,8 @@
+# Physics: gravity, ephemerides, time, observation models, error models, guidance, landing.
+add_library(lincov_models STATIC
+  time_scales.cc
+)
+add_library(lincov::models ALIAS lincov_models)
+target_include_directories(lincov_models PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(lincov_models PUBLIC Eigen3::Eigen Ceres::ceres erfa::erfa Boost::boost
+                                    PRIVATE lincov_warnings)

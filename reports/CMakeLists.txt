@@ -1,0 +1,8 @@
+# How results are shown: tables (md, csv, tex), figures, HTML. Knows nothing of physics.
+add_library(lincov_reports STATIC
+  placeholder.cc
+)
+add_library(lincov::reports ALIAS lincov_reports)
+target_include_directories(lincov_reports PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(lincov_reports PUBLIC fmt::fmt nlohmann_json::nlohmann_json
+                                     PRIVATE lincov_warnings)

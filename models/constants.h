@@ -54,4 +54,16 @@ inline constexpr double kEntryRadius = 6500.0;
 inline constexpr double kFlightTimeSlopeDaysPerRad = 0.00933;
 inline constexpr double kFlightTimeOffsetDays = 0.00254;
 
+// --- Seed 001 (McLean & Cicolani 1965) App. B error models ---
+/// Observation error floor, arcsec: sigma = sqrt(100 + (0.001 gamma)^2) arcsec (App. B).
+inline constexpr double kObservationBaseSigmaArcsec = 10.0;
+/// Observation error growth with gamma (half the subtended angle, arcsec), dimensionless (App. B).
+inline constexpr double kObservationGammaCoefficient = 0.001;
+/// Velocity-correction cut-off error sigma, km/s (App. B: 0.1 m/sec).
+inline constexpr double kCutoffSigmaKms = 1.0e-4;
+/// Velocity-correction thrust-level (proportional) error sigma, fraction of |v_d| (App. B: 1 %).
+inline constexpr double kProportionalSigma = 0.01;
+/// Velocity-correction pointing error sigma, rad (App. B: 1 deg).
+inline constexpr double kPointingSigmaRad = 1.0 * kDegToRad;
+
 }  // namespace lincov::constants

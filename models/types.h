@@ -3,6 +3,7 @@
 // frame named by the variable (GCRS unless said otherwise); a 6x6 STM is partitioned as the
 // seed's (C7): Phi = [Phi1 Phi2; Phi3 Phi4].
 #include <Eigen/Core>
+#include <Eigen/Geometry>  // cross products everywhere
 
 namespace lincov {
 

@@ -1,6 +1,11 @@
 # How states move: variational equations, STM tables, Kepler, reference targeting.
 add_library(lincov_transition STATIC
-  placeholder.cc
+  propagator.cc
+  stm_table.cc
+  lunar_return_reference.cc
 )
 add_library(lincov::transition ALIAS lincov_transition)
 target_link_libraries(lincov_transition PUBLIC lincov::models PRIVATE lincov_warnings)
+# GCC 12 reports a false -Wmaybe-uninitialized inside Boost.Odeint's RKF78 copy constructor
+# (odeint's own members, inlined into make_controlled); silence it for this one file only.
+set_source_files_properties(propagator.cc PROPERTIES COMPILE_OPTIONS "-Wno-maybe-uninitialized")

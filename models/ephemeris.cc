@@ -1,0 +1,152 @@
+#include "models/ephemeris.h"
+
+#include <erfa.h>
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "models/constants.h"
+#include "models/time_scales.h"
+
+namespace lincov::models {
+namespace {
+
+constexpr double kAuPerDayToKms = constants::kAuKm / constants::kSecondsPerDay;
+constexpr double kDefaultSegmentDays = 0.5;
+constexpr int kDefaultDegree = 14;
+
+BodyState FromErfaPv(const double pv[2][3], double sign) {
+  BodyState s;
+  for (int i = 0; i < 3; ++i) {
+    s.r(i) = sign * pv[0][i] * constants::kAuKm;
+    s.v(i) = sign * pv[1][i] * kAuPerDayToKms;
+  }
+  return s;
+}
+
+}  // namespace
+
+BodyState MoonStateErfa(double t_tdb) {
+  const JulianDate jd = TdbSecondsToJd(t_tdb);
+  double pv[2][3];
+  eraMoon98(jd.jd1, jd.jd2, pv);
+  return FromErfaPv(pv, 1.0);
+}
+
+BodyState SunStateErfa(double t_tdb) {
+  const JulianDate jd = TdbSecondsToJd(t_tdb);
+  double pvh[2][3], pvb[2][3];
+  eraEpv00(jd.jd1, jd.jd2, pvh, pvb);  // Earth w.r.t. the Sun: the Sun is at -pvh
+  return FromErfaPv(pvh, -1.0);
+}
+
+BodyState BodyStateErfa(Body body, double t_tdb) {
+  return body == Body::kMoon ? MoonStateErfa(t_tdb) : SunStateErfa(t_tdb);
+}
+
+ChebyshevEphemeris::ChebyshevEphemeris(Body body, double t_begin, double t_end, double segment_s,
+                                       int degree)
+    : body_(body), t_begin_(t_begin), t_end_(t_end), segment_s_(segment_s), degree_(degree) {
+  if (!(t_end > t_begin) || !(segment_s > 0.0) || degree < 2) {
+    throw std::invalid_argument("ChebyshevEphemeris: empty span, segment or degree");
+  }
+  const auto segments = static_cast<std::size_t>(std::ceil((t_end - t_begin) / segment_s));
+  coeffs_.resize(segments);
+  const int n = degree + 1;
+  std::vector<double> nodes(n);
+  std::vector<Vector3d> values(n);
+  for (std::size_t s = 0; s < segments; ++s) {
+    const double a = t_begin + segment_s * static_cast<double>(s);
+    const double mid = a + 0.5 * segment_s;
+    const double half = 0.5 * segment_s;
+    for (int j = 0; j < n; ++j) {
+      const double x = std::cos(constants::kPi * (j + 0.5) / n);  // Chebyshev-Gauss nodes
+      values[j] = BodyStateErfa(body_, mid + half * x).r;
+      nodes[j] = x;
+    }
+    for (int axis = 0; axis < 3; ++axis) {
+      auto& c = coeffs_[s][axis];
+      c.assign(n, 0.0);
+      for (int k = 0; k < n; ++k) {
+        double sum = 0.0;
+        for (int j = 0; j < n; ++j)
+          sum += values[j](axis) * std::cos(k * constants::kPi * (j + 0.5) / n);
+        c[k] = (k == 0 ? 1.0 : 2.0) * sum / n;
+      }
+    }
+  }
+}
+
+std::size_t ChebyshevEphemeris::SegmentIndex(double t, double* tau) const {
+  if (!(t >= t_begin_ && t <= t_end_)) {
+    throw std::out_of_range("ephemeris queried at t = " + std::to_string(t) +
+                            " s TDB, outside its span [" + std::to_string(t_begin_) + ", " +
+                            std::to_string(t_end_) + "]");
+  }
+  auto s = static_cast<std::size_t>((t - t_begin_) / segment_s_);
+  if (s >= coeffs_.size()) s = coeffs_.size() - 1;
+  const double mid = t_begin_ + segment_s_ * (static_cast<double>(s) + 0.5);
+  *tau = (t - mid) / (0.5 * segment_s_);
+  return s;
+}
+
+Vector3d ChebyshevEphemeris::Position(double t_tdb) const {
+  double tau = 0.0;
+  const std::size_t s = SegmentIndex(t_tdb, &tau);
+  Vector3d r;
+  for (int axis = 0; axis < 3; ++axis) {
+    const auto& c = coeffs_[s][axis];
+    // Clenshaw recurrence.
+    double b1 = 0.0, b2 = 0.0;
+    for (int k = degree_; k >= 1; --k) {
+      const double b0 = 2.0 * tau * b1 - b2 + c[k];
+      b2 = b1;
+      b1 = b0;
+    }
+    r(axis) = tau * b1 - b2 + c[0];
+  }
+  return r;
+}
+
+BodyState ChebyshevEphemeris::State(double t_tdb) const {
+  double tau = 0.0;
+  const std::size_t s = SegmentIndex(t_tdb, &tau);
+  BodyState out;
+  const double dtau_dt = 2.0 / segment_s_;
+  for (int axis = 0; axis < 3; ++axis) {
+    const auto& c = coeffs_[s][axis];
+    // T_k and T_k' by their recurrences (degree is small).
+    double t_prev = 1.0, t_cur = tau, d_prev = 0.0, d_cur = 1.0;
+    double value = c[0] + c[1] * tau, deriv = c[1];
+    for (int k = 2; k <= degree_; ++k) {
+      const double t_next = 2.0 * tau * t_cur - t_prev;
+      const double d_next = 2.0 * t_cur + 2.0 * tau * d_cur - d_prev;
+      value += c[k] * t_next;
+      deriv += c[k] * d_next;
+      t_prev = t_cur;
+      t_cur = t_next;
+      d_prev = d_cur;
+      d_cur = d_next;
+    }
+    out.r(axis) = value;
+    out.v(axis) = deriv * dtau_dt;
+  }
+  return out;
+}
+
+EphemerisTable::EphemerisTable(double t_begin, double t_end)
+    : moon_(Body::kMoon, t_begin, t_end, kDefaultSegmentDays * constants::kSecondsPerDay,
+            kDefaultDegree),
+      sun_(Body::kSun, t_begin, t_end, kDefaultSegmentDays * constants::kSecondsPerDay,
+           kDefaultDegree) {}
+
+Vector3d EphemerisTable::Position(Body body, double t_tdb) const {
+  return body == Body::kMoon ? moon_.Position(t_tdb) : sun_.Position(t_tdb);
+}
+
+BodyState EphemerisTable::State(Body body, double t_tdb) const {
+  return body == Body::kMoon ? moon_.State(t_tdb) : sun_.State(t_tdb);
+}
+
+}  // namespace lincov::models

@@ -1,0 +1,66 @@
+#pragma once
+// Geocentric ephemerides of the Moon and the Sun in GCRS (km, km/s), from ERFA:
+// eraMoon98 (Moon, GCRS) and eraEpv00 (Earth heliocentric, BCRS axes; Sun = -Earth).
+// The direct series are expensive (tens of microseconds a call) and sit in the integrator's
+// inner loop, so EphemerisTable fits piecewise Chebyshev polynomials to them once over a span
+// and evaluates those (tests/models/ephemeris_test.cc measures the fit error).
+#include <array>
+#include <vector>
+
+#include "models/types.h"
+
+namespace lincov::models {
+
+enum class Body { kMoon, kSun };
+
+/// Position and velocity of a body, km and km/s, geocentric GCRS.
+struct BodyState {
+  Vector3d r;
+  Vector3d v;
+};
+
+/// Direct ERFA evaluation at TDB seconds past J2000 (eraMoon98 takes TT; TT and TDB differ by
+/// < 2 ms, i.e. < 2 m of lunar motion, far below the series' own accuracy of ~km).
+BodyState MoonStateErfa(double t_tdb);
+BodyState SunStateErfa(double t_tdb);
+BodyState BodyStateErfa(Body body, double t_tdb);
+
+/// Piecewise Chebyshev interpolation of a body's geocentric position over [t_begin, t_end]
+/// (TDB seconds). Velocity is the derivative of the same polynomial, so r and v stay
+/// consistent. Queries outside the span throw std::out_of_range.
+class ChebyshevEphemeris {
+ public:
+  /// segment_s: length of one polynomial piece, s; degree: polynomial degree of each piece.
+  ChebyshevEphemeris(Body body, double t_begin, double t_end, double segment_s, int degree);
+
+  Vector3d Position(double t_tdb) const;
+  BodyState State(double t_tdb) const;
+  double begin() const { return t_begin_; }
+  double end() const { return t_end_; }
+
+ private:
+  std::size_t SegmentIndex(double t, double* tau) const;
+  Body body_;
+  double t_begin_;
+  double t_end_;
+  double segment_s_;
+  int degree_;
+  std::vector<std::array<std::vector<double>, 3>> coeffs_;  // [segment][axis][k]
+};
+
+/// The Moon and the Sun over one span, the object the dynamics query.
+class EphemerisTable {
+ public:
+  /// Default fit: 0.5-day pieces of degree 14 (fit error below 1e-6 km for the Moon, see test).
+  EphemerisTable(double t_begin, double t_end);
+  Vector3d Position(Body body, double t_tdb) const;
+  BodyState State(Body body, double t_tdb) const;
+  double begin() const { return moon_.begin(); }
+  double end() const { return moon_.end(); }
+
+ private:
+  ChebyshevEphemeris moon_;
+  ChebyshevEphemeris sun_;
+};
+
+}  // namespace lincov::models

@@ -1,0 +1,47 @@
+#pragma once
+// Point-mass gravity of a central body plus third bodies with their indirect terms, in the
+// central body's inertial frame (GCRS for the Earth). For a third body B at r_B (from the
+// central body) and the vehicle at r:
+//   a = -mu_c r/|r|^3 + sum_B mu_B [ (r_B - r)/|r_B - r|^3 - r_B/|r_B|^3 ]
+// and its gradient (3x3, 1/s^2), symmetric:
+//   da/dr = -mu_c (I/|r|^3 - 3 r r^T/|r|^5) + sum_B mu_B (-I/d^3 + 3 d d^T/d^5),  d = r_B - r.
+#include <memory>
+#include <vector>
+
+#include "models/ephemeris.h"
+#include "models/types.h"
+
+namespace lincov::models {
+
+struct ThirdBody {
+  Body body;
+  double gm;  ///< km^3/s^2
+};
+
+class PointMassGravity {
+ public:
+  /// gm_central: km^3/s^2. ephemeris may be null only when third_bodies is empty.
+  PointMassGravity(double gm_central, std::vector<ThirdBody> third_bodies,
+                   std::shared_ptr<const EphemerisTable> ephemeris);
+
+  /// Earth, Moon and Sun (DESIGN.md constants) over the ephemeris span.
+  static PointMassGravity EarthMoonSun(std::shared_ptr<const EphemerisTable> ephemeris);
+  /// Earth alone (two-body), for tests and the entry phase.
+  static PointMassGravity EarthOnly();
+
+  /// Acceleration, km/s^2, at TDB seconds t and position r (km, central-body frame).
+  Vector3d Acceleration(double t, const Vector3d& r) const;
+  /// Acceleration and its gradient da/dr (1/s^2) together (one ephemeris evaluation).
+  void AccelerationAndGradient(double t, const Vector3d& r, Vector3d* a, Matrix3d* gradient) const;
+
+  double gm_central() const { return gm_central_; }
+  const std::vector<ThirdBody>& third_bodies() const { return third_bodies_; }
+  const EphemerisTable* ephemeris() const { return ephemeris_.get(); }
+
+ private:
+  double gm_central_;
+  std::vector<ThirdBody> third_bodies_;
+  std::shared_ptr<const EphemerisTable> ephemeris_;
+};
+
+}  // namespace lincov::models

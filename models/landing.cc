@@ -1,0 +1,68 @@
+#include "models/landing.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "models/constants.h"
+
+namespace lincov::models {
+namespace {
+constexpr int kMaxIterations = 100;
+constexpr double kAngleTolerance = 1e-15;  // rad; the contraction reaches it in ~15 steps
+}  // namespace
+
+double FlightTimeFromEntry(double phi_rad) {
+  return (constants::kFlightTimeSlopeDaysPerRad * phi_rad + constants::kFlightTimeOffsetDays) *
+         constants::kSecondsPerDay;
+}
+
+double FlightTimeSlope() {
+  return constants::kFlightTimeSlopeDaysPerRad * constants::kSecondsPerDay;
+}
+
+LandingConditions EvaluateLanding(double t_entry, const Vector6d& entry_state,
+                                  const EarthRotation& earth, const LandingSite& site) {
+  const Vector3d r = entry_state.head<3>();
+  const Vector3d v = entry_state.tail<3>();
+  const Vector3d u_e = r.normalized();
+  LandingConditions out;
+  out.entry_time = t_entry;
+  // Start from the site's angle at entry time; iterate phi <- acos(u_E . u_L(t_E + t_F(phi))).
+  double phi = std::acos(std::clamp(u_e.dot(earth.SiteUnitGcrs(site, t_entry)), -1.0, 1.0));
+  int it = 0;
+  for (; it < kMaxIterations; ++it) {
+    const Vector3d u_l = earth.SiteUnitGcrs(site, t_entry + FlightTimeFromEntry(phi));
+    // atan2 form of acos: accurate for small and near-pi angles.
+    const double next = std::atan2(u_e.cross(u_l).norm(), u_e.dot(u_l));
+    const double change = std::abs(next - phi);
+    phi = next;
+    if (change < kAngleTolerance) break;
+  }
+  if (it == kMaxIterations) {
+    throw std::runtime_error("landing model: entry range angle iteration did not converge (phi = " +
+                             std::to_string(phi) + " rad)");
+  }
+  out.iterations = it + 1;
+  out.entry_range_angle = phi;
+  out.flight_time = FlightTimeFromEntry(phi);
+  out.landing_time = t_entry + out.flight_time;
+  out.site_unit_gcrs = earth.SiteUnitGcrs(site, out.landing_time);
+  const Vector3d n_a = r.cross(v).normalized();
+  const Vector3d n_d = u_e.cross(out.site_unit_gcrs).normalized();
+  out.inclination = std::atan2(n_a.cross(n_d).norm(), n_a.dot(n_d));
+  const double cr = std::atan(std::tan(out.inclination) * std::sin(phi));
+  const double side = n_a.dot(out.site_unit_gcrs) >= 0.0 ? 1.0 : -1.0;
+  out.crossrange_km = side * cr * constants::kRadiusEarth;
+  return out;
+}
+
+double TrackAzimuth(const Vector3d& n, const Vector3d& u, const Vector3d& pole) {
+  const Vector3d east = pole.cross(u).normalized();
+  const Vector3d north = u.cross(east);
+  const Vector3d c = n.cross(u);
+  return std::atan2(c.dot(east), c.dot(north));
+}
+
+}  // namespace lincov::models

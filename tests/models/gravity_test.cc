@@ -1,0 +1,73 @@
+#include "models/gravity.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <memory>
+
+#include "models/constants.h"
+#include "models/time_scales.h"
+#include "tests/test_util.h"
+
+namespace lincov::models {
+namespace {
+
+using lincov::testing::CentralDifferenceJacobian;
+using lincov::testing::CompareMatrices;
+using lincov::testing::Tolerance;
+
+class GravityTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    t0_ = UtcIsoToTdbSeconds("1969-07-22T05:00:00");
+    ephemeris_ = std::make_shared<EphemerisTable>(t0_ - 86400.0, t0_ + 4 * 86400.0);
+  }
+  double t0_{};
+  std::shared_ptr<EphemerisTable> ephemeris_;
+};
+
+// Oracle: central differences of the acceleration. Step h = 1e-5 of the distance to the nearest
+// attracting body: truncation ~ (h/d)^2 = 1e-10 relative, round-off ~ eps / (h/d) = 1e-11
+// relative, both well inside the 1e-7 relative tolerance the issue asks for.
+TEST_F(GravityTest, GradientMatchesCentralDifferences) {
+  const PointMassGravity g = PointMassGravity::EarthMoonSun(ephemeris_);
+  const Vector3d moon = ephemeris_->Position(Body::kMoon, t0_);
+  for (const Vector3d& r : {Vector3d(7000.0, 1000.0, -500.0), Vector3d(200000.0, -50000.0, 3e4),
+                            Vector3d(moon + Vector3d(3000.0, -2000.0, 1000.0))}) {
+    Vector3d a;
+    Matrix3d grad;
+    g.AccelerationAndGradient(t0_, r, &a, &grad);
+    EXPECT_TRUE(CompareMatrices(a, g.Acceleration(t0_, r), 1e-15, Tolerance::kRelative));
+    const double h = 1e-5 * std::min(r.norm(), (r - moon).norm());
+    const Eigen::MatrixXd fd = CentralDifferenceJacobian(
+        [&](const Eigen::VectorXd& x) -> Eigen::VectorXd {
+          return g.Acceleration(t0_, Vector3d(x));
+        },
+        Eigen::VectorXd(r), Eigen::VectorXd::Constant(3, h));
+    EXPECT_TRUE(CompareMatrices(grad, fd, 1e-7, Tolerance::kRelative))
+        << "at r = " << r.transpose();
+    // The gradient of a potential is symmetric.
+    EXPECT_TRUE(CompareMatrices(grad, grad.transpose(), 1e-15, Tolerance::kRelative));
+  }
+}
+
+// Oracle: Newton. Near the Earth the Moon and Sun perturb by ~1e-7 of the central term, so at
+// 7000 km the acceleration is mu/r^2 to 1e-6 relative; in the Moon's vicinity the Moon dominates.
+TEST_F(GravityTest, LimitsAreNewtonian) {
+  const PointMassGravity g = PointMassGravity::EarthMoonSun(ephemeris_);
+  const Vector3d r(7000.0, 0.0, 0.0);
+  EXPECT_NEAR(g.Acceleration(t0_, r).norm(), constants::kGmEarth / (7000.0 * 7000.0),
+              1e-6 * constants::kGmEarth / (7000.0 * 7000.0));
+  const Vector3d moon = ephemeris_->Position(Body::kMoon, t0_);
+  const Vector3d rel(1847.4, 0.0, 0.0);
+  const Vector3d a = g.Acceleration(t0_, moon + rel);
+  const double lunar = constants::kGmMoon / (1847.4 * 1847.4);
+  EXPECT_NEAR(a.dot(-rel.normalized()), lunar, 2e-3 * lunar);  // tidal terms ~ 1e-3 of it
+  const PointMassGravity earth = PointMassGravity::EarthOnly();
+  EXPECT_TRUE(CompareMatrices(earth.Acceleration(0.0, r),
+                              Vector3d(-constants::kGmEarth / 49e6, 0, 0), 1e-15,
+                              Tolerance::kRelative));
+}
+
+}  // namespace
+}  // namespace lincov::models

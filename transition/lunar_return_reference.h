@@ -1,0 +1,86 @@
+#pragma once
+// The lunar-return reference trajectory of seed 001, targeted with Ceres by forward shooting
+// from transearth injection (TEI):
+//   unknowns  u = [TEI epoch offset (h), TEI position angle theta on the parking orbit (rad),
+//                  TEI speed relative to the Moon (km/s, tangential burn), entry range angle phi]
+//   residuals at t_E = TEI + T (all in km):
+//     1. |r(t_E)| - R_entry                         (entry at radius 6500 km at the right time)
+//     2. r_p(osculating conic at t_E) - R_p         (vacuum perigee at the corridor centre)
+//     3. R_earth * n . u_L(t_L)                     (site in the plane: zero crossrange)
+//     4. R_earth * (angle(u_E -> u_L(t_L)) - phi)   (phi is the entry range angle)
+//   with t_L = t_E + t_F(phi) (the one landing model, models/landing.h), n = unit(r_E x v_E).
+// The parking orbit is circular, in the Moon's geocentric orbital plane, and moves in the same
+// sense as the Moon. theta is measured in that plane from the Earth->Moon direction.
+// The guess comes from a patched-conic scan (Kepler about the Moon to its sphere of influence,
+// then about the Earth), a 2x2 full-dynamics solve at the guessed epoch, and a scan of the epoch
+// for the site's plane crossing.
+#include <memory>
+#include <string>
+
+#include "models/earth_rotation.h"
+#include "models/ephemeris.h"
+#include "models/types.h"
+#include "transition/propagator.h"
+
+namespace lincov::transition {
+
+/// What the reference must satisfy (all SI-internal units: km, km/s, s, rad).
+struct LunarReturnSpec {
+  double tei_epoch_guess_tdb{0.0};  ///< TDB s past J2000
+  double parking_radius_km{0.0};    ///< Moon radius + parking altitude
+  double tei_to_entry_s{0.0};
+  double entry_radius_km{6500.0};
+  double perigee_radius_km{0.0};  ///< Earth radius + vacuum perigee altitude
+  models::LandingSite site;
+  double phi_guess_rad{0.4};
+  double epoch_search_window_s{24.0 * 3600.0};  ///< epoch offsets searched, +- this
+};
+
+/// The targeted reference and the seed's arrival parameters derived from it.
+struct LunarReturnReference {
+  // TEI
+  double tei_time{0.0};                  ///< TDB s past J2000
+  Vector6d tei_state{Vector6d::Zero()};  ///< GCRS, km, km/s
+  double tei_position_angle{0.0};        ///< theta, rad
+  double tei_speed_mci{0.0};             ///< speed relative to the Moon after the burn, km/s
+  double pericynthion_altitude_km{0.0};
+  // Entry (radius 6500 km) and landing (one landing model)
+  double entry_time{0.0};
+  Vector6d entry_state{Vector6d::Zero()};
+  double entry_range_angle{0.0};  ///< phi, rad
+  double landing_time{0.0};       ///< t_L, TDB s
+  Vector3d landing_site_unit_gcrs{Vector3d::Zero()};
+  double azimuth{0.0};              ///< alpha, rad from north at the site, towards east
+  double landing_declination{0.0};  ///< D_L, geocentric latitude of the site, rad
+  // Vacuum perigee of the integrated reference (r . v = 0 after entry)
+  double perigee_time{0.0};
+  Vector6d perigee_state{Vector6d::Zero()};
+  double perigee_radius_km{0.0};
+  double perigee_speed{0.0};  ///< V_p, km/s
+  // Solver report
+  int ceres_iterations{0};
+  double ceres_final_cost{0.0};  ///< 0.5 sum r_i^2, km^2
+  std::string ceres_report;
+  double final_residual_km[4]{0, 0, 0, 0};
+};
+
+/// Builds the Earth-Moon-Sun propagator over a span that covers the search window and flight.
+struct LunarReturnDynamics {
+  std::shared_ptr<const models::EphemerisTable> ephemeris;
+  std::unique_ptr<Propagator> propagator;
+  std::unique_ptr<models::EarthRotation> earth;
+};
+LunarReturnDynamics MakeLunarReturnDynamics(const LunarReturnSpec& spec,
+                                            const PropagatorOptions& options, bool include_moon,
+                                            bool include_sun);
+
+/// Targets the reference. Throws std::runtime_error with Ceres' report if it does not converge
+/// (final cost above 1e-10 km^2) or the guess search finds no return.
+LunarReturnReference TargetLunarReturn(const LunarReturnSpec& spec,
+                                       const LunarReturnDynamics& dynamics);
+
+/// TEI state (GCRS) for epoch t, position angle theta and speed relative to the Moon.
+Vector6d TeiState(const models::EphemerisTable& ephemeris, double t, double theta, double speed_mci,
+                  double parking_radius_km);
+
+}  // namespace lincov::transition

@@ -1,0 +1,147 @@
+#include "transition/propagator.h"
+
+#include <array>
+#include <boost/math/tools/roots.hpp>
+#include <boost/numeric/odeint.hpp>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace lincov::transition {
+namespace odeint = boost::numeric::odeint;
+namespace {
+
+using State6 = std::array<double, 6>;
+using State42 = std::array<double, 42>;  // r, v, then Phi column-major
+
+constexpr double kEventTimeTolerance = 1e-9;  // s
+constexpr int kEventMaxIterations = 100;
+
+template <typename State>
+using Stepper = odeint::runge_kutta_fehlberg78<State>;
+
+// Drives a controlled RKF78 stepper from t0 to t1 exactly (forward or backward), calling
+// on_step(t, x) after each accepted step. Returns the number of steps.
+template <typename State, typename System, typename OnStep>
+long Integrate(const PropagatorOptions& opt, System&& system, State& x, double t0, double t1,
+               OnStep&& on_step) {
+  if (t1 == t0) return 0;
+  auto stepper = odeint::make_controlled(opt.abs_tol, opt.rel_tol, Stepper<State>());
+  const double direction = t1 > t0 ? 1.0 : -1.0;
+  double t = t0;
+  double dt = direction * std::min(opt.initial_step_s, std::abs(t1 - t0));
+  long steps = 0;
+  while (direction * (t1 - t) > 0.0) {
+    if (direction * (t + dt - t1) > 0.0) dt = t1 - t;
+    const double dt_before = dt;
+    const auto result = stepper.try_step(system, x, t, dt);
+    if (result == odeint::success) {
+      ++steps;
+      on_step(t, x);
+      // Land exactly on t1 when the remaining interval is a rounding residue.
+      if (std::abs(t1 - t) < 1e-12 * std::max(1.0, std::abs(t1))) t = t1;
+    } else if (std::abs(dt) < 1e-9 * std::abs(dt_before) || dt == 0.0) {
+      throw std::runtime_error("propagator: step size underflow at t = " + std::to_string(t));
+    }
+    if (steps > opt.max_steps) {
+      throw std::runtime_error("propagator: more than " + std::to_string(opt.max_steps) +
+                               " steps between t = " + std::to_string(t0) + " and " +
+                               std::to_string(t1));
+    }
+  }
+  for (double c : x) {
+    if (!std::isfinite(c)) {
+      throw std::runtime_error("propagator: non-finite state at t = " + std::to_string(t1));
+    }
+  }
+  return steps;
+}
+
+}  // namespace
+
+Propagator::Propagator(models::PointMassGravity gravity, PropagatorOptions options)
+    : gravity_(std::move(gravity)), options_(options) {}
+
+Vector6d Propagator::Propagate(double t0, const Vector6d& x0, double t1) const {
+  State6 x;
+  Eigen::Map<Vector6d>(x.data()) = x0;
+  auto system = [this](const State6& s, State6& ds, double t) {
+    const Eigen::Map<const Vector3d> r(s.data());
+    const Vector3d a = gravity_.Acceleration(t, r);
+    for (int i = 0; i < 3; ++i) {
+      ds[i] = s[3 + i];
+      ds[3 + i] = a(i);
+    }
+  };
+  Integrate(options_, system, x, t0, t1, [](double, const State6&) {});
+  return Eigen::Map<Vector6d>(x.data());
+}
+
+StateAndStm Propagator::PropagateWithStm(double t0, const Vector6d& x0, double t1) const {
+  State42 x{};
+  Eigen::Map<Vector6d>(x.data()) = x0;
+  Eigen::Map<Matrix6d>(x.data() + 6) = Matrix6d::Identity();
+  auto system = [this](const State42& s, State42& ds, double t) {
+    const Eigen::Map<const Vector3d> r(s.data());
+    Vector3d a;
+    Matrix3d grad;
+    gravity_.AccelerationAndGradient(t, r, &a, &grad);
+    for (int i = 0; i < 3; ++i) {
+      ds[i] = s[3 + i];
+      ds[3 + i] = a(i);
+    }
+    // dPhi/dt = A Phi: top rows = bottom rows of Phi; bottom rows = grad * top rows.
+    const Eigen::Map<const Matrix6d> phi(s.data() + 6);
+    Eigen::Map<Matrix6d> dphi(ds.data() + 6);
+    dphi.topRows<3>() = phi.bottomRows<3>();
+    dphi.bottomRows<3>().noalias() = grad * phi.topRows<3>();
+  };
+  Integrate(options_, system, x, t0, t1, [](double, const State42&) {});
+  return {Eigen::Map<Vector6d>(x.data()), Eigen::Map<Matrix6d>(x.data() + 6)};
+}
+
+std::optional<double> Propagator::FindEvent(
+    double t0, const Vector6d& x0, double t_max,
+    const std::function<double(double, const Vector6d&)>& g) const {
+  State6 x;
+  Eigen::Map<Vector6d>(x.data()) = x0;
+  auto system = [this](const State6& s, State6& ds, double t) {
+    const Eigen::Map<const Vector3d> r(s.data());
+    const Vector3d a = gravity_.Acceleration(t, r);
+    for (int i = 0; i < 3; ++i) {
+      ds[i] = s[3 + i];
+      ds[3 + i] = a(i);
+    }
+  };
+  double t_prev = t0;
+  Vector6d x_prev = x0;
+  double g_prev = g(t0, x0);
+  std::optional<std::pair<double, double>> bracket;
+  Vector6d x_bracket = x0;
+  struct Found {};
+  try {
+    Integrate(options_, system, x, t0, t_max, [&](double t, const State6& s) {
+      const Vector6d xs = Eigen::Map<const Vector6d>(s.data());
+      const double gs = g(t, xs);
+      if ((g_prev <= 0.0) != (gs <= 0.0)) {
+        bracket = std::make_pair(t_prev, t);
+        x_bracket = x_prev;
+        throw Found{};
+      }
+      t_prev = t;
+      x_prev = xs;
+      g_prev = gs;
+    });
+  } catch (const Found&) {
+  }
+  if (!bracket) return std::nullopt;
+  const double ta = bracket->first;
+  auto f = [&](double t) { return g(t, Propagate(ta, x_bracket, t)); };
+  boost::uintmax_t iterations = kEventMaxIterations;
+  const auto tol = [](double a, double b) { return std::abs(a - b) < kEventTimeTolerance; };
+  const auto root =
+      boost::math::tools::toms748_solve(f, bracket->first, bracket->second, tol, iterations);
+  return 0.5 * (root.first + root.second);
+}
+
+}  // namespace lincov::transition

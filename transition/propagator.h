@@ -1,0 +1,51 @@
+#pragma once
+// Numerical propagation of a state and of its state-transition matrix under point-mass gravity:
+//   d/dt [r; v] = [v; a(t, r)],   d/dt Phi = A Phi,  A = [0 I; da/dr 0]   (6 + 36 equations),
+// integrated with Boost.Odeint's Runge-Kutta-Fehlberg 7(8) under step-size control on all 42
+// components. Forward and backward in time. Phi(t, t0) maps deviations [dr; dv] at t0 to t.
+#include <functional>
+#include <optional>
+#include <vector>
+
+#include "models/gravity.h"
+#include "models/types.h"
+
+namespace lincov::transition {
+
+struct PropagatorOptions {
+  double rel_tol{1e-12};        ///< relative error tolerance per step
+  double abs_tol{1e-12};        ///< absolute error tolerance (km, km/s, STM units)
+  double initial_step_s{60.0};  ///< first trial step, s
+  long max_steps{2'000'000};    ///< a propagation taking more steps throws
+};
+
+struct StateAndStm {
+  Vector6d x;
+  Matrix6d phi;
+};
+
+class Propagator {
+ public:
+  Propagator(models::PointMassGravity gravity, PropagatorOptions options);
+
+  /// State at t1 from (t0, x0). Throws std::runtime_error on a non-finite state or step limit.
+  Vector6d Propagate(double t0, const Vector6d& x0, double t1) const;
+
+  /// State and Phi(t1, t0) from (t0, x0) with Phi(t0, t0) = I.
+  StateAndStm PropagateWithStm(double t0, const Vector6d& x0, double t1) const;
+
+  /// Integrates from (t0, x0) towards t_max and returns the first time where g(t, x) changes sign
+  /// (found on the step points, refined by Brent's method on short propagations to 1e-9 s), or
+  /// nullopt if it does not before t_max. g must be smooth near its root.
+  std::optional<double> FindEvent(double t0, const Vector6d& x0, double t_max,
+                                  const std::function<double(double, const Vector6d&)>& g) const;
+
+  const models::PointMassGravity& gravity() const { return gravity_; }
+  const PropagatorOptions& options() const { return options_; }
+
+ private:
+  models::PointMassGravity gravity_;
+  PropagatorOptions options_;
+};
+
+}  // namespace lincov::transition

@@ -1,6 +1,14 @@
 # How statistics move: covariance events, cases, Monte Carlo, configuration, the CLI.
 add_library(lincov_core STATIC
   placeholder.cc
+  schedule.cc
+  lunar_return.cc
+  engine.cc
+  lunar_return_run.cc
+  results_json.cc
+  config_loader.cc
+  covariance_events.cc
+  psd_check.cc
 )
 add_library(lincov::core ALIAS lincov_core)
 target_link_libraries(lincov_core PUBLIC lincov::transition yaml-cpp fmt::fmt
@@ -9,3 +17,5 @@ target_link_libraries(lincov_core PUBLIC lincov::transition yaml-cpp fmt::fmt
 
 add_executable(lincov main.cc)
 target_link_libraries(lincov PRIVATE lincov::core lincov::reports CLI11::CLI11 lincov_warnings)
+# The program lands in build/bin/lincov (build/lincov is this folder's binary directory).
+set_target_properties(lincov PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

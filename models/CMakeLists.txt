@@ -1,6 +1,15 @@
 # Physics: gravity, ephemerides, time, observation models, error models, guidance, landing.
 add_library(lincov_models STATIC
   time_scales.cc
+  kepler.cc
+  ephemeris.cc
+  gravity.cc
+  earth_rotation.cc
+  landing.cc
+  arrival_map.cc
+  guidance.cc
+  observation.cc
+  mechanization.cc
 )
 add_library(lincov::models ALIAS lincov_models)
 target_include_directories(lincov_models PUBLIC ${PROJECT_SOURCE_DIR})

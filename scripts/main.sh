@@ -5,4 +5,4 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
 bash scripts/build.sh
-./build/lincov run configs/mclean1966.yaml "$@"
+./build/bin/lincov run configs/mclean1966.yaml "$@"

@@ -1,0 +1,129 @@
+#include "lincov/lunar_return_run.h"
+
+#include <cmath>
+#include <thread>
+
+#include "models/constants.h"
+
+namespace lincov {
+namespace c = lincov::constants;
+namespace {
+
+constexpr double kKmsToMps = 1e3;
+
+LawResult Summarize(const LunarReturnScenario& sc, const GuidanceLaw& law, EngineResult engine) {
+  LawResult r;
+  r.law = law.id();
+  r.engine = std::move(engine);
+  for (const CorrectionRecord& cr : r.engine.corrections) {
+    const double rms = cr.rms_kms * kKmsToMps;
+    r.corrections_rms_mps.push_back(rms);
+    r.total_rms_mps += rms;
+    if (cr.previous_term) {
+      r.previous_correction_error_rms_mps.push_back(std::sqrt(cr.previous_term->trace()) *
+                                                    kKmsToMps);
+    } else {
+      r.previous_correction_error_rms_mps.push_back(std::nullopt);
+    }
+    r.previous_correction_error_exact_rms_mps.push_back(std::nullopt);
+  }
+  if (law.id() == "fls" && !r.engine.corrections.empty()) {
+    const Matrix4d& z = r.engine.zeta_total;
+    r.entry_range_adjustment_rms_km = c::kRadiusEarth * std::sqrt(z(0, 0));
+    r.landing_time_adjustment_rms_s = std::sqrt(z(2, 2));
+    const Matrix4d& z1 = *r.engine.corrections.front().zeta_cov;
+    r.first_correction_entry_range_adjustment_rms_km = c::kRadiusEarth * std::sqrt(z1(0, 0));
+    r.first_correction_landing_time_adjustment_rms_s = std::sqrt(z1(2, 2));
+    // From the full (C4) W: the accepted part W1 = W_C4 - (P_o + S) after the final correction
+    // (seed (C4): W = W1 + W2), carried to reference perigee and mapped by psi_p*.
+    const CorrectionRecord& last = r.engine.corrections.back();
+    Matrix6d w2 = last.P_before;
+    w2.bottomRightCorner<3, 3>() += last.S;
+    const Matrix6d w1 = last.W_c4_after - w2;
+    const Matrix6d phi = sc.table->Phi(sc.t_perigee(), last.t);
+    const Matrix46d psi_p_star =
+        models::ComputeFlsGuidance(Matrix6d::Identity(), sc.psi_p).psi_star;
+    const Matrix4d zw = psi_p_star * phi * w1 * phi.transpose() * psi_p_star.transpose();
+    r.entry_range_adjustment_from_w_rms_km = c::kRadiusEarth * std::sqrt(std::max(zw(0, 0), 0.0));
+    r.landing_time_adjustment_from_w_rms_s = std::sqrt(std::max(zw(2, 2), 0.0));
+  }
+  return r;
+}
+
+}  // namespace
+
+EngineSetup MakeEngineSetup(const LunarReturnScenario& sc, const CaseConfig& cs, WUpdate w_update) {
+  EngineSetup s;
+  s.table = sc.table.get();
+  s.events = sc.events;
+  s.measurements = sc.measurements;
+  s.t_start = sc.t_tei();
+  s.t_end = sc.reference.entry_time;
+  s.W0 = sc.InjectionCovariance(cs);
+  s.P0 = s.W0;
+  s.mechanization_errors = cs.mechanization_errors;
+  s.mechanization = sc.mechanization;
+  s.S_M = sc.S_M;
+  s.w_update = w_update;
+  s.label = "case " + cs.id;
+  return s;
+}
+
+LunarReturnResults RunLunarReturn(const LunarReturnScenario& sc, int threads) {
+  LunarReturnResults out;
+  out.cases.resize(sc.config.cases.size());
+  const FixedTimeOfArrival fta(*sc.table, sc.t_perigee());
+  const FixedLandingSite fls(*sc.table, sc.t_perigee(), sc.psi_p);
+  auto run_case = [&](std::size_t i) {
+    const CaseConfig& cs = sc.config.cases[i];
+    CaseResult& cr = out.cases[i];
+    cr.config = cs;
+    cr.fta = Summarize(sc, fta, RunLinearCovariance(MakeEngineSetup(sc, cs, WUpdate::kC4), fta));
+    cr.fls = Summarize(
+        sc, fls,
+        RunLinearCovariance(MakeEngineSetup(sc, cs, sc.config.guidance.fls_w_update), fls));
+    cr.fls_to_fta_total_ratio = cr.fls.total_rms_mps / cr.fta.total_rms_mps;
+  };
+  // Static partition of cases over threads: each case writes only its own slot, so the result
+  // is the same for any thread count.
+  const std::size_t n = out.cases.size();
+  const std::size_t workers = std::max<std::size_t>(1, std::min<std::size_t>(threads, n));
+  if (workers == 1) {
+    for (std::size_t i = 0; i < n; ++i) run_case(i);
+  } else {
+    std::vector<std::thread> pool;
+    std::vector<std::exception_ptr> errors(workers);
+    for (std::size_t w = 0; w < workers; ++w) {
+      pool.emplace_back([&, w] {
+        try {
+          for (std::size_t i = w; i < n; i += workers) run_case(i);
+        } catch (...) {
+          errors[w] = std::current_exception();
+        }
+      });
+    }
+    for (auto& th : pool) th.join();
+    for (auto& e : errors) {
+      if (e) std::rethrow_exception(e);
+    }
+  }
+
+  // Figure 1: RMS position estimation error, case 3a over 1a, after each observation.
+  const CaseResult* c1a = nullptr;
+  const CaseResult* c3a = nullptr;
+  for (const CaseResult& cr : out.cases) {
+    if (cr.config.id == "1a") c1a = &cr;
+    if (cr.config.id == "3a") c3a = &cr;
+  }
+  if (c1a != nullptr && c3a != nullptr) {
+    const auto& h1 = c1a->fta.engine.history;
+    const auto& h3 = c3a->fta.engine.history;
+    for (std::size_t k = 0; k < h1.size() && k < h3.size(); ++k) {
+      if (h1[k].event != "observation") continue;
+      out.figure1.push_back({h1[k].obs_index, h3[k].est_pos_rms_km / h1[k].est_pos_rms_km});
+    }
+  }
+  return out;
+}
+
+}  // namespace lincov

@@ -1,0 +1,147 @@
+#include "transition/propagator.h"
+
+#include <gtest/gtest.h>
+
+#include <memory>
+
+#include "models/constants.h"
+#include "models/kepler.h"
+#include "models/time_scales.h"
+#include "tests/test_util.h"
+#include "transition/stm_table.h"
+
+namespace lincov::transition {
+namespace {
+
+using lincov::testing::CompareMatrices;
+using lincov::testing::Tolerance;
+namespace c = lincov::constants;
+
+// A lunar-return-like ellipse: perigee 6416 km, apogee ~400,000 km, started far out, inbound.
+Vector6d ReturnLikeState() {
+  const double rp = 6416.0, ra = 400000.0;
+  const double a = 0.5 * (rp + ra);
+  const double r = 300000.0;
+  const double v = std::sqrt(c::kGmEarth * (2.0 / r - 1.0 / a));
+  const double h = std::sqrt(c::kGmEarth * a * (1.0 - std::pow((ra - rp) / (ra + rp), 2)));
+  const double vt = h / r;
+  const double vr = -std::sqrt(v * v - vt * vt);
+  Vector6d x;
+  x << r, 0.0, 0.0, vr, vt * 0.9, vt * 0.43588989;  // plane tilted ~26 deg
+  return x;
+}
+
+// Oracle: the two-body STM by automatic differentiation through universal-variable Kepler
+// (models/kepler.h), which shares no code with the integrated variational equations. Over 40 h
+// with rel_tol 1e-12 the integrator's global error is ~1e-10 relative; 1e-8 relative to the
+// largest entry is the issue's bound.
+TEST(Propagator, TwoBodyStmMatchesKeplerStm) {
+  const Propagator prop(models::PointMassGravity::EarthOnly(), PropagatorOptions{});
+  const Vector6d x0 = ReturnLikeState();
+  const double dt = 40.0 * c::kSecondsPerHour;
+  const StateAndStm s = prop.PropagateWithStm(0.0, x0, dt);
+  EXPECT_TRUE(CompareMatrices(s.x, models::PropagateLagrange(x0, dt, c::kGmEarth), 1e-9,
+                              Tolerance::kRelative));
+  const Matrix6d kepler = models::KeplerStm(x0, dt, c::kGmEarth);
+  // Compare block by block: the blocks have different units (1, s, 1/s).
+  for (int i = 0; i < 2; ++i) {
+    for (int j = 0; j < 2; ++j) {
+      EXPECT_TRUE(CompareMatrices(s.phi.block<3, 3>(3 * i, 3 * j), kepler.block<3, 3>(3 * i, 3 * j),
+                                  1e-8, Tolerance::kRelative))
+          << "block " << i << j;
+    }
+  }
+  // Backward propagation returns to the start.
+  EXPECT_TRUE(CompareMatrices(prop.Propagate(dt, s.x, 0.0), x0, 1e-9, Tolerance::kRelative));
+}
+
+class FullModel : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    t0_ = models::UtcIsoToTdbSeconds("1969-07-22T05:00:00");
+    auto eph = std::make_shared<models::EphemerisTable>(t0_ - 86400.0, t0_ + 4 * 86400.0);
+    prop_ = std::make_unique<Propagator>(models::PointMassGravity::EarthMoonSun(eph),
+                                         PropagatorOptions{});
+    // Start 100,000 km from the Moon on a return-like arc.
+    x0_ = ReturnLikeState();
+  }
+  double t0_{};
+  Vector6d x0_;
+  std::unique_ptr<Propagator> prop_;
+};
+
+// Oracle: central differences of the nonlinear flow over 24 h. The adaptive integrator's result
+// jitters by ~1e-7 km when a perturbation changes its step sequence, so the steps must be large:
+// 1 km and 1e-4 km/s make that jitter 5e-8 of a derivative of order 1, while the flow's
+// nonlinearity scale is the distance (~3e5 km) and the speed (~1 km/s), so the central
+// difference truncation error (h/scale)^2 stays below 1e-8. Tolerance 1e-6 relative per block,
+// as the issue asks.
+TEST_F(FullModel, StmMatchesCentralDifferencesOver24h) {
+  const double dt = 24.0 * c::kSecondsPerHour;
+  const StateAndStm s = prop_->PropagateWithStm(t0_, x0_, t0_ + dt);
+  Matrix6d fd;
+  for (int k = 0; k < 6; ++k) {
+    const double h = k < 3 ? 1.0 : 1e-4;  // km, km/s
+    Vector6d xp = x0_, xm = x0_;
+    xp(k) += h;
+    xm(k) -= h;
+    fd.col(k) =
+        (prop_->Propagate(t0_, xp, t0_ + dt) - prop_->Propagate(t0_, xm, t0_ + dt)) / (2.0 * h);
+  }
+  for (int i = 0; i < 2; ++i) {
+    for (int j = 0; j < 2; ++j) {
+      EXPECT_TRUE(CompareMatrices(s.phi.block<3, 3>(3 * i, 3 * j), fd.block<3, 3>(3 * i, 3 * j),
+                                  1e-6, Tolerance::kRelative))
+          << "block " << i << j;
+    }
+  }
+}
+
+// Oracle: identities. The flow of a Hamiltonian system is symplectic (seed 001 (C9)); the table
+// composes segments, and Phi(t2,t1) Phi(t1,t2) = I. 1e-9 is the issue's bound; the integrator
+// keeps it to ~1e-11 with rel_tol 1e-12.
+TEST_F(FullModel, StmTableIsSymplecticAndInvertsItself) {
+  std::vector<double> nodes;
+  for (int h = 1; h <= 60; h += 3) nodes.push_back(t0_ + h * c::kSecondsPerHour);
+  const StmTable table(*prop_, t0_, x0_, nodes);
+  const double t_end = table.times().back();
+  for (double t : table.times()) {
+    if (t == t0_) continue;
+    // Nondimensional with the span as time unit, so all blocks are O(1) (stm_table.h).
+    EXPECT_LT(SymplecticDefect(table.Phi(t, t0_), t - t0_), 1e-9) << "t - t0 = " << t - t0_;
+    const Matrix6d round = table.Phi(t0_, t) * table.Phi(t, t0_);
+    EXPECT_TRUE(CompareMatrices(NondimensionalStm(round, t - t0_), Matrix6d::Identity(), 1e-9))
+        << t - t0_;
+  }
+  // The composed table equals one straight propagation.
+  const StateAndStm direct = prop_->PropagateWithStm(t0_, x0_, t_end);
+  EXPECT_TRUE(CompareMatrices(table.Phi(t_end, t0_), direct.phi, 1e-8, Tolerance::kRelative));
+  EXPECT_TRUE(CompareMatrices(table.State(t_end), direct.x, 1e-10, Tolerance::kRelative));
+  EXPECT_THROW(table.State(t0_ + 0.5), std::out_of_range);
+}
+
+// Oracle: SymplecticInverse against Eigen's general inverse on an exactly symplectic matrix
+// (the two-body STM).
+TEST(StmTable, SymplecticInverseEqualsInverse) {
+  const Matrix6d phi = models::KeplerStm(ReturnLikeState(), 3600.0 * 20, c::kGmEarth);
+  EXPECT_TRUE(CompareMatrices(SymplecticInverse(phi), phi.inverse(), 1e-9, Tolerance::kRelative));
+}
+
+// Oracle: two-body perigee time from the Kepler module.
+TEST(Propagator, FindEventLocatesPerigee) {
+  const Propagator prop(models::PointMassGravity::EarthOnly(), PropagatorOptions{});
+  const Vector6d x0 = ReturnLikeState();
+  const double expected = models::TimeToPeriapsis(x0, c::kGmEarth);
+  const auto t = prop.FindEvent(0.0, x0, 2.0 * expected, [](double, const Vector6d& x) {
+    return x.head<3>().dot(x.tail<3>());
+  });
+  ASSERT_TRUE(t.has_value());
+  EXPECT_NEAR(*t, expected, 1e-6);  // event tolerance 1e-9 s, two-body timing ~1e-7 s
+  EXPECT_FALSE(
+      prop.FindEvent(0.0, x0, 0.5 * expected,
+                     [](double, const Vector6d& x) { return x.head<3>().dot(x.tail<3>()); })
+          .has_value());
+}
+
+}  // namespace
+}  // namespace lincov::transition

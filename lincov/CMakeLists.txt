@@ -5,13 +5,16 @@ add_library(lincov_core STATIC
   lunar_return.cc
   engine.cc
   lunar_return_run.cc
+  error_budget.cc
   results_json.cc
+  oem_export.cc
   config_loader.cc
   covariance_events.cc
   psd_check.cc
+  entry_phase.cc
 )
 add_library(lincov::core ALIAS lincov_core)
-target_link_libraries(lincov_core PUBLIC lincov::transition yaml-cpp fmt::fmt
+target_link_libraries(lincov_core PUBLIC lincov::transition lincov::reports yaml-cpp fmt::fmt
                                          nlohmann_json::nlohmann_json Threads::Threads
                                   PRIVATE lincov_warnings)
 

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <thread>
 
+#include "lincov/entry_phase.h"
+#include "lincov/error_budget.h"
 #include "models/constants.h"
 
 namespace lincov {
@@ -11,7 +13,8 @@ namespace {
 
 constexpr double kKmsToMps = 1e3;
 
-LawResult Summarize(const LunarReturnScenario& sc, const GuidanceLaw& law, EngineResult engine) {
+LawResult Summarize(const LunarReturnScenario& sc, const GuidanceLaw& law, const EngineSetup& setup,
+                    EngineResult engine) {
   LawResult r;
   r.law = law.id();
   r.engine = std::move(engine);
@@ -25,7 +28,21 @@ LawResult Summarize(const LunarReturnScenario& sc, const GuidanceLaw& law, Engin
     } else {
       r.previous_correction_error_rms_mps.push_back(std::nullopt);
     }
-    r.previous_correction_error_exact_rms_mps.push_back(std::nullopt);
+  }
+  // Exact share of the previous correction's mechanization error (linear superposition).
+  const ErrorBudget budget = ComputeErrorBudget(setup, r.engine);
+  for (std::size_t n = 0; n < r.engine.corrections.size(); ++n) {
+    std::optional<double> exact;
+    if (n > 0 && setup.mechanization_errors) {
+      for (const BudgetSource& src : budget.sources) {
+        if (src.name == "S_" + std::to_string(r.engine.corrections[n - 1].number)) {
+          exact = std::sqrt(std::max(src.C[n].trace(), 0.0)) * kKmsToMps;
+        }
+      }
+    } else if (n > 0) {
+      exact = 0.0;
+    }
+    r.previous_correction_error_exact_rms_mps.push_back(exact);
   }
   if (law.id() == "fls" && !r.engine.corrections.empty()) {
     const Matrix4d& z = r.engine.zeta_total;
@@ -46,6 +63,20 @@ LawResult Summarize(const LunarReturnScenario& sc, const GuidanceLaw& law, Engin
     const Matrix4d zw = psi_p_star * phi * w1 * phi.transpose() * psi_p_star.transpose();
     r.entry_range_adjustment_from_w_rms_km = c::kRadiusEarth * std::sqrt(std::max(zw(0, 0), 0.0));
     r.landing_time_adjustment_from_w_rms_s = std::sqrt(std::max(zw(2, 2), 0.0));
+  }
+  // Tables IV-VII: entry-phase Monte Carlo (App. D) from W just after the final correction. One
+  // thread each: the cases already run in parallel, and the result does not depend on it.
+  if (!r.engine.corrections.empty()) {
+    const CorrectionRecord& last = r.engine.corrections.back();
+    const EntryConfig& ec = sc.config.entry;
+    r.entry =
+        MakeEntryTables(RunEntryMonteCarlo(sc, last.t, last.W_after, ec.samples, ec.seed, 1, false),
+                        r.entry_range_adjustment_rms_km, r.landing_time_adjustment_rms_s);
+    if (law.id() == "fls") {
+      r.entry_c4 = MakeEntryTables(
+          RunEntryMonteCarlo(sc, last.t, last.W_c4_after, ec.samples, ec.seed, 1, false),
+          r.entry_range_adjustment_from_w_rms_km, r.landing_time_adjustment_from_w_rms_s);
+    }
   }
   return r;
 }
@@ -78,10 +109,10 @@ LunarReturnResults RunLunarReturn(const LunarReturnScenario& sc, int threads) {
     const CaseConfig& cs = sc.config.cases[i];
     CaseResult& cr = out.cases[i];
     cr.config = cs;
-    cr.fta = Summarize(sc, fta, RunLinearCovariance(MakeEngineSetup(sc, cs, WUpdate::kC4), fta));
-    cr.fls = Summarize(
-        sc, fls,
-        RunLinearCovariance(MakeEngineSetup(sc, cs, sc.config.guidance.fls_w_update), fls));
+    const EngineSetup fta_setup = MakeEngineSetup(sc, cs, WUpdate::kC4);
+    cr.fta = Summarize(sc, fta, fta_setup, RunLinearCovariance(fta_setup, fta));
+    const EngineSetup fls_setup = MakeEngineSetup(sc, cs, sc.config.guidance.fls_w_update);
+    cr.fls = Summarize(sc, fls, fls_setup, RunLinearCovariance(fls_setup, fls));
     cr.fls_to_fta_total_ratio = cr.fls.total_rms_mps / cr.fta.total_rms_mps;
   };
   // Static partition of cases over threads: each case writes only its own slot, so the result

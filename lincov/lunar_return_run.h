@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "lincov/engine.h"
+#include "lincov/entry_phase.h"
 #include "lincov/lunar_return.h"
 
 namespace lincov {
@@ -28,6 +29,13 @@ struct LawResult {
   /// Share of the first correction in the adjustments (linear in k_sigma x injection).
   std::optional<double> first_correction_entry_range_adjustment_rms_km;
   std::optional<double> first_correction_landing_time_adjustment_rms_s;
+  /// Tables IV-VII (lincov/entry_phase.h): App. D Monte Carlo and linearized values from the law's
+  /// W just after the final correction (FTA: (C4); FLS: (C5) when fls_w_update is c5, as the seed
+  /// used). FLS totals are root sum squares with the (C13) adjustments above.
+  EntryTables entry;
+  /// FLS only: the same from the full (C4) W (W_c4_after), totals with the *_from_w adjustments;
+  /// JSON keys with the suffix _c4.
+  std::optional<EntryTables> entry_c4;
 };
 
 struct CaseResult {

@@ -13,11 +13,13 @@
 #include "lincov/config_loader.h"
 #include "lincov/lunar_return.h"
 #include "lincov/lunar_return_run.h"
+#include "lincov/oem_export.h"
 #include "lincov/psd_check.h"
 #include "lincov/results_json.h"
 #include "models/constants.h"
 #include "models/time_scales.h"
 #include "reports/atomic_file.h"
+#include "reports/oem.h"
 
 namespace {
 
@@ -99,6 +101,12 @@ int main(int argc, char** argv) {
       ->required()
       ->check(CLI::ExistingFile);
   traj->add_option("--json", json_path, "Write the reference summary as JSON to FILE");
+  std::string oem_path;
+  double oem_step_s = 600.0;
+  traj->add_option("--oem", oem_path, "Write the reference as a CCSDS OEM 2.0 (KVN) file");
+  traj->add_option("--oem-step", oem_step_s, "OEM state spacing, s")
+      ->default_val(600.0)
+      ->check(CLI::Range(1.0, 86400.0));
   traj->add_option(
       "--set", overrides,
       "Override a config value: KEY=VALUE (YAML path, e.g. reference.tei_to_entry_h=58)");
@@ -128,8 +136,14 @@ int main(int argc, char** argv) {
     const lincov::LunarReturnScenario scenario = lincov::BuildLunarReturn(config);
     if (traj->parsed()) {
       PrintTrajectory(scenario);
-      if (!json_path.empty())
+      if (!json_path.empty()) {
         WriteText(json_path, lincov::DumpJson(lincov::TrajectoryJson(scenario)));
+      }
+      if (!oem_path.empty()) {
+        lincov::OemOptions opt;
+        opt.step_s = oem_step_s;
+        WriteText(oem_path, lincov::reports::WriteOemKvn(lincov::ReferenceOem(scenario, opt)));
+      }
       return kExitOk;
     }
     const lincov::LunarReturnResults results = lincov::RunLunarReturn(scenario, threads);

@@ -1,6 +1,8 @@
 #include "lincov/results_json.h"
 
 #include <cmath>
+#include <string>
+#include <utility>
 
 #include "models/constants.h"
 #include "models/time_scales.h"
@@ -13,6 +15,33 @@ double Jd(double t_tdb) { return c::kJ2000Jd + t_tdb / c::kSecondsPerDay; }
 
 nlohmann::json Optional(const std::optional<double>& v) {
   return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
+}
+
+/// Tables IV-VII keys of one EntryTables (issue 4 item 5), each with `suffix` ("" or "_c4").
+void EntryJson(const EntryTables& e, const std::string& suffix, nlohmann::json* j) {
+  auto put = [&](const std::string& key, double rms, double linear,
+                 const std::pair<double, double>& ci) {
+    (*j)[key + suffix] = rms;
+    (*j)[key + "_linear" + suffix] = linear;
+    (*j)[key + "_ci95" + suffix] = {ci.first, ci.second};
+  };
+  put("perigee_altitude_rms_km", e.perigee_altitude_rms_km, e.perigee_altitude_rms_km_linear,
+      e.perigee_altitude_rms_km_ci95);
+  put("crossrange_rms_km", e.crossrange_rms_km, e.crossrange_rms_km_linear,
+      e.crossrange_rms_km_ci95);
+  put("entry_range_deviation_rms_km", e.entry_range_deviation_rms_km,
+      e.entry_range_deviation_rms_km_linear, e.entry_range_deviation_rms_km_ci95);
+  put("entry_range_total_rms_km", e.entry_range_total_rms_km, e.entry_range_total_rms_km_linear,
+      e.entry_range_total_rms_km_ci95);
+  put("landing_time_deviation_rms_s", e.landing_time_deviation_rms_s,
+      e.landing_time_deviation_rms_s_linear, e.landing_time_deviation_rms_s_ci95);
+  put("landing_time_total_rms_s", e.landing_time_total_rms_s, e.landing_time_total_rms_s_linear,
+      e.landing_time_total_rms_s_ci95);
+  (*j)["entry_samples" + suffix] = e.entry_samples;
+  (*j)["entry_samples_failed" + suffix] = e.entry_samples_failed;
+  (*j)["entry_first_failure" + suffix] = e.entry_samples_failed > 0
+                                             ? nlohmann::json(e.entry_first_failure)
+                                             : nlohmann::json(nullptr);
 }
 
 nlohmann::json LawJson(const LawResult& r) {
@@ -34,6 +63,8 @@ nlohmann::json LawJson(const LawResult& r) {
     j["first_correction_landing_time_adjustment_rms_s"] =
         Optional(r.first_correction_landing_time_adjustment_rms_s);
   }
+  EntryJson(r.entry, "", &j);
+  if (r.entry_c4) EntryJson(*r.entry_c4, "_c4", &j);
   nlohmann::json history = nlohmann::json::array();
   for (const HistoryRecord& h : r.engine.history) {
     history.push_back({{"t_h", h.t_h},

@@ -29,7 +29,9 @@ struct DynamicsConfig {
 
 /// Injection covariances (seed 001 Table I and the "spherical" distribution).
 struct InjectionConfig {
-  Matrix6d standard{Matrix6d::Zero()};       ///< symmetric, km^2, km^2/s, km^2/s^2 (Table I)
+  /// 6x6 symmetric PSD, [r; v] GCRS, km^2, km^2/s, km^2/s^2 (Table I); read from the YAML key
+  /// standard_upper, the upper triangle row by row from the diagonal (6-5-4-3-2-1 numbers).
+  Matrix6d standard{Matrix6d::Zero()};
   double spherical_position_sigma_km{1.0};   ///< per axis
   double spherical_velocity_sigma_mps{1.0};  ///< per axis
 };

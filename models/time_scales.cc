@@ -68,18 +68,26 @@ JulianDate TdbSecondsToUtcJd(double t_tdb) {
   return {utc1, utc2};
 }
 
-std::string TdbSecondsToIso(double t_tdb, const std::string& scale) {
-  constexpr int kMillisecondDigits = 3;
+std::string TdbSecondsToIso(double t_tdb, const std::string& scale, int decimals) {
+  constexpr int kMaxDecimals = 9;
+  if (decimals < 0 || decimals > kMaxDecimals) {
+    throw std::invalid_argument("TdbSecondsToIso: decimals must be 0..9");
+  }
   int ihmsf[4] = {0, 0, 0, 0};
   int year = 0, month = 0, day = 0;
   JulianDate jd = scale == "TDB" ? TdbSecondsToJd(t_tdb) : TdbSecondsToUtcJd(t_tdb);
   const char* erfa_scale = scale == "TDB" ? "TDB" : "UTC";
-  if (eraD2dtf(erfa_scale, kMillisecondDigits, jd.jd1, jd.jd2, &year, &month, &day, ihmsf) < 0) {
+  if (eraD2dtf(erfa_scale, decimals, jd.jd1, jd.jd2, &year, &month, &day, ihmsf) < 0) {
     throw std::invalid_argument("time outside the calendar range");
   }
   char buffer[64];
-  std::snprintf(buffer, sizeof(buffer), "%04d-%02d-%02dT%02d:%02d:%02d.%03d", year, month, day,
-                ihmsf[0], ihmsf[1], ihmsf[2], ihmsf[3]);
+  if (decimals == 0) {
+    std::snprintf(buffer, sizeof(buffer), "%04d-%02d-%02dT%02d:%02d:%02d", year, month, day,
+                  ihmsf[0], ihmsf[1], ihmsf[2]);
+  } else {
+    std::snprintf(buffer, sizeof(buffer), "%04d-%02d-%02dT%02d:%02d:%02d.%0*d", year, month, day,
+                  ihmsf[0], ihmsf[1], ihmsf[2], decimals, ihmsf[3]);
+  }
   return buffer;
 }
 

@@ -27,7 +27,8 @@ JulianDate TdbSecondsToJd(double t_tdb);
 /// TDB seconds past J2000 -> UTC Julian date (inverse of UtcJdToTdbSeconds, to ~1 us).
 JulianDate TdbSecondsToUtcJd(double t_tdb);
 
-/// TDB seconds past J2000 -> "YYYY-MM-DDTHH:MM:SS.fff" in the named scale ("UTC" or "TDB").
-std::string TdbSecondsToIso(double t_tdb, const std::string& scale = "UTC");
+/// TDB seconds past J2000 -> "YYYY-MM-DDTHH:MM:SS.fff" in the named scale ("UTC" or "TDB"),
+/// with `decimals` digits of the second (0..9).
+std::string TdbSecondsToIso(double t_tdb, const std::string& scale = "UTC", int decimals = 3);
 
 }  // namespace lincov::models

@@ -1,0 +1,167 @@
+// Tests of reports/figure. The oracle for rendering is gnuplot's own output (an SVG file
+// with the series names in it), inspected by substring search; for the script and data it
+// is hand-written expected text. No numeric tolerances: numbers are written with %.17g,
+// which round-trips doubles exactly, and compared as strings.
+#include "reports/figure.h"
+
+#include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+namespace lincov::reports {
+namespace {
+namespace fs = std::filesystem;
+
+Figure TwoSeriesFigure() {
+  Figure f;
+  f.name = "rms_position";
+  f.title = "RMS position error, case 1a";
+  f.x = {"Time after injection", "h"};
+  f.y = {"RMS error", "km", /*log=*/true};
+  f.series.push_back({"estimation_error",
+                      {0.5, 1.0, 5.5, 10.0},
+                      {40.0, 20.0, 5.0, 3.0},
+                      SeriesStyle::kLinesPoints});
+  f.series.push_back(
+      {"dispersion 'W'", {0.5, 1.0, 5.5, 10.0}, {50.0, 60.0, 2.0, 8.0}, SeriesStyle::kLines});
+  f.markers.push_back({5.5, "correction 1"});
+  return f;
+}
+
+#define SKIP_WITHOUT_GNUPLOT()                                                      \
+  if (!GnuplotAvailable()) {                                                        \
+    GTEST_SKIP() << "gnuplot is not installed (Debian: gnuplot-nox); not rendered"; \
+  }
+
+TEST(FigureTest, RendersSvgWithSeriesAndMarker) {
+  SKIP_WITHOUT_GNUPLOT();
+  const std::string svg = RenderSvg(TwoSeriesFigure());
+  const auto out =
+      fs::temp_directory_path() / ("lincov_figure_" + std::to_string(::getpid()) + ".svg");
+  { std::ofstream(out, std::ios::binary) << svg; }
+  ASSERT_TRUE(fs::exists(out));
+  EXPECT_GT(fs::file_size(out), 1000u);  // a real plot, not an empty document
+  fs::remove(out);
+  EXPECT_NE(svg.find("<svg"), std::string::npos);
+  EXPECT_NE(svg.find("</svg>"), std::string::npos);
+  EXPECT_NE(svg.find("estimation_error"), std::string::npos);  // literal: noenhanced
+  EXPECT_NE(svg.find("dispersion 'W'"), std::string::npos)
+      << "quote in a series name must survive gnuplot quoting";
+  EXPECT_NE(svg.find("correction 1"), std::string::npos);
+  EXPECT_NE(svg.find("Time after injection (h)"), std::string::npos);
+  EXPECT_NE(svg.find("viewBox=\"0 0 800 500\""), std::string::npos);
+}
+
+TEST(FigureTest, SvgIsDeterministicAndHasNoTimestamp) {
+  SKIP_WITHOUT_GNUPLOT();
+  const std::string a = RenderSvg(TwoSeriesFigure());
+  const std::string b = RenderSvg(TwoSeriesFigure());
+  EXPECT_EQ(a, b);
+  // No path of the private temporary directory leaks into the output.
+  EXPECT_EQ(a.find("lincov-figure-"), std::string::npos);
+}
+
+TEST(FigureTest, RendersPng) {
+  SKIP_WITHOUT_GNUPLOT();
+  const std::string png = RenderPng(TwoSeriesFigure());
+  ASSERT_GT(png.size(), 8u);
+  EXPECT_EQ(png.substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8));  // PNG signature
+}
+
+TEST(FigureTest, MissingGnuplotGivesClearError) {
+  GnuplotOptions options;
+  options.executable = "/nonexistent/gnuplot";
+  EXPECT_FALSE(GnuplotAvailable(options));
+  try {
+    RenderSvg(TwoSeriesFigure(), options);
+    FAIL() << "expected GnuplotError";
+  } catch (const GnuplotError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("rms_position"), std::string::npos) << what;
+    EXPECT_NE(what.find("/nonexistent/gnuplot"), std::string::npos) << what;
+  }
+}
+
+TEST(FigureTest, FailingGnuplotReportsExitStatusAndStderr) {
+  // A stand-in "gnuplot" that fails the way gnuplot does: message on stderr, status 1.
+  const auto fake =
+      fs::temp_directory_path() / ("lincov_fake_gnuplot_" + std::to_string(::getpid()));
+  {
+    std::ofstream out(fake);
+    out << "#!/bin/sh\necho 'line 3: unknown terminal' >&2\nexit 1\n";
+  }
+  fs::permissions(fake, fs::perms::owner_all);
+  GnuplotOptions options;
+  options.executable = fake.string();
+  try {
+    RenderSvg(TwoSeriesFigure(), options);
+    ADD_FAILURE() << "expected GnuplotError";
+  } catch (const GnuplotError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("rms_position"), std::string::npos) << what;
+    EXPECT_NE(what.find("status 1"), std::string::npos) << what;
+    EXPECT_NE(what.find("unknown terminal"), std::string::npos) << what;
+  }
+  fs::remove(fake);
+}
+
+TEST(FigureTest, RealGnuplotErrorIsReported) {
+  SKIP_WITHOUT_GNUPLOT();
+  Figure f = TwoSeriesFigure();
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  f.series = {{"all undefined", {nan, nan}, {nan, nan}, SeriesStyle::kLines}};
+  f.markers.clear();
+  EXPECT_THROW(RenderSvg(f), GnuplotError);
+}
+
+TEST(FigureTest, DataBlocksAndScript) {
+  Figure f;
+  f.name = "f";
+  f.x = {"x", ""};
+  f.y = {"y", "m/s"};
+  f.series.push_back({"a", {1.0, 0.1}, {2.0, std::nan("")}, SeriesStyle::kPoints});
+  f.series.push_back({"b", {3.0}, {4.0}, SeriesStyle::kLines});
+  EXPECT_EQ(GnuplotData(f),
+            "# series 0: a\n1 2\n0.10000000000000001 NaN\n\n\n# series 1: b\n3 4\n");
+  const std::string script = GnuplotScript(f, "set terminal svg\n", "/d/data.dat", "/d/o'k.svg");
+  EXPECT_NE(script.find("set output '/d/o''k.svg'\n"), std::string::npos) << script;
+  EXPECT_NE(script.find("set xlabel 'x' noenhanced\n"), std::string::npos) << script;
+  EXPECT_NE(script.find("set ylabel 'y (m/s)' noenhanced\n"), std::string::npos) << script;
+  EXPECT_EQ(script.find("logscale"), std::string::npos) << script;
+  EXPECT_NE(script.find("'/d/data.dat' index 0 using 1:2 with points pointsize 0.8 title 'a'"),
+            std::string::npos)
+      << script;
+  EXPECT_NE(script.find("'/d/data.dat' index 1 using 1:2 with lines linewidth 2 title 'b'"),
+            std::string::npos)
+      << script;
+}
+
+TEST(FigureTest, RejectsBadSpecs) {
+  Figure f = TwoSeriesFigure();
+  f.name = "bad name";
+  EXPECT_THROW(f.Validate(), std::invalid_argument);
+  f = TwoSeriesFigure();
+  f.series[1].y.pop_back();
+  EXPECT_THROW(RenderSvg(f), std::invalid_argument);  // before gnuplot is run
+  f = TwoSeriesFigure();
+  f.series.clear();
+  EXPECT_THROW(f.Validate(), std::invalid_argument);
+  f = TwoSeriesFigure();
+  f.x.log = true;
+  f.markers.push_back({0.0, "zero on a log axis"});
+  EXPECT_THROW(f.Validate(), std::invalid_argument);
+  f = TwoSeriesFigure();
+  f.y.min = 10.0;
+  f.y.max = 1.0;
+  EXPECT_THROW(f.Validate(), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace lincov::reports

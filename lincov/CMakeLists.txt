@@ -6,6 +6,7 @@ add_library(lincov_core STATIC
   engine.cc
   lunar_return_run.cc
   error_budget.cc
+  linear_monte_carlo.cc
   results_json.cc
   oem_export.cc
   config_loader.cc

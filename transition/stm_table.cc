@@ -19,11 +19,19 @@ Matrix6d SymplecticInverse(const Matrix6d& phi) {
   return inv;
 }
 
-double SymplecticDefect(const Matrix6d& phi) {
+Matrix6d NondimensionalStm(const Matrix6d& phi, double time_scale_s) {
+  Matrix6d out = phi;
+  out.topRightCorner<3, 3>() /= time_scale_s;
+  out.bottomLeftCorner<3, 3>() *= time_scale_s;
+  return out;
+}
+
+double SymplecticDefect(const Matrix6d& phi, double time_scale_s) {
   Matrix6d j = Matrix6d::Zero();
   j.topRightCorner<3, 3>() = Matrix3d::Identity();
   j.bottomLeftCorner<3, 3>() = -Matrix3d::Identity();
-  return (phi.transpose() * j * phi - j).cwiseAbs().maxCoeff();
+  const Matrix6d p = NondimensionalStm(phi, time_scale_s);
+  return (p.transpose() * j * p - j).cwiseAbs().maxCoeff();
 }
 
 StmTable::StmTable(const Propagator& propagator, double t0, const Vector6d& x0,

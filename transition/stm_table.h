@@ -14,8 +14,13 @@ namespace lincov::transition {
 /// Inverse of a symplectic 6x6 STM, seed 001 (C9): Phi^-1 = [Phi4^T -Phi2^T; -Phi3^T Phi1^T].
 Matrix6d SymplecticInverse(const Matrix6d& phi);
 
-/// ||Phi^T J Phi - J||_max with J = [0 I; -I 0]: zero for an exact Hamiltonian flow.
-double SymplecticDefect(const Matrix6d& phi);
+/// ||Phi~^T J Phi~ - J||_max with J = [0 I; -I 0], on the nondimensional Phi~ = [Phi1, Phi2/T;
+/// Phi3 T, Phi4] (time unit T, s; T = the span of Phi makes all blocks O(1)): zero for an exact
+/// Hamiltonian flow. Scaling leaves symplecticity unchanged and makes the measure unit-free.
+double SymplecticDefect(const Matrix6d& phi, double time_scale_s = 1.0);
+
+/// Phi~ of SymplecticDefect: the STM in units of km and km/T.
+Matrix6d NondimensionalStm(const Matrix6d& phi, double time_scale_s);
 
 class StmTable {
  public:

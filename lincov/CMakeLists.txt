@@ -1,5 +1,8 @@
 # How statistics move: covariance events, cases, Monte Carlo, configuration, the CLI.
 add_library(lincov_core STATIC
+  lunar_return_report.cc
+  sweep.cc
+  cli.cc
   placeholder.cc
   schedule.cc
   lunar_return.cc
@@ -13,8 +16,15 @@ add_library(lincov_core STATIC
   covariance_events.cc
   psd_check.cc
   entry_phase.cc
+  mars_approach_config.cc
+  mars_approach.cc
+  validation.cc
+  circumlunar_config.cc
+  circumlunar.cc
 )
 add_library(lincov::core ALIAS lincov_core)
+# cli.cc (the command line) uses CLI11, header-only.
+target_link_libraries(lincov_core PRIVATE CLI11::CLI11)
 target_link_libraries(lincov_core PUBLIC lincov::transition lincov::reports yaml-cpp fmt::fmt
                                          nlohmann_json::nlohmann_json Threads::Threads
                                   PRIVATE lincov_warnings)

@@ -52,17 +52,29 @@ LawResult Summarize(const LunarReturnScenario& sc, const GuidanceLaw& law, const
     r.first_correction_entry_range_adjustment_rms_km = c::kRadiusEarth * std::sqrt(z1(0, 0));
     r.first_correction_landing_time_adjustment_rms_s = std::sqrt(z1(2, 2));
     // From the full (C4) W: the accepted part W1 = W_C4 - (P_o + S) after the final correction
-    // (seed (C4): W = W1 + W2), carried to reference perigee and mapped by psi_p*.
+    // (seed (C4): W = W1 + W2) lies in the landing family psi zeta, so psi* maps it to the
+    // arrival parameters. psi* is taken at the final correction, not at reference perigee:
+    // there psi1 (position partials of phi, alpha, t_L) is nearly singular — no arrival
+    // parameter moves perigee radially and phi and t_L both move it along track — so psi_p*
+    // amplifies the round-off of W1 (measured: 11.8 km instead of 3.9 km in case 1b, against
+    // 4.0 km from the whole-flight Monte Carlo). In exact arithmetic the two are the same.
     const CorrectionRecord& last = r.engine.corrections.back();
     Matrix6d w2 = last.P_before;
     w2.bottomRightCorner<3, 3>() += last.S;
     const Matrix6d w1 = last.W_c4_after - w2;
-    const Matrix6d phi = sc.table->Phi(sc.t_perigee(), last.t);
-    const Matrix46d psi_p_star =
-        models::ComputeFlsGuidance(Matrix6d::Identity(), sc.psi_p).psi_star;
-    const Matrix4d zw = psi_p_star * phi * w1 * phi.transpose() * psi_p_star.transpose();
+    const Matrix4d zw = (*last.psi_star) * w1 * last.psi_star->transpose();
     r.entry_range_adjustment_from_w_rms_km = c::kRadiusEarth * std::sqrt(std::max(zw(0, 0), 0.0));
     r.landing_time_adjustment_from_w_rms_s = std::sqrt(std::max(zw(2, 2), 0.0));
+    // The adjustment actually commanded at correction n is psi* x_hat, whose covariance is
+    // psi* (W - P) psi*^T: the seed's (C13) with W counts the estimation error at n again at
+    // n + 1 (the whole-flight Monte Carlo shows (C13) 20-24 % high; this sum within 4 %).
+    Matrix4d z_hat = Matrix4d::Zero();
+    for (const CorrectionRecord& cr : r.engine.corrections) {
+      z_hat += (*cr.psi_star) * (cr.W_before - cr.P_before) * cr.psi_star->transpose();
+    }
+    r.entry_range_adjustment_estimate_rms_km =
+        c::kRadiusEarth * std::sqrt(std::max(z_hat(0, 0), 0.0));
+    r.landing_time_adjustment_estimate_rms_s = std::sqrt(std::max(z_hat(2, 2), 0.0));
   }
   // Tables IV-VII: entry-phase Monte Carlo (App. D) from W just after the final correction. One
   // thread each: the cases already run in parallel, and the result does not depend on it.
@@ -73,9 +85,11 @@ LawResult Summarize(const LunarReturnScenario& sc, const GuidanceLaw& law, const
         MakeEntryTables(RunEntryMonteCarlo(sc, last.t, last.W_after, ec.samples, ec.seed, 1, false),
                         r.entry_range_adjustment_rms_km, r.landing_time_adjustment_rms_s);
     if (law.id() == "fls") {
+      // The full (C4) W contains the accepted part W1 that the adjustments describe, so its
+      // deviations are already totals: no adjustment is added (it would be counted twice).
       r.entry_c4 = MakeEntryTables(
           RunEntryMonteCarlo(sc, last.t, last.W_c4_after, ec.samples, ec.seed, 1, false),
-          r.entry_range_adjustment_from_w_rms_km, r.landing_time_adjustment_from_w_rms_s);
+          std::nullopt, std::nullopt);
     }
   }
   return r;

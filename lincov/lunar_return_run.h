@@ -26,6 +26,9 @@ struct LawResult {
   std::optional<double> landing_time_adjustment_rms_s;
   std::optional<double> entry_range_adjustment_from_w_rms_km;
   std::optional<double> landing_time_adjustment_from_w_rms_s;
+  /// Sum over corrections of psi* (W - P) psi*^T: the adjustments commanded from the estimate.
+  std::optional<double> entry_range_adjustment_estimate_rms_km;
+  std::optional<double> landing_time_adjustment_estimate_rms_s;
   /// Share of the first correction in the adjustments (linear in k_sigma x injection).
   std::optional<double> first_correction_entry_range_adjustment_rms_km;
   std::optional<double> first_correction_landing_time_adjustment_rms_s;
@@ -33,8 +36,9 @@ struct LawResult {
   /// W just after the final correction (FTA: (C4); FLS: (C5) when fls_w_update is c5, as the seed
   /// used). FLS totals are root sum squares with the (C13) adjustments above.
   EntryTables entry;
-  /// FLS only: the same from the full (C4) W (W_c4_after), totals with the *_from_w adjustments;
-  /// JSON keys with the suffix _c4.
+  /// FLS only: the same from the full (C4) W (W_c4_after); JSON keys with the suffix _c4. That W
+  /// includes the accepted part W1 (the adjusted arrival parameters), so its deviations are
+  /// already totals: *_total equals *_deviation (no adjustment added a second time).
   std::optional<EntryTables> entry_c4;
 };
 

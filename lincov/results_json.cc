@@ -58,6 +58,10 @@ nlohmann::json LawJson(const LawResult& r) {
     j["landing_time_adjustment_rms_s"] = Optional(r.landing_time_adjustment_rms_s);
     j["entry_range_adjustment_from_w_rms_km"] = Optional(r.entry_range_adjustment_from_w_rms_km);
     j["landing_time_adjustment_from_w_rms_s"] = Optional(r.landing_time_adjustment_from_w_rms_s);
+    j["entry_range_adjustment_estimate_rms_km"] =
+        Optional(r.entry_range_adjustment_estimate_rms_km);
+    j["landing_time_adjustment_estimate_rms_s"] =
+        Optional(r.landing_time_adjustment_estimate_rms_s);
     j["first_correction_entry_range_adjustment_rms_km"] =
         Optional(r.first_correction_entry_range_adjustment_rms_km);
     j["first_correction_landing_time_adjustment_rms_s"] =

@@ -35,6 +35,8 @@ inline constexpr double kSecondsPerHour = 3600.0;
 inline constexpr double kJ2000Jd = 2451545.0;
 
 // --- Lengths ---
+/// Metres per kilometre (SI, exact): reports print m/s where the code holds km/s.
+inline constexpr double kMetersPerKm = 1000.0;
 /// Astronomical unit in km; IAU 2012 Resolution B2 (ERFA's ERFA_DAU / 1000).
 inline constexpr double kAuKm = 149597870.7;
 /// Statute mile in km (exact by definition; Levine's scenario prints miles).

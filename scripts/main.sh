@@ -5,4 +5,6 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
 bash scripts/build.sh
-./build/bin/lincov run configs/mclean1966.yaml "$@"
+# The report directory report/ (open report/index.html); --compare adds the seed's revised
+# schedule (configs/mclean1966_revised.yaml) as the schedule comparison table.
+./build/bin/lincov run configs/mclean1966.yaml --compare configs/mclean1966_revised.yaml "$@"

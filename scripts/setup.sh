@@ -7,6 +7,8 @@ packages=(
   libeigen3-dev libceres-dev libsuitesparse-dev libyaml-cpp-dev liberfa-dev libboost-dev
   libcli11-dev libfmt-dev nlohmann-json3-dev libgtest-dev libgmock-dev libbenchmark-dev
   gnuplot-nox
+  # Headless browser for the index.html test (measured: 136 MB download, ~2 min).
+  chromium
 )
 missing=()
 for p in "${packages[@]}"; do

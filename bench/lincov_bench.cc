@@ -1,0 +1,133 @@
+// Wall and CPU time of the linear covariance tool against the whole-flight Monte Carlo that
+// validates it (issue 6 item 2):
+//   (a) one STM table over the reference (state + 36 variational equations, every event a node)
+//   (b) the engine for one case and law (RunLinearCovariance, case 1b)
+//   (c) RunLunarReturn: 8 cases x 2 laws with the entry phase (App. D, 1000 samples per law)
+//   (d) one validation sample (both laws) and RunValidation of 1000 samples (case 1b)
+// and the growth of (a), (b) and (d) with the number of observations (40, 400, 4000).
+//
+// Run (Release):
+//   build/bench/lincov_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+// docs/performance.md has the measured numbers.
+#include <benchmark/benchmark.h>
+
+#include <map>
+#include <memory>
+#include <string>
+
+#include "lincov/config_loader.h"
+#include "lincov/engine.h"
+#include "lincov/guidance_law.h"
+#include "lincov/lunar_return.h"
+#include "lincov/lunar_return_run.h"
+#include "lincov/validation.h"
+
+namespace lincov {
+namespace {
+
+const std::string kConfig = std::string(LINCOV_SOURCE_DIR) + "/configs/mclean1966.yaml";
+
+/// The shipped scenario with `observations` observations (0: as shipped, 34), spread over the
+/// shipped blocks' spans (0.5-5.0 h, 24-32 h, 34-48 h) in the proportion 3 : 3 : 4.
+const LunarReturnScenario& Scenario(int observations) {
+  static std::map<int, std::unique_ptr<LunarReturnScenario>> cache;
+  auto& slot = cache[observations];
+  if (!slot) {
+    ScenarioConfig cfg = LoadScenarioConfig(kConfig);
+    if (observations > 0) {
+      const int counts[3] = {3 * observations / 10, 3 * observations / 10,
+                             observations - 6 * (observations / 10)};
+      for (int b = 0; b < 3; ++b) {
+        ObservationBlock& blk = cfg.schedule.observations[b];
+        const double span = blk.step_h * (blk.count - 1);
+        blk.count = counts[b];
+        blk.step_h = span / (counts[b] - 1);
+      }
+    }
+    slot = std::make_unique<LunarReturnScenario>(BuildLunarReturn(cfg));
+  }
+  return *slot;
+}
+
+const CaseConfig& Case(const LunarReturnScenario& sc, const std::string& id) {
+  for (const CaseConfig& c : sc.config.cases) {
+    if (c.id == id) return c;
+  }
+  throw std::invalid_argument("no case " + id);
+}
+
+std::vector<double> Nodes(const LunarReturnScenario& sc) {
+  std::vector<double> nodes;
+  for (const Event& e : sc.events) nodes.push_back(e.t);
+  nodes.push_back(sc.reference.entry_time);
+  nodes.push_back(sc.reference.perigee_time);
+  return nodes;
+}
+
+// (a) One STM table over the reference.
+void BM_StmTable(benchmark::State& state) {
+  const LunarReturnScenario& sc = Scenario(static_cast<int>(state.range(0)));
+  const std::vector<double> nodes = Nodes(sc);
+  for (auto _ : state) {
+    transition::StmTable table(*sc.dynamics.propagator, sc.t_tei(), sc.reference.tei_state, nodes);
+    benchmark::DoNotOptimize(table.Segment(0));
+  }
+  state.counters["observations"] = static_cast<double>(sc.measurements.size());
+}
+BENCHMARK(BM_StmTable)->Arg(0)->Arg(40)->Arg(400)->Arg(4000)->Unit(benchmark::kMillisecond);
+
+// (b) The engine for one case (1b) and one law (FTA).
+void BM_Engine(benchmark::State& state) {
+  const LunarReturnScenario& sc = Scenario(static_cast<int>(state.range(0)));
+  const FixedTimeOfArrival fta(*sc.table, sc.t_perigee());
+  const EngineSetup setup = MakeEngineSetup(sc, Case(sc, "1b"), WUpdate::kC4);
+  for (auto _ : state) {
+    EngineResult r = RunLinearCovariance(setup, fta);
+    benchmark::DoNotOptimize(r.W_end);
+  }
+  state.counters["observations"] = static_cast<double>(sc.measurements.size());
+}
+BENCHMARK(BM_Engine)->Arg(0)->Arg(40)->Arg(400)->Arg(4000)->Unit(benchmark::kMicrosecond);
+
+// (c) The whole run: 8 cases x 2 laws with the entry phase, on 1 and 2 threads.
+void BM_RunLunarReturn(benchmark::State& state) {
+  const LunarReturnScenario& sc = Scenario(0);
+  for (auto _ : state) {
+    LunarReturnResults r = RunLunarReturn(sc, static_cast<int>(state.range(0)));
+    benchmark::DoNotOptimize(r.cases.front().fta.total_rms_mps);
+  }
+}
+BENCHMARK(BM_RunLunarReturn)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// (d) One whole-flight Monte Carlo sample (both laws, case 1b).
+void BM_ValidationSample(benchmark::State& state) {
+  const LunarReturnScenario& sc = Scenario(static_cast<int>(state.range(0)));
+  const ValidationSetup setup = BuildValidationSetup(sc, "1b");
+  std::uint64_t i = 0;
+  for (auto _ : state) {
+    ValidationSample s = RunValidationSample(sc, setup, 1, i++);
+    benchmark::DoNotOptimize(s.fta.correction_kms.data());
+  }
+  state.counters["observations"] = static_cast<double>(sc.measurements.size());
+}
+BENCHMARK(BM_ValidationSample)->Arg(0)->Arg(40)->Arg(400)->Arg(4000)->Unit(benchmark::kMillisecond);
+
+// (d) RunValidation of 1000 samples, case 1b, on 1 and 2 threads (linear results precomputed).
+void BM_Validation1000(benchmark::State& state) {
+  const LunarReturnScenario& sc = Scenario(0);
+  static const LunarReturnResults linear = RunLunarReturn(sc, 1);
+  ValidationOptions opt;
+  opt.case_id = "1b";
+  opt.samples = 1000;
+  opt.threads = static_cast<int>(state.range(0));
+  for (auto _ : state) {
+    ValidationReport r = RunValidation(sc, opt, &linear);
+    benchmark::DoNotOptimize(r.figures.front().monte_carlo);
+  }
+}
+BENCHMARK(BM_Validation1000)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+}  // namespace
+}  // namespace lincov
+
+BENCHMARK_MAIN();

@@ -1,0 +1,505 @@
+// The `lincov` program end to end: every option of `lincov --help`, `run --help`,
+// `trajectory --help` and `sweep --help` is exercised by running the built binary
+// (LINCOV_BINARY, set by cmake/lincov_add_test.cmake) with a temporary output directory. The
+// oracles are the exit statuses of lincov/cli.h (0, 1, 2, 130), the files a report must hold,
+// byte comparisons between runs, and values the options must change (or must not).
+#include <fcntl.h>
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+extern char** environ;
+
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr char kConfig[] = "configs/mclean1966.yaml";
+constexpr char kRevised[] = "configs/mclean1966_revised.yaml";
+/// Fewer entry-phase samples where a test does not look at Tables IV-VII, to keep it fast.
+constexpr char kFewSamples[] = "entry.samples=200";
+
+std::string Binary() {
+  if (const char* env = std::getenv("LINCOV_BINARY"); env != nullptr && *env != '\0') return env;
+  // Run by hand from the build tree: build/tests/lincov_cli_test -> build/bin/lincov.
+  const fs::path self = fs::read_symlink("/proc/self/exe");
+  for (const fs::path& p : {self.parent_path() / ".." / "bin" / "lincov",
+                            self.parent_path() / ".." / ".." / "bin" / "lincov"}) {
+    if (fs::exists(p)) return p.string();
+  }
+  return "";
+}
+
+std::string ReadFile(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+std::string Quote(const std::string& s) {
+  std::string out = "'";
+  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+struct Result {
+  int status{-1};
+  std::string out;
+  std::string err;
+};
+
+class TempDir {
+ public:
+  TempDir() {
+    std::string tmpl = (fs::temp_directory_path() / "lincov-cli-test-XXXXXX").string();
+    path_ = ::mkdtemp(tmpl.data());
+  }
+  ~TempDir() {
+    std::error_code ec;
+    fs::remove_all(path_, ec);
+  }
+  const fs::path& path() const { return path_; }
+  fs::path operator/(const std::string& s) const { return path_ / s; }
+
+ private:
+  fs::path path_;
+};
+
+class CliTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    binary_ = Binary();
+    ASSERT_FALSE(binary_.empty()) << "LINCOV_BINARY is not set and build/bin/lincov not found";
+    ASSERT_TRUE(fs::exists(binary_)) << binary_;
+  }
+
+  Result Run(const std::vector<std::string>& args) {
+    std::string cmd = Quote(binary_);
+    for (const std::string& a : args) cmd += " " + Quote(a);
+    const fs::path out = tmp_ / "stdout.txt", err = tmp_ / "stderr.txt";
+    cmd += " > " + Quote(out.string()) + " 2> " + Quote(err.string());
+    const int rc = std::system(cmd.c_str());
+    Result r;
+    r.status = WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+    r.out = ReadFile(out);
+    r.err = ReadFile(err);
+    return r;
+  }
+
+  /// A started process (for SIGINT tests).
+  pid_t Spawn(const std::vector<std::string>& args) {
+    std::vector<std::string> all = {binary_};
+    all.insert(all.end(), args.begin(), args.end());
+    std::vector<char*> argv;
+    for (std::string& a : all) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    posix_spawn_file_actions_t actions;
+    posix_spawn_file_actions_init(&actions);
+    posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
+    const std::string err = (tmp_ / "spawn_stderr.txt").string();
+    posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, err.c_str(),
+                                     O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    pid_t pid = -1;
+    const int rc = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
+    posix_spawn_file_actions_destroy(&actions);
+    EXPECT_EQ(rc, 0);
+    return pid;
+  }
+
+  /// Waits up to `limit` for pid; returns its exit status, or -1 (killed, still running).
+  static int WaitFor(pid_t pid, std::chrono::milliseconds limit) {
+    const auto end = std::chrono::steady_clock::now() + limit;
+    int st = 0;
+    while (std::chrono::steady_clock::now() < end) {
+      if (::waitpid(pid, &st, WNOHANG) == pid) return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    ::kill(pid, SIGKILL);
+    ::waitpid(pid, &st, 0);
+    return -1;
+  }
+
+  static int Lines(const std::string& s) {
+    int n = 0;
+    for (char c : s) n += c == '\n';
+    return n;
+  }
+
+  std::string binary_;
+  TempDir tmp_;
+};
+
+// --- help and version ---
+
+TEST_F(CliTest, HelpListsSubcommandsAndOptionsWithUnitsAndDefaults) {
+  const Result top = Run({"--help"});
+  EXPECT_EQ(top.status, 0);
+  for (const char* s : {"run", "trajectory", "sweep", "--version"}) {
+    EXPECT_NE(top.out.find(s), std::string::npos) << s << "\n" << top.out;
+  }
+  const Result run = Run({"run", "--help"});
+  EXPECT_EQ(run.status, 0);
+  for (const char* s : {"-o,--output", "report", "--format", "md,csv,tex,json", "--seed",
+                        "--threads", "--set", "--json", "--compare"}) {
+    EXPECT_NE(run.out.find(s), std::string::npos) << s << "\n" << run.out;
+  }
+  const Result traj = Run({"trajectory", "--help"});
+  EXPECT_EQ(traj.status, 0);
+  for (const char* s : {"--json", "--oem", "--oem-step", "OEM state spacing, s", "600", "--set"}) {
+    EXPECT_NE(traj.out.find(s), std::string::npos) << s << "\n" << traj.out;
+  }
+  const Result sweep = Run({"sweep", "--help"});
+  EXPECT_EQ(sweep.status, 0);
+  for (const char* s : {"--vary", "START:STOP:STEP", "-o,--output", "sweep", "--format",
+                        "--threads", "--case", "--seed", "--set"}) {
+    EXPECT_NE(sweep.out.find(s), std::string::npos) << s << "\n" << sweep.out;
+  }
+}
+
+TEST_F(CliTest, VersionAndMissingSubcommand) {
+  const Result v = Run({"--version"});
+  EXPECT_EQ(v.status, 0);
+  EXPECT_NE(v.out.find("lincov 0.1.0"), std::string::npos) << v.out;
+  const Result none = Run({});
+  EXPECT_EQ(none.status, 2);
+  EXPECT_EQ(Lines(none.err), 1) << none.err;
+  const Result unknown = Run({"run", kConfig, "--no-such-option"});
+  EXPECT_EQ(unknown.status, 2);
+  EXPECT_EQ(Lines(unknown.err), 1) << unknown.err;
+}
+
+// --- run ---
+
+TEST_F(CliTest, RunWritesTheFullReport) {
+  const fs::path dir = tmp_ / "report";
+  const Result r = Run({"run", kConfig, "-o", dir.string()});
+  ASSERT_EQ(r.status, 0) << r.err;
+  for (const char* f : {"tables.md", "tables.csv", "tables.tex", "results.json", "index.html",
+                        "figures/figure1.svg", "figures/position_1a.svg", "figures/velocity_1b.svg",
+                        "figures/corrections_1a.svg", "figures/corrections_3c.svg"}) {
+    EXPECT_TRUE(fs::exists(dir / f)) << f;
+  }
+  const std::string md = ReadFile(dir / "tables.md");
+  for (const char* t : {"Table II.", "Seed vs lincov", "Table III.", "Table IV.", "Table V.",
+                        "Table VI.", "Table VII."}) {
+    EXPECT_NE(md.find(t), std::string::npos) << t;
+  }
+  EXPECT_EQ(ReadFile(dir / "tables.csv").rfind("table,row,group,column,unit,value\n", 0), 0u);
+  const nlohmann::json j = nlohmann::json::parse(ReadFile(dir / "results.json"));
+  EXPECT_EQ(j["cases"].size(), 8u);
+  EXPECT_TRUE(j["cases"][0]["fls"].contains("perigee_altitude_rms_km"));
+}
+
+TEST_F(CliTest, FormatSelectsTableFilesAndRejectsUnknownFormats) {
+  const fs::path dir = tmp_ / "md_json";
+  const Result r =
+      Run({"run", kConfig, "-o", dir.string(), "--format", "md,json", "--set", kFewSamples});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(fs::exists(dir / "tables.md"));
+  EXPECT_TRUE(fs::exists(dir / "results.json"));
+  EXPECT_TRUE(fs::exists(dir / "index.html"));
+  EXPECT_FALSE(fs::exists(dir / "tables.csv"));
+  EXPECT_FALSE(fs::exists(dir / "tables.tex"));
+
+  const fs::path bad = tmp_ / "bad_format";
+  const Result b = Run({"run", kConfig, "-o", bad.string(), "--format", "md,pdf"});
+  EXPECT_EQ(b.status, 2);
+  EXPECT_EQ(Lines(b.err), 1) << b.err;
+  EXPECT_NE(b.err.find("pdf"), std::string::npos) << b.err;
+  EXPECT_FALSE(fs::exists(bad));
+}
+
+// Same seed, 1 and 2 threads: byte-identical results.json, tables.* (and the figures and page).
+TEST_F(CliTest, SameSeedGivesByteIdenticalFilesWithOneAndTwoThreads) {
+  const fs::path a = tmp_ / "t1", b = tmp_ / "t2";
+  ASSERT_EQ(Run({"run", kConfig, "-o", a.string(), "--seed", "42", "--threads", "1"}).status, 0);
+  ASSERT_EQ(Run({"run", kConfig, "-o", b.string(), "--seed", "42", "--threads", "2"}).status, 0);
+  for (const char* f : {"results.json", "tables.md", "tables.csv", "tables.tex", "index.html",
+                        "figures/figure1.svg", "figures/position_1b.svg"}) {
+    const std::string x = ReadFile(a / f);
+    EXPECT_FALSE(x.empty()) << f;
+    EXPECT_TRUE(x == ReadFile(b / f)) << f << " differs between --threads 1 and 2";
+  }
+}
+
+// --seed changes the entry-phase Monte Carlo (Tables IV-VII) and nothing of the linear analysis.
+TEST_F(CliTest, SeedChangesOnlyTheMonteCarlo) {
+  const fs::path a = tmp_ / "s1", b = tmp_ / "s2";
+  ASSERT_EQ(Run({"run", kConfig, "-o", a.string(), "--seed", "1", "--set", kFewSamples}).status, 0);
+  ASSERT_EQ(Run({"run", kConfig, "-o", b.string(), "--seed", "2", "--set", kFewSamples}).status, 0);
+  const auto ja = nlohmann::json::parse(ReadFile(a / "results.json"));
+  const auto jb = nlohmann::json::parse(ReadFile(b / "results.json"));
+  EXPECT_EQ(ja["cases"][3]["fls"]["corrections_rms_mps"],
+            jb["cases"][3]["fls"]["corrections_rms_mps"]);
+  // 200 samples: two seeds agree on an RMS only by accident (relative spread ~1/sqrt(400)).
+  EXPECT_NE(ja["cases"][3]["fls"]["perigee_altitude_rms_km"].get<double>(),
+            jb["cases"][3]["fls"]["perigee_altitude_rms_km"].get<double>());
+}
+
+TEST_F(CliTest, SetChangesACaseAndJsonWritesTheResults) {
+  const fs::path dir = tmp_ / "set";
+  const fs::path json = tmp_ / "extra.json";
+  const Result r = Run({"run", kConfig, "-o", dir.string(), "--set", "cases[0].k_sigma=4", "--set",
+                        kFewSamples, "--json", json.string()});
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(ReadFile(json));
+  EXPECT_EQ(j["cases"][0]["k_sigma"].get<double>(), 4.0);
+  EXPECT_EQ(ReadFile(json), ReadFile(dir / "results.json"));
+}
+
+// An unknown key, a wrong type, an impossible value: exit 2, the key named, nothing written.
+TEST_F(CliTest, BadSetIsRejectedNamingTheKeyAndWritesNothing) {
+  struct Bad {
+    std::string set;
+    std::string named;
+  };
+  for (const Bad& b : {Bad{"errors.cutoff_sigma=0.05", "cutoff_sigma"},
+                       Bad{"errors.cutoff_sigma_mps=abc", "errors.cutoff_sigma_mps"},
+                       Bad{"errors.cutoff_sigma_mps=-1", "errors.cutoff_sigma_mps"},
+                       Bad{"schedule.corrections[7].time_h=53", "schedule.corrections"}}) {
+    const fs::path dir = tmp_ / "bad_set";
+    const fs::path json = tmp_ / "bad_set.json";
+    const Result r =
+        Run({"run", kConfig, "-o", dir.string(), "--json", json.string(), "--set", b.set});
+    EXPECT_EQ(r.status, 2) << b.set;
+    EXPECT_EQ(Lines(r.err), 1) << r.err;
+    EXPECT_NE(r.err.find(b.named), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(dir)) << b.set;
+    EXPECT_FALSE(fs::exists(json)) << b.set;
+  }
+}
+
+TEST_F(CliTest, NumericalFailureExitsWithOne) {
+  // A 300-hour return from this parking orbit cannot be targeted (Ceres does not converge).
+  const fs::path dir = tmp_ / "numerical";
+  const Result r =
+      Run({"run", kConfig, "-o", dir.string(), "--set", "reference.tei_to_entry_h=300"});
+  EXPECT_EQ(r.status, 1) << r.err;
+  EXPECT_EQ(Lines(r.err), 1) << r.err;
+  EXPECT_FALSE(fs::exists(dir));
+}
+
+TEST_F(CliTest, OutputThatIsNotAReportIsRefusedAndKept) {
+  const fs::path dir = tmp_ / "precious";
+  fs::create_directories(dir);
+  std::ofstream(dir / "thesis.tex") << "do not delete";
+  const Result r = Run({"run", kConfig, "-o", dir.string()});
+  EXPECT_EQ(r.status, 2);
+  EXPECT_EQ(ReadFile(dir / "thesis.tex"), "do not delete");
+}
+
+TEST_F(CliTest, CompareAddsTheScheduleComparison) {
+  const fs::path dir = tmp_ / "compare";
+  const Result r = Run({"run", kConfig, "--compare", kRevised, "-o", dir.string()});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(ReadFile(dir / "tables.md").find("Schedule comparison"), std::string::npos);
+  const auto j = nlohmann::json::parse(ReadFile(dir / "results.json"));
+  ASSERT_TRUE(j.contains("comparison"));
+  // The seed's finding, qualitatively (001 "Effect of changing observation and velocity
+  // correction schedule"): the revised schedule lowers the 1b FLS perigee-altitude error and
+  // raises the final correction. 1000 samples: the Monte Carlo RMS is good to ~2 % (95 %), far
+  // below the ~25 % reduction the seed reports.
+  const auto& base = j["cases"][3]["fls"];
+  const auto& rev = j["comparison"]["results"]["cases"][3]["fls"];
+  ASSERT_EQ(j["cases"][3]["id"], "1b");
+  EXPECT_LT(rev["perigee_altitude_rms_km"].get<double>(),
+            base["perigee_altitude_rms_km"].get<double>());
+  EXPECT_GT(rev["corrections_rms_mps"].back().get<double>(),
+            base["corrections_rms_mps"].back().get<double>());
+}
+
+// --- trajectory ---
+
+TEST_F(CliTest, TrajectoryJsonAndOem) {
+  const fs::path json = tmp_ / "ref.json", oem = tmp_ / "ref.oem";
+  const Result r = Run({"trajectory", kConfig, "--json", json.string(), "--oem", oem.string(),
+                        "--oem-step", "3600", "--set", "reference.vacuum_perigee_altitude_km=40"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(ReadFile(json));
+  // Targeted to the --set perigee altitude; Ceres residuals are below 1e-4 km (see the output).
+  EXPECT_NEAR(j["vacuum_perigee_altitude_km"].get<double>(), 40.0, 1e-3);
+  const std::string text = ReadFile(oem);
+  EXPECT_NE(text.find("CCSDS_OEM_VERS"), std::string::npos);
+  const Result bad = Run({"trajectory", kConfig, "--oem", oem.string(), "--oem-step", "0"});
+  EXPECT_EQ(bad.status, 2);
+}
+
+// --- sweep ---
+
+TEST_F(CliTest, SweepWritesTableAndFigures) {
+  const fs::path dir = tmp_ / "sweep";
+  const Result r =
+      Run({"sweep", kConfig, "--vary", "errors.cutoff_sigma_mps=0.05,0.1", "--vary",
+           "schedule.corrections[2].time_h=47:49:2", "-o", dir.string(), "--threads", "2", "--case",
+           "1a", "--seed", "3", "--set", kFewSamples, "--format", "md,csv,json"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  for (const char* f : {"sweep.md", "sweep.csv", "sweep.json", "index.html",
+                        "figures/sweep_total.svg", "figures/sweep_perigee.svg"}) {
+    EXPECT_TRUE(fs::exists(dir / f)) << f;
+  }
+  EXPECT_FALSE(fs::exists(dir / "sweep.tex"));
+  const auto j = nlohmann::json::parse(ReadFile(dir / "sweep.json"));
+  EXPECT_EQ(j["case"], "1a");
+  ASSERT_EQ(j["points"].size(), 4u);  // 2 x 2, first --vary slowest
+  EXPECT_EQ(j["points"][1]["set"][0], "errors.cutoff_sigma_mps=0.05");
+  EXPECT_EQ(j["points"][1]["set"][1], "schedule.corrections[2].time_h=49");
+}
+
+TEST_F(CliTest, BadVaryIsRejectedNamingTheKeyAndWritesNothing) {
+  struct Bad {
+    std::string vary;
+    std::string named;
+  };
+  for (const Bad& b : {Bad{"errors.cutoff_sigma_mps", "errors.cutoff_sigma_mps"},
+                       Bad{"errors.cutoff_sigma_mps=1:0:1", "errors.cutoff_sigma_mps"},
+                       Bad{"errors.no_such_key=1,2", "no_such_key"},
+                       Bad{"errors.cutoff_sigma_mps=0.1,abc", "errors.cutoff_sigma_mps"},
+                       Bad{"errors.cutoff_sigma_mps=0.1,-2", "errors.cutoff_sigma_mps"}}) {
+    const fs::path dir = tmp_ / "bad_sweep";
+    const Result r = Run({"sweep", kConfig, "--vary", b.vary, "-o", dir.string()});
+    EXPECT_EQ(r.status, 2) << b.vary;
+    EXPECT_EQ(Lines(r.err), 1) << r.err;
+    EXPECT_NE(r.err.find(b.named), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(dir)) << b.vary;
+  }
+  const Result c = Run({"sweep", kConfig, "--vary", "errors.cutoff_sigma_mps=0.1", "--case", "9z",
+                        "-o", (tmp_ / "bad_case").string()});
+  EXPECT_EQ(c.status, 2);
+  EXPECT_NE(c.err.find("9z"), std::string::npos) << c.err;
+}
+
+// --- Ctrl-C ---
+
+// SIGINT while results are computed: exit 130 within a second, the previous report untouched.
+TEST_F(CliTest, SigintDuringRunKeepsThePreviousReport) {
+  const fs::path dir = tmp_ / "previous";
+  ASSERT_EQ(Run({"run", kConfig, "-o", dir.string(), "--set", kFewSamples}).status, 0);
+  const std::string before = ReadFile(dir / "results.json");
+  // 200000 entry samples per case and law take minutes: the signal arrives mid-computation.
+  const pid_t pid = Spawn({"run", kConfig, "-o", dir.string(), "--set", "entry.samples=200000"});
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  const auto t0 = std::chrono::steady_clock::now();
+  ASSERT_EQ(::kill(pid, SIGINT), 0);
+  const int status = WaitFor(pid, std::chrono::milliseconds(5000));
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_EQ(status, 130);
+  EXPECT_LT(seconds, 1.0);
+  EXPECT_EQ(ReadFile(dir / "results.json"), before);
+  for (const auto& e : fs::directory_iterator(tmp_.path())) {
+    EXPECT_EQ(e.path().filename().string().find(".previous.staging"), std::string::npos)
+        << "staging directory left behind: " << e.path();
+  }
+}
+
+TEST_F(CliTest, SigintDuringSweepKeepsThePreviousReport) {
+  const fs::path dir = tmp_ / "previous_sweep";
+  ASSERT_EQ(Run({"sweep", kConfig, "--vary", "errors.cutoff_sigma_mps=0.1", "-o", dir.string(),
+                 "--set", kFewSamples})
+                .status,
+            0);
+  const std::string before = ReadFile(dir / "sweep.json");
+  const pid_t pid = Spawn({"sweep", kConfig, "--vary", "errors.cutoff_sigma_mps=0.01:1:0.01", "-o",
+                           dir.string(), "--threads", "2"});
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  const auto t0 = std::chrono::steady_clock::now();
+  ASSERT_EQ(::kill(pid, SIGINT), 0);
+  const int status = WaitFor(pid, std::chrono::milliseconds(5000));
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_EQ(status, 130);
+  EXPECT_LT(seconds, 1.0);
+  EXPECT_EQ(ReadFile(dir / "sweep.json"), before);
+}
+
+// --- the report in other programs ---
+
+bool OnPath(const std::string& program) {
+  return std::system(("command -v " + program + " > /dev/null 2>&1").c_str()) == 0;
+}
+
+TEST_F(CliTest, TablesTexCompilesWithPdflatex) {
+  if (!OnPath("pdflatex")) {
+    GTEST_SKIP() << "pdflatex is not installed (TeX Live is too large for setup.sh); "
+                    "tables.tex is not compiled";
+  }
+  const fs::path dir = tmp_ / "tex";
+  ASSERT_EQ(
+      Run({"run", kConfig, "-o", dir.string(), "--format", "tex", "--set", kFewSamples}).status, 0);
+  const std::string cmd = fmt::format(
+      "cd {} && pdflatex -interaction=nonstopmode -halt-on-error tables.tex > pdflatex.log 2>&1",
+      Quote(dir.string()));
+  EXPECT_EQ(std::system(cmd.c_str()), 0) << ReadFile(dir / "pdflatex.log");
+  EXPECT_TRUE(fs::exists(dir / "tables.pdf"));
+}
+
+TEST_F(CliTest, IndexHtmlRendersInHeadlessChromium) {
+  std::string chromium;
+  for (const char* c : {"chromium", "chromium-browser"}) {
+    if (OnPath(c)) chromium = c;
+  }
+  if (chromium.empty()) {
+    GTEST_SKIP() << "chromium is not installed (scripts/setup.sh installs Debian's chromium); "
+                    "index.html is not rendered";
+  }
+  const fs::path dir = tmp_ / "html";
+  ASSERT_EQ(
+      Run({"run", kConfig, "--compare", kRevised, "-o", dir.string(), "--set", kFewSamples}).status,
+      0);
+  const fs::path profile = tmp_ / "chromium-profile";
+  const fs::path png = tmp_ / "index.png", dom = tmp_ / "dom.html", log = tmp_ / "chromium.log";
+  const std::string url = "file://" + fs::absolute(dir / "index.html").string();
+  const std::string flags =
+      "--headless --no-sandbox --disable-gpu --no-first-run --disable-background-networking "
+      "--enable-logging=stderr --v=0 --window-size=1280,4000 --user-data-dir=" +
+      Quote(profile.string());
+  const std::string shot =
+      fmt::format("timeout 120 {} {} --screenshot={} {} > /dev/null 2> {}", chromium, flags,
+                  Quote(png.string()), Quote(url), Quote(log.string()));
+  ASSERT_EQ(std::system(shot.c_str()), 0) << ReadFile(log);
+  const std::string image = ReadFile(png);
+  ASSERT_GT(image.size(), 8u);
+  EXPECT_EQ(image.substr(1, 3), "PNG");
+  const std::string dump = fmt::format("timeout 120 {} {} --dump-dom {} > {} 2>> {}", chromium,
+                                       flags, Quote(url), Quote(dom.string()), Quote(log.string()));
+  ASSERT_EQ(std::system(dump.c_str()), 0) << ReadFile(log);
+  const std::string html = ReadFile(dom);
+  // Every table (7 seed tables and the comparison = 8) and every figure is in the DOM.
+  auto count = [&](const std::string& what) {
+    std::size_t n = 0;
+    for (std::size_t p = html.find(what); p != std::string::npos; p = html.find(what, p + 1)) ++n;
+    return n;
+  };
+  EXPECT_EQ(count("<table"), 8u);
+  for (const char* id : {"Table II.", "Table III.", "Table IV.", "Table V.", "Table VI.",
+                         "Table VII.", "Seed vs lincov", "Schedule comparison"}) {
+    EXPECT_NE(html.find(id), std::string::npos) << id;
+  }
+  std::size_t figures = 0;
+  for (const auto& e : fs::directory_iterator(dir / "figures")) {
+    ++figures;
+    const std::string src = "figures/" + e.path().filename().string();
+    EXPECT_NE(html.find("src=\"" + src + "\""), std::string::npos) << src;
+  }
+  EXPECT_EQ(count("<img "), figures);
+  // No failed resource loads (a missing figure logs net::ERR_FILE_NOT_FOUND).
+  const std::string messages = ReadFile(log);
+  EXPECT_EQ(messages.find("ERR_FILE_NOT_FOUND"), std::string::npos) << messages;
+  EXPECT_EQ(messages.find("Failed to load"), std::string::npos) << messages;
+}
+
+}  // namespace

@@ -44,9 +44,9 @@ EntryLanding RequireReference(double t, const Vector6d& x_ref, const models::Ear
                               const models::LandingSite& site) {
   EntryLanding ref = LandingFromState(t, x_ref, earth, site);
   if (!ref.ok) {
-    throw NumericalError(fmt::format(
-        "entry phase: the reference state at t = {:.3f} s TDB does not reach entry: {}", t,
-        ref.failure));
+    throw NumericalError(
+        fmt::format("entry phase: the reference state at t = {:.3f} s TDB does not reach entry: {}",
+                    t, ref.failure));
   }
   return ref;
 }
@@ -63,9 +63,10 @@ Matrix46d JacobianAgainst(double t, const Vector6d& x_ref, const EntryLanding& r
     const LandingDeviations dp = DeviationAgainst(t, xp, ref, earth, site);
     const LandingDeviations dm = DeviationAgainst(t, xm, ref, earth, site);
     if (!dp.ok || !dm.ok) {
-      throw NumericalError(fmt::format("entry Jacobian: perturbed state (component {}, step {}) "
-                                       "does not reach entry: {}",
-                                       k, h, dp.ok ? dm.failure : dp.failure));
+      throw NumericalError(
+          fmt::format("entry Jacobian: perturbed state (component {}, step {}) "
+                      "does not reach entry: {}",
+                      k, h, dp.ok ? dm.failure : dp.failure));
     }
     J.col(k) = (dp.AsVector() - dm.AsVector()) / (2.0 * h);
   }
@@ -117,20 +118,21 @@ EntryLanding LandingFromState(double t, const Vector6d& x, const models::EarthRo
                               entry_radius_km);
     return out;
   }
+  if (r_dot_v > 0.0) {
+    out.failure =
+        conic.e >= 1.0
+            ? fmt::format("escapes: open conic (e = {:.6f}) moving away from the Earth", conic.e)
+            : fmt::format(
+                  "moving away from the Earth (r.v > 0, e = {:.6f}): would enter only "
+                  "after apogee ({:.0f} km)",
+                  conic.e, conic.ra);
+    return out;
+  }
   if (conic.rp > entry_radius_km) {
     out.failure = fmt::format(
         "skips out: vacuum perigee radius {:.3f} km (altitude {:.3f} km) above the entry "
         "radius {:.1f} km",
         conic.rp, conic.rp - c::kRadiusEarth, entry_radius_km);
-    return out;
-  }
-  if (r_dot_v > 0.0) {
-    out.failure =
-        conic.e >= 1.0
-            ? fmt::format("escapes: open conic (e = {:.6f}) moving away from the Earth", conic.e)
-            : fmt::format("moving away from the Earth (r.v > 0, e = {:.6f}): would enter only "
-                          "after apogee ({:.0f} km)",
-                          conic.e, conic.ra);
     return out;
   }
   const std::optional<double> dt = models::TimeToRadius(x, entry_radius_km, c::kGmEarth);
@@ -140,11 +142,11 @@ EntryLanding LandingFromState(double t, const Vector6d& x, const models::EarthRo
     return out;
   }
   out.time_to_entry_s = *dt;
-  out.entry_state = models::PropagateKepler(x, *dt, c::kGmEarth);
   try {
+    out.entry_state = models::PropagateKepler(x, *dt, c::kGmEarth);
     out.landing = models::EvaluateLanding(t + *dt, out.entry_state, earth, site);
-  } catch (const std::exception& e) {
-    out.failure = std::string("landing model: ") + e.what();
+  } catch (const std::runtime_error& e) {  // Kepler or landing iteration did not converge
+    out.failure = std::string("entry propagation or landing model: ") + e.what();
     return out;
   }
   out.ok = true;

@@ -38,13 +38,15 @@
 
 namespace lincov {
 
-/// Central-difference steps of EntryJacobian. The landing deviations are smooth functions of the
-/// state whose curvature scales are ~ the entry geometry (thousands of km, km/s); their rounding
-/// noise is set by the landing-time difference (~1e-7 s from times of ~1e9 s TDB in the landing
-/// model's Earth rotation and the ~3e4 s time to entry). Steps of 10 m and 1 cm/s give round-off
-/// below ~1e-5 s per km (1e-2 s per km/s) against derivatives of ~0.1 s/km and ~1e4 s/(km/s), and
-/// truncation (h/L)^2 < 1e-8: the Jacobian is good to ~1e-6 relative (tested by halving h).
-inline constexpr double kEntryJacobianStepKm = 1e-2;
+/// Central-difference steps of EntryJacobian, chosen between round-off and truncation.
+/// Round-off: the landing model takes the absolute entry time (TDB s past J2000, ~1e9 s, ulp
+/// 1.2e-7 s), and the site turns by omega * 1.2e-7 s = 8.6e-12 rad per ulp, so crossrange and
+/// entry range carry steps of ~5e-8 km; over 2h = 0.1 km that is ~5e-7 km/km against crossrange
+/// derivatives of ~0.05 km/km (1e-5 relative), over 2h = 2e-5 km/s it is ~2.5e-3 km/(km/s) against
+/// ~1e3 (2e-6). Truncation: measured curvature scales ~25 km and ~20 m/s give (h/L)^2 ~ 4e-6 and
+/// 3e-7. The Jacobian is good to ~1e-5 relative in its worst block (tested by halving and doubling
+/// h); the Monte Carlo's confidence intervals are +-4 %.
+inline constexpr double kEntryJacobianStepKm = 5e-2;
 inline constexpr double kEntryJacobianStepKms = 1e-5;
 
 /// Landing conditions of one trajectory from its state at time t (App. D steps 1-2).
@@ -121,12 +123,12 @@ struct EntryStatistics {
 };
 
 /// 95 % interval of an RMS from the squares of N deviations: the normal approximation on the mean
-/// of squares, ms +- z_{0.975} s_{d^2}/sqrt(N) (z from Boost.Math's normal quantile), with s_{d^2} the sample standard deviation of the
-/// d_i^2, clamped at 0, then square roots. Chosen over the chi-square interval on N ms / sigma^2
-/// because that one is exact only for zero-mean Gaussian d_i, while the case where Monte Carlo and
-/// linear theory differ is exactly the non-Gaussian one (the seed's nonlinear crossrange); for
-/// Gaussian d_i, s_{d^2}^2 -> 2 sigma^4 and both intervals agree to O(1/sqrt(N)) (N = 1000: to
-/// ~3 % of their width). Returns [lo, hi] of the RMS. Needs N >= 2.
+/// of squares, ms +- z_{0.975} s_{d^2}/sqrt(N) (z from Boost.Math's normal quantile), with s_{d^2}
+/// the sample standard deviation of the d_i^2, clamped at 0, then square roots. Chosen over the
+/// chi-square interval on N ms / sigma^2 because that one is exact only for zero-mean Gaussian d_i,
+/// while the case where Monte Carlo and linear theory differ is exactly the non-Gaussian one (the
+/// seed's nonlinear crossrange); for Gaussian d_i, s_{d^2}^2 -> 2 sigma^4 and both intervals agree
+/// to O(1/sqrt(N)) (N = 1000: to ~3 % of their width). Returns [lo, hi] of the RMS. Needs N >= 2.
 std::pair<double, double> MeanSquareInterval(double mean_square, double mean_square_se);
 
 /// The factor F (6x6) of a PSD covariance W = F F^T (6x6, km^2 .. km^2/s^2) used for sampling:

@@ -16,6 +16,7 @@ endif()
 option(LINCOV_BUILD_TESTS "Build the unit tests" ON)
 option(LINCOV_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(LINCOV_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(LINCOV_BUILD_FUZZERS "Build libFuzzer targets (clang only)" OFF)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Ceres REQUIRED)
@@ -34,16 +35,30 @@ set_target_properties(erfa::erfa PROPERTIES IMPORTED_LOCATION "${ERFA_LIBRARY}"
 # Warnings on and clean for our own targets.
 add_library(lincov_warnings INTERFACE)
 target_compile_options(lincov_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow)
+# Sanitizers on every target of this project (libraries, executables, tests), not only those
+# that link lincov_warnings, so that no object file or link step is left out (scripts/sanitize.sh).
 if(LINCOV_SANITIZE)
-  target_compile_options(lincov_warnings INTERFACE -fsanitize=address,undefined
-                                                   -fno-omit-frame-pointer -fno-sanitize-recover=all)
-  target_link_options(lincov_warnings INTERFACE -fsanitize=address,undefined)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+# libFuzzer (scripts/fuzz.sh): coverage instrumentation on every target, so the fuzzer is guided
+# by the libraries' branches; fuzz/ links the fuzzer's main with -fsanitize=fuzzer.
+if(LINCOV_BUILD_FUZZERS)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "LINCOV_BUILD_FUZZERS needs clang (libFuzzer): configure with "
+                        "CXX=clang++ (see scripts/fuzz.sh)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 
 add_subdirectory(models)
 add_subdirectory(transition)
 add_subdirectory(lincov)
 add_subdirectory(reports)
+if(LINCOV_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
+endif()
 
 if(LINCOV_BUILD_TESTS)
   enable_testing()

@@ -3,6 +3,8 @@
 #include <fmt/format.h>
 #include <signal.h>
 
+#include <yaml-cpp/yaml.h>
+
 #include <CLI/CLI.hpp>
 #include <chrono>
 #include <cstdio>
@@ -16,10 +18,12 @@
 #include <thread>
 #include <vector>
 
+#include "lincov/circumlunar.h"
 #include "lincov/config_loader.h"
 #include "lincov/lunar_return.h"
 #include "lincov/lunar_return_report.h"
 #include "lincov/lunar_return_run.h"
+#include "lincov/mars_approach.h"
 #include "lincov/oem_export.h"
 #include "lincov/results_json.h"
 #include "lincov/sweep.h"
@@ -190,7 +194,29 @@ int DoTrajectory(const Options& o) {
   return kExitOk;
 }
 
+/// The config's `scenario:` key ("lunar_return" when absent or unreadable: the lunar-return
+/// loader then reports the problem with its file:line:column message).
+std::string ScenarioKind(const std::string& path) {
+  try {
+    const YAML::Node root = YAML::LoadFile(path);
+    if (root.IsMap() && root["scenario"] && root["scenario"].IsScalar()) {
+      return root["scenario"].as<std::string>();
+    }
+  } catch (const YAML::Exception&) {
+  }
+  return "lunar_return";
+}
+
 int DoRun(const Options& o) {
+  const std::string kind = ScenarioKind(o.config);
+  if (kind == "mars_approach") {
+    CheckOutputDirectory(o.out_dir);
+    return RunMarsApproachCommand(o.config, o.set, o.out_dir, o.json);
+  }
+  if (kind == "circumlunar") {
+    CheckOutputDirectory(o.out_dir);
+    return RunCircumlunarCommand(o.config, o.set, o.out_dir, o.json);
+  }
   const ReportFormats formats = FormatsOrUsage(o.formats);
   CheckOutputDirectory(o.out_dir);
   const std::vector<std::string> overrides = WithSeed(o.set, o.seed);

@@ -10,6 +10,8 @@ add_library(lincov_models STATIC
   guidance.cc
   observation.cc
   mechanization.cc
+  approach_guidance.cc
+  circumlunar_guidance.cc
 )
 add_library(lincov::models ALIAS lincov_models)
 target_include_directories(lincov_models PUBLIC ${PROJECT_SOURCE_DIR})

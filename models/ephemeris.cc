@@ -45,6 +45,23 @@ BodyState BodyStateErfa(Body body, double t_tdb) {
   return body == Body::kMoon ? MoonStateErfa(t_tdb) : SunStateErfa(t_tdb);
 }
 
+BodyState PlanetHeliocentricErfa(int planet, double t_tdb) {
+  constexpr int kFirstPlanet = 1, kLastPlanet = 8, kEarth = 3;
+  if (planet < kFirstPlanet || planet > kLastPlanet) {
+    throw std::invalid_argument("PlanetHeliocentricErfa: planet must be 1..8, found " +
+                                std::to_string(planet));
+  }
+  const JulianDate jd = TdbSecondsToJd(t_tdb);
+  double pv[2][3];
+  if (planet == kEarth) {
+    double pvb[2][3];
+    eraEpv00(jd.jd1, jd.jd2, pv, pvb);
+  } else {
+    eraPlan94(jd.jd1, jd.jd2, planet, pv);  // status 1 (outside 1000-3000 AD) is not reachable
+  }
+  return FromErfaPv(pv, 1.0);
+}
+
 ChebyshevEphemeris::ChebyshevEphemeris(Body body, double t_begin, double t_end, double segment_s,
                                        int degree)
     : body_(body), t_begin_(t_begin), t_end_(t_end), segment_s_(segment_s), degree_(degree) {

@@ -25,6 +25,14 @@ BodyState MoonStateErfa(double t_tdb);
 BodyState SunStateErfa(double t_tdb);
 BodyState BodyStateErfa(Body body, double t_tdb);
 
+/// Heliocentric state of a planet at TDB seconds past J2000, km and km/s, J2000 mean equator and
+/// equinox axes (GCRS/BCRS axes to ERFA's accuracy). NOTE: heliocentric, unlike the geocentric
+/// states above. planet in ERFA's numbering 1 Mercury ... 8 Neptune: 3 is the Earth itself from
+/// eraEpv00 (eraPlan94's 3 is the Earth-Moon barycentre); the others are eraPlan94 (Simon et al.
+/// 1994; Mars to ~1e-7 rad, i.e. a few tens of km, 1800-2050).
+/// @throws std::invalid_argument for planet outside 1..8.
+BodyState PlanetHeliocentricErfa(int planet, double t_tdb);
+
 /// Piecewise Chebyshev interpolation of a body's geocentric position over [t_begin, t_end]
 /// (TDB seconds). Velocity is the derivative of the same polynomial, so r and v stay
 /// consistent. Queries outside the span throw std::out_of_range.

@@ -1,8 +1,10 @@
 # How states move: variational equations, STM tables, Kepler, reference targeting.
 add_library(lincov_transition STATIC
   propagator.cc
+  lambert.cc
   stm_table.cc
   lunar_return_reference.cc
+  circumlunar_reference.cc
 )
 add_library(lincov::transition ALIAS lincov_transition)
 target_link_libraries(lincov_transition PUBLIC lincov::models PRIVATE lincov_warnings)

@@ -1,0 +1,53 @@
+# Circumlunar free return with the nonlinear conic guidance laws of Levine (1963), MIT
+# Instrumentation Laboratory SGA Memo #52, "Midcourse Guidance" (seed 000). Units are in the key
+# names; times in hours.
+scenario: circumlunar
+name: "Levine (1963): circumlunar midcourse guidance, procedures 1-4 and the point-3 rule"
+
+reference:
+  # TLI epoch guess, UTC: Apollo 8's translunar injection (1968-12-21 ~15:41 UTC), an Apollo-era
+  # circumlunar flight; Ceres moves it by hours so the landing site lies in the return plane.
+  epoch_utc: "1968-12-21T15:41:00"
+  # Circular Earth parking orbit (Apollo's ~185 km), in the Moon's geocentric orbital plane.
+  parking_orbit_altitude_km: 185.0
+  # Perilune altitude of the (retrograde, figure-eight) lunar flyby.
+  perilune_altitude_km: 150.0
+  # Vacuum perigee at the corridor centre, as the lunar-return scenario (configs/mclean1966.yaml).
+  vacuum_perigee_altitude_km: 38.0
+  # The lunar-return scenario's mid-Pacific site (Apollo 11 splashdown), geodetic.
+  landing_latitude_deg: 13.3
+  landing_longitude_deg: -169.15
+  # Starting TLI speed (geocentric, km/s): C3 ~ -1.5 km^2/s^2 at 6563 km; the solver scans
+  # +-0.03 km/s around it.
+  tli_speed_guess_kms: 10.95
+  # Starting entry range angle of the one landing model (seed 001 eq. (2)).
+  entry_range_angle_guess_rad: 0.4
+
+points:
+  # Seed 000 Figure 1 (lost): correction 1 early in the translunar leg.
+  point1_after_tli_h: 5.0
+  # Correction 3 "within two hours of perilune" (sec. 7).
+  point3_before_perilune_h: 1.5
+  # Corrections 5 and 6 on the transearth leg (points 2 and 4 are the SOI entry and exit).
+  point5_after_soi_exit_h: 24.0
+  point6_before_entry_h: 12.0
+
+guidance:
+  # Procedures of sec. 8 (1 original, 2 adjust time, 3 improved perigee, 4 at 3 aim for 4) and
+  # the sec. 8 rule at point 3.
+  procedures: ["1", "2", "3", "4", "rule"]
+  # Sec. 8 rule: position guidance to point 4 if it costs less than this, else perilune guidance.
+  rule_threshold_mph: 20.0
+  # Sec. 7's empirical Delta t_p = 16e-10 r_o (r_p - r'_p). Units: hours and statute miles
+  # (2.22e-6 s/km^2), the closest of the plausible unit systems to the conic's
+  # (d t_p/d r_p)/r_o on our return leg (1.9e-5 ... 2.4e-5 s/km^2 at points 4-6; s/ft^2 would
+  # be 1.7e-2, 780 times too large). It is still 10x below the conic value: see the notes.
+  time_coefficient: 16.0e-10
+  time_coefficient_units: "h/mi^2"
+  # Sec. 5: re-entry at circular speed, "sixteen times as fast as a point fixed to the earth".
+  reentry_speed_ratio: 16.0
+
+dynamics:
+  # Boost.Odeint RKF78 tolerances (relative; absolute in km, km/s).
+  rel_tol: 1.0e-12
+  abs_tol: 1.0e-12

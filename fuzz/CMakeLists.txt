@@ -1,0 +1,11 @@
+# libFuzzer targets (issue 7). Built only with -DLINCOV_BUILD_FUZZERS=ON and clang; the top-level
+# CMakeLists.txt then adds -fsanitize=fuzzer-no-link to every target, and LINCOV_SANITIZE=ON adds
+# ASan and UBSan. Run them with scripts/fuzz.sh (seed corpus, time limit, crash = failure).
+add_executable(config_loader_fuzzer config_loader_fuzzer.cc)
+target_link_libraries(config_loader_fuzzer PRIVATE lincov::core lincov_warnings)
+target_compile_options(config_loader_fuzzer PRIVATE -fsanitize=fuzzer)
+target_link_options(config_loader_fuzzer PRIVATE -fsanitize=fuzzer)
+# The shipped config that the `--set` half of the fuzzer overrides ($LINCOV_FUZZ_CONFIG wins).
+target_compile_definitions(config_loader_fuzzer
+                           PRIVATE LINCOV_FUZZ_CONFIG_PATH="${PROJECT_SOURCE_DIR}/configs/mclean1966.yaml")
+set_target_properties(config_loader_fuzzer PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

@@ -1,0 +1,69 @@
+#include "lincov/circumlunar.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "models/constants.h"
+
+namespace lincov {
+namespace {
+
+namespace c = lincov::constants;
+constexpr double kMphPerKms = c::kSecondsPerHour / c::kKmPerStatuteMile;
+
+const CircumlunarScenario& Scenario() {
+  static const CircumlunarScenario s =
+      BuildCircumlunarScenario(LoadCircumlunarConfig("configs/levine1963.yaml"));
+  return s;
+}
+
+TEST(Circumlunar, PointsInOrder) {
+  const auto& s = Scenario();
+  for (int k = 1; k < kCircumlunarPoints; ++k) EXPECT_LT(s.point_times[k - 1], s.point_times[k]);
+  EXPECT_LT(s.point_times[2], s.reference.perilune_time);
+  EXPECT_GT(s.point_times[2], s.reference.perilune_time - 2.0 * c::kSecondsPerHour);
+}
+
+TEST(Circumlunar, PerfectCorrections) {
+  const auto& s = Scenario();
+  std::array<PerfectRun, 4> runs;
+  const char* ids[] = {"1", "2", "3", "4"};
+  for (int i = 0; i < 4; ++i) {
+    runs[i] = RunPerfect(s, ids[i]);
+    std::printf("procedure %s:", ids[i]);
+    for (const auto& dv : runs[i].dv) std::printf(" %.4g", dv.norm() * kMphPerKms);
+    std::printf(" mph\n");
+  }
+  // Point 1: position guidance on the reference itself aims where the estimate already goes:
+  // zero to the integrator's noise (1e-9 km over 45 h -> < 1e-6 mph); seed: 0.006 mph.
+  EXPECT_LT(runs[0].dv[0].norm() * kMphPerKms, 1e-3);
+  // Seed 000 sec. 7 trend: improved perigee guidance (procedure 3) cuts corrections 5 and 6 by
+  // at least 5x against procedure 1 (seed: 16, 21 -> 1, 4 mph; issue 8 acceptance).
+  for (int k : {4, 5}) EXPECT_LT(5.0 * runs[2].dv[k].norm(), runs[0].dv[k].norm()) << k + 1;
+}
+
+TEST(Circumlunar, TimeCoefficientStudy) {
+  // The conic's (d t_p / d r_p) / r_o at points 4-6 (s/km^2), printed for the units choice of
+  // sec. 7's 16e-10; it must be finite and of one sign along the return leg.
+  const TimeCoefficientStudy tc = StudyTimeCoefficient(Scenario());
+  for (int i = 0; i < 3; ++i) {
+    std::printf("point %d: r0 %.0f km, k_conic %.4g s/km^2\n", 4 + i, tc.r0_km[i],
+                tc.k_conic_s_per_km2[i]);
+    EXPECT_TRUE(std::isfinite(tc.k_conic_s_per_km2[i]));
+    EXPECT_GT(tc.k_conic_s_per_km2[i] * tc.k_conic_s_per_km2[0], 0.0);
+  }
+}
+
+TEST(CircumlunarConfig, RejectsUnknownKey) {
+  try {
+    LoadCircumlunarConfigFromString("scenario: circumlunar\npoints:\n  point7_h: 3\n", "x.yaml");
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(std::string(e.what()).substr(0, 17), "x.yaml:3:3: point");
+  }
+}
+
+}  // namespace
+}  // namespace lincov

@@ -1,0 +1,313 @@
+#include "lincov/mars_approach.h"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <Eigen/Eigenvalues>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <sstream>
+#include <string>
+
+#include "lincov/mars_approach_config.h"
+#include "models/approach_guidance.h"
+#include "models/constants.h"
+#include "models/ephemeris.h"
+#include "models/kepler.h"
+#include "models/time_scales.h"
+#include "tests/test_util.h"
+
+namespace lincov {
+namespace {
+
+namespace c = constants;
+constexpr char kConfig[] = "configs/hamer1972.yaml";
+
+/// The seed's config with fewer Monte Carlo samples (the linear rows do not depend on them).
+MarsApproachConfig SmallConfig(int samples = 300) {
+  MarsApproachConfig cfg = LoadMarsApproachConfig(kConfig);
+  cfg.samples = samples;
+  return cfg;
+}
+
+const MarsApproachResults& Results() {
+  static const MarsApproachResults res = RunMarsApproach(SmallConfig());
+  return res;
+}
+
+const Table1Row& Row(double tp, MidcoursePattern p) {
+  for (const auto& r : Results().table1) {
+    if (std::abs(r.t_p_days - tp) < 1e-9 && r.pattern == p) return r;
+  }
+  throw std::logic_error("no row");
+}
+
+// --- Configuration ---
+
+TEST(MarsApproachConfigTest, LoadsTheSeedFileWithItsValues) {
+  const MarsApproachConfig cfg = LoadMarsApproachConfig(kConfig);
+  EXPECT_EQ(cfg.mars_radius_km, 3388.0);
+  EXPECT_EQ(cfg.periapsis_altitude_km, 1000.0);
+  EXPECT_EQ(cfg.t_p_days, (std::vector<double>{2.2, 0.5}));
+  EXPECT_EQ(cfg.sun_out_of_plane_deg, 54.73);
+  EXPECT_EQ(cfg.orientation_source, "transfer");
+}
+
+TEST(MarsApproachConfigTest, OneLineErrorsWithPositions) {
+  auto message = [](const std::string& text, std::vector<std::string> ov = {}) {
+    try {
+      LoadMarsApproachConfigFromString(text, "f.yaml", ov);
+    } catch (const ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_EQ(message("scenario: mars_approach\nguidance:\n  theta_deg: 90\n"),
+            "f.yaml:3:3: guidance.theta_deg: expected a known key, found unknown key "
+            "'theta_deg' (did you mean 'theta_n_deg'?)");
+  EXPECT_EQ(message("scenario: mars_approach\nmidcourse:\n  dv_sigma_mps: -2\n"),
+            "f.yaml:3:17: midcourse.dv_sigma_mps: expected a number >= 0 m/s, found '-2'");
+  EXPECT_EQ(message("scenario: lunar_return\n"),
+            "f.yaml:1:11: scenario: expected one of 'mars_approach', found 'lunar_return'");
+  EXPECT_EQ(message("scenario: mars_approach\n", {"guidance.lambda_deg=abc"}),
+            "--set guidance.lambda_deg: expected a number in [-180, 180] deg, found 'abc'");
+  EXPECT_EQ(message("scenario: mars_approach\nguidance:\n  t_p_days: [2.2, 12]\n"),
+            "f.yaml:3:19: guidance.t_p_days[1]: expected a time before periapsis < "
+            "midcourse.days_before_periapsis (10 days), found 12");
+  EXPECT_NE(message("scenario: mars_approach\n", {"nosuch.key=1"}).find("expected a known key"),
+            std::string::npos);
+  // An override takes effect.
+  const MarsApproachConfig cfg =
+      LoadMarsApproachConfigFromString("scenario: mars_approach\n", "f.yaml",
+                                       {"monte_carlo.samples=123", "guidance.t_p_days=[1, 2]"});
+  EXPECT_EQ(cfg.samples, 123);
+  EXPECT_EQ(cfg.t_p_days, (std::vector<double>{1, 2}));
+}
+
+// --- Ephemeris addition ---
+
+// eraEpv00's heliocentric Earth is minus SunStateErfa's geocentric Sun (same series: 1e-12
+// relative); eraPlan94's Mars lies between perihelion 1.381 and aphelion 1.666 AU.
+TEST(MarsApproachTest, PlanetHeliocentricErfa) {
+  const double t = models::UtcIsoToTdbSeconds("1971-11-14T00:00:00");
+  const models::BodyState earth = models::PlanetHeliocentricErfa(3, t);
+  EXPECT_TRUE(lincov::testing::CompareMatrices(earth.r, -models::SunStateErfa(t).r, 1e-12,
+                                               lincov::testing::Tolerance::kRelative));
+  const double r_mars = models::PlanetHeliocentricErfa(4, t).r.norm() / c::kAuKm;
+  EXPECT_GT(r_mars, 1.38);
+  EXPECT_LT(r_mars, 1.67);
+  EXPECT_THROW(models::PlanetHeliocentricErfa(9, t), std::invalid_argument);
+}
+
+// --- The nominal approach ---
+
+// V_inf is such that the hyperbola is at the SOI radius 2.2 days before periapsis: checked with
+// the conic utilities of models/kepler.h (independent of the closed-form time used to solve).
+// 1e-6 relative: the V_inf root is closed to 1e-15, the propagator to ~1e-12.
+TEST(MarsApproachTest, NominalHyperbolaMeetsTheSeedsGeometry) {
+  const MarsApproachConfig cfg = SmallConfig();
+  const MarsApproachNominal n = BuildMarsApproachNominal(cfg);
+  const Vector6d x_soi = n.StateBefore(2.2 * c::kSecondsPerDay);
+  EXPECT_NEAR(x_soi.head<3>().norm(), 570000.0, 1e-6 * 570000.0);
+  EXPECT_NEAR(models::TimeToPeriapsis(x_soi, n.mu), 2.2 * c::kSecondsPerDay, 1e-3);
+  EXPECT_NEAR(models::PerigeeRadius(x_soi, n.mu), 4388.0, 1e-6);
+  // The Sun 54.73 deg out of the orbit plane (Fig. 12), the asymptote along the incoming V.
+  const Vector3d h = x_soi.head<3>().cross(x_soi.tail<3>()).normalized();
+  EXPECT_NEAR(std::asin(h.dot(n.sun_hat)) * c::kRadToDeg, 54.73, 1e-9);
+  const Vector6d x_far = n.StateBefore(300.0 * c::kSecondsPerDay);
+  EXPECT_GT(x_far.tail<3>().normalized().dot(n.asymptote_hat), std::cos(0.5 * c::kDegToRad));
+  EXPECT_NEAR(n.v_inf_kms, 2.9, 0.1);  // the SOI is ~190 000 s from periapsis at ~3 km/s
+}
+
+// --- Linear statistics ---
+
+// The r_p gradient (Jet) against central differences of models::PerigeeRadius (steps 1e-3 km,
+// 1e-6 km/s: truncation ~1e-9 relative).
+TEST(MarsApproachTest, PeriapsisGradientMatchesFiniteDifferences) {
+  const MarsApproachNominal n = BuildMarsApproachNominal(SmallConfig());
+  const Vector6d x = n.StateBefore(c::kSecondsPerDay);
+  Eigen::VectorXd h(6);
+  h << 1e-3, 1e-3, 1e-3, 1e-6, 1e-6, 1e-6;
+  const Eigen::MatrixXd fd = lincov::testing::CentralDifferenceJacobian(
+      [&](const Eigen::VectorXd& y) {
+        Eigen::VectorXd out(1);
+        out(0) = models::PerigeeRadius(Vector6d(y), n.mu);
+        return out;
+      },
+      Eigen::VectorXd(x), h);
+  EXPECT_TRUE(lincov::testing::CompareMatrices(PeriapsisRadiusGradient(x, n.mu).transpose(), fd,
+                                               1e-6, lincov::testing::Tolerance::kRelative));
+}
+
+// The linear scatter is the conditional sigma of dr_p given D: compare with the residual of a
+// least-squares line through N samples drawn from N(0, W) (independent: eigen-decomposition
+// square root, std::normal_distribution). Sampling bound: the residual variance's relative
+// standard error is sqrt(2 / N) = 0.45 % for N = 100000, so 5 sigma = 2.2 % on the variance,
+// 1.2 % on the sigma.
+TEST(MarsApproachTest, LinearScatterEqualsSampledConditionalSigma) {
+  const MarsApproachConfig cfg = SmallConfig();
+  const MarsApproachNominal n = BuildMarsApproachNominal(cfg);
+  for (MidcoursePattern p : {MidcoursePattern::kAlongV, MidcoursePattern::kNormalV}) {
+    const double tb = c::kSecondsPerDay;
+    const Matrix6d w = FinalMidcourseDispersion(n, cfg, p, tb);
+    const Vector6d x = n.StateBefore(tb);
+    Vector6d a = Vector6d::Zero();
+    a.head<3>() = models::DeviationDirection(x, c::kPi / 2, 10.0 * c::kDegToRad);
+    const Vector6d g = PeriapsisRadiusGradient(x, n.mu);
+    const ConditionalFit fit = ConditionalLinearFit(a, g, w);
+
+    Eigen::SelfAdjointEigenSolver<Matrix6d> es(w);
+    const Matrix6d root =
+        es.eigenvectors() * es.eigenvalues().cwiseMax(0.0).cwiseSqrt().asDiagonal();
+    std::mt19937_64 rng(7);
+    std::normal_distribution<double> normal;
+    constexpr int kN = 100000;
+    double sdd = 0, sdy = 0, syy = 0;
+    for (int i = 0; i < kN; ++i) {
+      Vector6d z;
+      for (int k = 0; k < 6; ++k) z(k) = normal(rng);
+      const Vector6d dx = root * z;
+      const double d = a.dot(dx), y = g.dot(dx);
+      sdd += d * d, sdy += d * y, syy += y * y;  // zero-mean model: no intercept
+    }
+    const double resid = std::sqrt((syy - sdy * sdy / sdd) / (kN - 1));
+    EXPECT_NEAR(fit.scatter, resid, 0.012 * resid) << PatternName(p);
+    EXPECT_NEAR(fit.slope, sdy / sdd, 0.02 * std::abs(fit.slope)) << PatternName(p);
+  }
+}
+
+// The midcourse velocity covariance's exact moments against samples of e u(eps_in, eps_out)
+// drawn here (N = 200000: relative standard error of a second moment ~ sqrt(2/N) ~ 0.3 %; the
+// small out-of-plane term has a kurtosis ~ 9 from the product e sin(eps), so 4 % there).
+TEST(MarsApproachTest, MidcourseCovarianceMatchesSamples) {
+  const MarsApproachNominal n = BuildMarsApproachNominal(SmallConfig());
+  const Vector6d x = n.StateBefore(10.0 * c::kSecondsPerDay);
+  const Vector3d v = x.tail<3>().normalized();
+  const Vector3d h = x.head<3>().cross(x.tail<3>()).normalized();
+  const Vector3d nn = v.cross(h);
+  const double s_dv = 2e-3, s_in = 1.8 * c::kDegToRad, s_out = 0.7 * c::kDegToRad;
+  const Matrix3d w = MidcourseVelocityCovariance(x, MidcoursePattern::kAlongV, s_dv, s_in, s_out);
+  std::mt19937_64 rng(11);
+  std::normal_distribution<double> normal;
+  Matrix3d sample = Matrix3d::Zero();
+  constexpr int kN = 200000;
+  for (int i = 0; i < kN; ++i) {
+    const double e = s_dv * normal(rng), ei = s_in * normal(rng), eo = s_out * normal(rng);
+    const Vector3d u = std::cos(eo) * (std::cos(ei) * v + std::sin(ei) * nn) + std::sin(eo) * h;
+    sample += e * e * u * u.transpose() / kN;
+  }
+  EXPECT_NEAR(v.dot(w * v), v.dot(sample * v), 0.015 * v.dot(w * v));
+  EXPECT_NEAR(nn.dot(w * nn), nn.dot(sample * nn), 0.04 * nn.dot(w * nn));
+  EXPECT_NEAR(h.dot(w * h), h.dot(sample * h), 0.04 * h.dot(w * h));
+}
+
+// --- Table I against the seed ---
+
+// Issue 9 acceptance: the measurement and cut-off rows within 10 % of the seed's Table I where
+// the physics is the same (sigma_D = r sigma_theta with the seed's own range, and the eq. (3)
+// sensitivity). The pattern A measurement at 0.5 day is NOT within 10 % (1.6 vs 6.2 km): the
+// sigma_D agrees (below) but our regression slope dr_p/dD is 0.23, not the seed's 0.93, because
+// the 2 m/s error along V gives a ~600 s arrival-time error whose projection on D is
+// uncorrelated with r_p (see the report notes); that row is checked for its mechanism instead.
+TEST(MarsApproachTest, TableIMeasurementAndCutoffRows) {
+  using P = MidcoursePattern;
+  EXPECT_NEAR(Row(2.2, P::kAlongV).measurement_km, 26.0, 2.6);
+  EXPECT_NEAR(Row(2.2, P::kNormalV).measurement_km, 29.5, 2.95);
+  EXPECT_NEAR(Row(0.5, P::kNormalV).measurement_km, 6.0, 0.6);
+  EXPECT_NEAR(Row(2.2, P::kAlongV).cutoff_km, 17.0, 1.7);
+  EXPECT_NEAR(Row(0.5, P::kAlongV).cutoff_km, 4.0, 0.4);
+  // sigma_D at 0.5 day against the seed's own (6.2 km / 0.93): the range 0.5 day out agrees.
+  EXPECT_NEAR(Row(0.5, P::kAlongV).sigma_d_km, 6.2 / 0.93, 0.1 * 6.2 / 0.93);
+  // Eq. (7): sigma_D = r sigma_theta at theta_n = 90 deg.
+  EXPECT_NEAR(Row(2.2, P::kAlongV).sigma_d_km, 570000.0 * 10.0 * c::kArcsecToRad, 1e-6);
+  // The mechanism of the 0.5-day pattern-A difference: a large along-track (range) dispersion
+  // for A (> 1000 km), small for B (the seed: < 100 km at the SOI).
+  EXPECT_GT(Row(0.5, P::kAlongV).sigma_r_along_km, 1000.0);
+  EXPECT_LT(Row(2.2, P::kNormalV).sigma_r_along_km, 100.0);
+  // Pattern B's slope matches the seed's 1.06 ... 0.90 within 10 %.
+  EXPECT_NEAR(Row(2.2, P::kNormalV).slope, 1.06, 0.106);
+  EXPECT_NEAR(Row(0.5, P::kNormalV).slope, 0.90, 0.09);
+  // Linear and Monte Carlo agree where the dispersions are small (pattern A, 2.2 days): the MC
+  // sigma of 300 samples has ~4 % standard error and the dynamics are nearly linear there: 20 %.
+  EXPECT_NEAR(Row(2.2, P::kAlongV).scatter_mc_km, Row(2.2, P::kAlongV).scatter_km,
+              0.2 * Row(2.2, P::kAlongV).scatter_km);
+  // Totals are root sums of squares of the rows.
+  const Table1Row& r = Row(0.5, P::kNormalV);
+  EXPECT_NEAR(r.total_km,
+              std::sqrt(r.measurement_km * r.measurement_km + r.scatter_km * r.scatter_km +
+                        r.cutoff_km * r.cutoff_km),
+              1e-9);
+}
+
+// The cut-off row's eq. (3) sensitivity against the r_p gradient along the lambda = 90 deg
+// impulse (independent route: dr_p/dDeltaV = grad_v r_p . u). 1e-3 relative: the eq. (3)
+// central difference over +/-1 km carries the curvature of Delta V(r_p) (~1e-4).
+TEST(MarsApproachTest, CutoffSensitivityMatchesGradient) {
+  const MarsApproachNominal n = BuildMarsApproachNominal(SmallConfig());
+  for (double tp : {2.2, 0.5}) {
+    const Vector6d x = n.StateBefore(tp * c::kSecondsPerDay);
+    const Vector3d u = models::ImpulseDirection(x, c::kPi / 2);
+    const double drp_ddv = PeriapsisRadiusGradient(x, n.mu).tail<3>().dot(u);  // km per km/s
+    const double dv_per_km = Row(tp, MidcoursePattern::kAlongV).dv_per_km_mps / 1000.0;
+    EXPECT_NEAR(1.0 / drp_ddv, dv_per_km, 1e-3 * dv_per_km) << tp;
+  }
+}
+
+// --- Qualitative findings of the seed ---
+
+TEST(MarsApproachTest, QualitativeFindings) {
+  const auto& sw = Results().sweeps;
+  ASSERT_EQ(sw.size(), 2u);
+  const PatternSweeps& a = sw[0];
+  const PatternSweeps& b = sw[1];
+  // theta_n ~ 90 deg is best. Pattern A: within 2 deg (ours is the direction perpendicular to
+  // V, ~1.6 deg from perpendicular to r_n at 1 day). Pattern B: the total is flat over 70-110
+  // deg (its minimum is sampling noise), so 90 deg must lie inside the allowable range.
+  EXPECT_NEAR(a.rp_theta_range.best_deg, 90.0, 2.0);
+  EXPECT_LE(b.rp_theta_range.lo_deg, 90.0);
+  EXPECT_GE(b.rp_theta_range.hi_deg, 90.0);
+  // The usable delta_n range is much wider for pattern B.
+  EXPECT_GT(b.rp_delta_range.hi_deg - b.rp_delta_range.lo_deg,
+            1.5 * (a.rp_delta_range.hi_deg - a.rp_delta_range.lo_deg));
+  // ... and so is the usable theta_n range.
+  EXPECT_GT(b.rp_theta_range.hi_deg - b.rp_theta_range.lo_deg,
+            3.0 * (a.rp_theta_range.hi_deg - a.rp_theta_range.lo_deg));
+  // Plane control needs delta_n ~ 90 deg: best within 2 deg for B (where the scatter matters);
+  // for A (almost no plane scatter, error = measurement) 90 deg is inside the allowable range.
+  EXPECT_NEAR(b.i_delta_range.best_deg, 90.0, 2.0);
+  EXPECT_LE(a.i_delta_range.lo_deg, 90.0);
+  EXPECT_GE(a.i_delta_range.hi_deg, 90.0);
+  // Pattern B's plane range is narrow (the seed: 88 to 92 in theta_n, ~90 in delta_n).
+  EXPECT_LT(b.i_delta_range.hi_deg - b.i_delta_range.lo_deg, 10.0);
+}
+
+// --- The command ---
+
+TEST(MarsApproachTest, CommandWritesReportAndJson) {
+  const auto dir = std::filesystem::temp_directory_path() / "lincov_mars_approach_test";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const std::string json_path = (dir / "out.json").string();
+  const int status = RunMarsApproachCommand(kConfig, {"monte_carlo.samples=50"},
+                                            (dir / "report").string(), json_path);
+  ASSERT_EQ(status, 0);
+  std::ifstream in(json_path);
+  const nlohmann::json j = nlohmann::json::parse(in);
+  EXPECT_NEAR(j.at("v_inf_kms").get<double>(), Results().nominal.v_inf_kms, 1e-12);
+  ASSERT_EQ(j.at("table1").size(), 4u);
+  for (const auto& row : j.at("table1")) {
+    for (const char* key : {"t_p_days", "pattern", "measurement_km", "scatter_km", "scatter_mc_km",
+                            "cutoff_km", "total_km"}) {
+      EXPECT_TRUE(row.contains(key)) << key;
+    }
+  }
+  EXPECT_TRUE(std::filesystem::exists(dir / "report" / "tables.md"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "report" / "tables.csv"));
+  EXPECT_EQ(RunMarsApproachCommand(kConfig, {"guidance.theta_n_deg=200"}, "", ""), 2);
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace lincov

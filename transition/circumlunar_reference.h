@@ -1,0 +1,101 @@
+#pragma once
+// The circumlunar free-return reference of seed 000 (Levine 1963), targeted with Ceres by
+// forward shooting from translunar injection (TLI):
+//   unknowns  u = [TLI epoch offset (h), TLI position angle theta on the parking orbit (rad),
+//                  TLI speed (km/s, tangential burn, geocentric), entry range angle phi (rad)]
+//   residuals (all km):
+//     1. |r - r_Moon|(perilune) - R_perilune        (perilune: first (r-r_M).(v-v_M) = 0)
+//     2. r_p(osculating Earth conic at entry) - R_p  (vacuum perigee at the corridor centre)
+//     3. R_earth * n . u_L(t_L)                      (site in the return plane: no crossrange)
+//     4. R_earth * (angle(u_E -> u_L(t_L)) - phi)    (phi is the entry range angle)
+//   with entry the first crossing of |r| = 6500 km after perilune, t_L = t_E + t_F(phi) (the one
+//   landing model, models/landing.h), n = unit(r_E x v_E).
+// The parking orbit is circular, in the Moon's geocentric orbital plane at the TLI epoch, and
+// moves in the Moon's sense; theta is measured in that plane from the Earth->Moon direction.
+// The free-return family is selected by a retrograde lunar flyby (selenocentric angular momentum
+// opposite to the Moon's orbital pole: the figure-eight circumlunar path of Apollo 8 and 13).
+//
+// Guess: the Keplerian Earth conic of the trial speed intercepts the Moon (fixed-point iteration
+// on the Moon's position at arrival), a 1x1 solve aims it at the perilune's angular momentum,
+// a 2x2 solve (theta, speed) fits perilune and perigee radius at the fixed epoch, a scan of the
+// epoch puts the site in the return plane (as the lunar-return reference does), then the 4x4.
+//
+// The Moon's sphere of influence: Laplace's radius r_SOI = D (m_Moon / m_Earth)^(2/5) with D the
+// Earth-Moon distance at the reference's perilune time (ephemeris), ~66,000 km.
+#include <memory>
+#include <string>
+
+#include "models/earth_rotation.h"
+#include "models/ephemeris.h"
+#include "models/types.h"
+#include "transition/propagator.h"
+
+namespace lincov::transition {
+
+/// What the reference must satisfy (SI-internal units: km, km/s, s, rad).
+struct CircumlunarSpec {
+  double tli_epoch_guess_tdb{0.0};  ///< TDB s past J2000
+  double parking_radius_km{0.0};    ///< Earth radius + parking altitude
+  double perilune_radius_km{0.0};   ///< Moon radius + perilune altitude
+  double perigee_radius_km{0.0};    ///< Earth radius + vacuum perigee altitude
+  double entry_radius_km{6500.0};
+  models::LandingSite site;
+  double tli_speed_guess_kms{10.95};  ///< starting TLI speed (C3 ~ -1.5 km^2/s^2 at 185 km)
+  double phi_guess_rad{0.4};
+  double flight_span_s{8.0 * 86400.0};          ///< ephemeris span after the TLI epoch guess
+  double epoch_search_window_s{24.0 * 3600.0};  ///< epoch offsets searched, +- this
+};
+
+/// The targeted reference, its events and the Moon's sphere of influence.
+struct CircumlunarReference {
+  double tli_time{0.0};                  ///< TDB s past J2000
+  Vector6d tli_state{Vector6d::Zero()};  ///< GCRS, km, km/s, after the burn
+  double tli_position_angle{0.0};        ///< theta, rad
+  double tli_speed{0.0};                 ///< km/s, geocentric
+  double perilune_time{0.0};
+  Vector6d perilune_state{Vector6d::Zero()};  ///< GCRS
+  double perilune_altitude_km{0.0};
+  Vector3d flyby_normal_mci{Vector3d::Zero()};  ///< unit (r - r_M) x (v - v_M) at perilune
+  double earth_moon_distance_km{0.0};           ///< at perilune
+  double soi_radius_km{0.0};                    ///< Laplace, see the file comment
+  double soi_entry_time{0.0};
+  double soi_exit_time{0.0};
+  double entry_time{0.0};
+  Vector6d entry_state{Vector6d::Zero()};
+  double entry_range_angle{0.0};  ///< phi, rad
+  double landing_time{0.0};
+  Vector3d landing_site_unit_gcrs{Vector3d::Zero()};  ///< u_L at t_L (the seed's r_L0 direction)
+  double perigee_time{0.0};                           ///< vacuum perigee (r.v = 0 after entry)
+  Vector6d perigee_state{Vector6d::Zero()};
+  double perigee_radius_km{0.0};
+  int ceres_iterations{0};
+  double ceres_final_cost{0.0};  ///< 0.5 sum r_i^2, km^2
+  std::string ceres_report;
+  double final_residual_km[4]{0, 0, 0, 0};
+};
+
+/// Earth-Moon-Sun dynamics over [guess - window - 1 d, guess + window + span + 1 d].
+struct CircumlunarDynamics {
+  std::shared_ptr<const models::EphemerisTable> ephemeris;
+  std::unique_ptr<Propagator> propagator;
+  std::unique_ptr<models::EarthRotation> earth;
+};
+CircumlunarDynamics MakeCircumlunarDynamics(const CircumlunarSpec& spec,
+                                            const PropagatorOptions& options);
+
+/// Targets the reference. @throws std::runtime_error (with Ceres' report) if it does not converge
+/// (final cost above 1e-8 km^2) or the guess finds no free return.
+CircumlunarReference TargetCircumlunar(const CircumlunarSpec& spec,
+                                       const CircumlunarDynamics& dynamics);
+
+/// TLI state (GCRS) for epoch t, position angle theta and speed on the parking orbit.
+Vector6d TliState(const models::EphemerisTable& ephemeris, double t, double theta, double speed,
+                  double parking_radius_km);
+
+/// Laplace sphere-of-influence radius D (mu_Moon / mu_Earth)^(2/5), km, for distance D (km).
+double LaplaceSphereOfInfluence(double earth_moon_distance_km);
+
+/// Selenocentric state (GCRS axes, km, km/s) of the geocentric state x at t.
+Vector6d Selenocentric(const models::EphemerisTable& ephemeris, double t, const Vector6d& x);
+
+}  // namespace lincov::transition

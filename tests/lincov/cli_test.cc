@@ -21,6 +21,8 @@
 #include <thread>
 #include <vector>
 
+#include "reports/oem.h"
+
 extern char** environ;
 
 namespace {
@@ -503,3 +505,62 @@ TEST_F(CliTest, IndexHtmlRendersInHeadlessChromium) {
 }
 
 }  // namespace
+
+namespace lincov {
+namespace {
+
+// run --oem: the reference with W and P after each correction of one case and law; bad case or
+// law names are input errors (exit 2).
+TEST_F(CliTest, RunOemWritesCovarianceBlocks) {
+  const fs::path dir = tmp_ / "report", oem = tmp_ / "cov.oem";
+  const Result r =
+      Run({"run", kConfig, "-o", dir.string(), "--format", "json", "--set", kFewSamples, "--oem",
+           oem.string(), "--oem-case", "1a", "--oem-law", "fta", "--oem-step", "7200"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  const reports::Oem parsed = reports::ParseOemKvn(ReadFile(oem));
+  ASSERT_EQ(parsed.segments.size(), 1u);
+  EXPECT_EQ(parsed.segments[0].covariances.size(), 6u);  // W and P after 3 corrections
+  EXPECT_NE(parsed.segments[0].covariances[0].comment.find("case 1a fta"), std::string::npos);
+  EXPECT_EQ(
+      Run({"run", kConfig, "-o", (tmp_ / "r2").string(), "--oem", oem.string(), "--oem-law", "xyz"})
+          .status,
+      2);
+  EXPECT_EQ(Run({"run", kConfig, "-o", (tmp_ / "r3").string(), "--set", kFewSamples, "--oem",
+                 oem.string(), "--oem-case", "9z"})
+                .status,
+            2);
+}
+
+// validate: every option; a small N keeps it fast. The table has a verdict column and the JSON
+// the keys; an unknown case is exit 2.
+TEST_F(CliTest, ValidateRunsTheWholeFlightMonteCarlo) {
+  const fs::path json = tmp_ / "validate.json";
+  const Result r = Run({"validate", kConfig, "--case", "1a", "--samples", "60", "--seed", "3",
+                        "--threads", "2", "--json", json.string(), "--set", "entry.samples=10"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("verdict"), std::string::npos) << r.out;
+  const auto j = nlohmann::json::parse(ReadFile(json));
+  EXPECT_EQ(j["samples"].get<int>(), 60);
+  EXPECT_EQ(j["seed"].get<unsigned long long>(), 3u);
+  ASSERT_GT(j["figures"].size(), 8u);
+  for (const char* key : {"name", "law", "linear", "monte_carlo", "ci95", "within"}) {
+    EXPECT_TRUE(j["figures"][0].contains(key)) << key;
+  }
+  EXPECT_EQ(Run({"validate", kConfig, "--case", "9z", "--samples", "10"}).status, 2);
+  EXPECT_EQ(Run({"validate", kConfig, "--samples", "1"}).status, 2);
+  const Result help = Run({"validate", "--help"});
+  for (const char* opt : {"--case", "--samples", "--seed", "--threads", "--json", "--set"}) {
+    EXPECT_NE(help.out.find(opt), std::string::npos) << opt;
+  }
+}
+
+// The config's scenario key picks the analysis: the Mars approach writes its own report.
+TEST_F(CliTest, RunDispatchesOnTheScenarioKey) {
+  const fs::path dir = tmp_ / "mars";
+  const Result r = Run({"run", "configs/hamer1972.yaml", "-o", dir.string()});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(fs::exists(dir / "results.json"));
+}
+
+}  // namespace
+}  // namespace lincov

@@ -168,7 +168,8 @@ struct SampleStates {
   std::vector<Vector6d> x;  // per evaluation time
 };
 
-AllowableRange FindRange(const std::vector<DirectionSweepPoint>& pts, bool theta_axis, double factor) {
+AllowableRange FindRange(const std::vector<DirectionSweepPoint>& pts, bool theta_axis,
+                         double factor) {
   AllowableRange r;
   std::size_t best = 0;
   for (std::size_t i = 1; i < pts.size(); ++i) {

@@ -123,8 +123,9 @@ struct PatternSweeps {
   MidcoursePattern pattern{MidcoursePattern::kAlongV};
   std::vector<DirectionSweepPoint> rp_theta;  ///< theta_n sweep at delta_n = 0 (periapsis radius)
   std::vector<DirectionSweepPoint> rp_delta;  ///< delta_n sweep at theta_n = 90
-  std::vector<DirectionSweepPoint> i_theta;   ///< theta_n sweep at delta_n = 90 (inclination; deg units)
-  std::vector<DirectionSweepPoint> i_delta;   ///< delta_n sweep about 90 at theta_n = 90
+  std::vector<DirectionSweepPoint>
+      i_theta;  ///< theta_n sweep at delta_n = 90 (inclination; deg units)
+  std::vector<DirectionSweepPoint> i_delta;  ///< delta_n sweep about 90 at theta_n = 90
   AllowableRange rp_theta_range, rp_delta_range, i_theta_range, i_delta_range;  ///< from MC
 };
 

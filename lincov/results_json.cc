@@ -39,9 +39,8 @@ void EntryJson(const EntryTables& e, const std::string& suffix, nlohmann::json* 
       e.landing_time_total_rms_s_ci95);
   (*j)["entry_samples" + suffix] = e.entry_samples;
   (*j)["entry_samples_failed" + suffix] = e.entry_samples_failed;
-  (*j)["entry_first_failure" + suffix] = e.entry_samples_failed > 0
-                                             ? nlohmann::json(e.entry_first_failure)
-                                             : nlohmann::json(nullptr);
+  (*j)["entry_first_failure" + suffix] =
+      e.entry_samples_failed > 0 ? nlohmann::json(e.entry_first_failure) : nlohmann::json(nullptr);
 }
 
 nlohmann::json LawJson(const LawResult& r) {

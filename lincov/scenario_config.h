@@ -23,7 +23,7 @@ struct ReferenceConfig {
 /// Dynamics of the reference and of every propagation.
 struct DynamicsConfig {
   std::vector<std::string> third_bodies{"moon", "sun"};  ///< subset of {moon, sun}
-  double rel_tol{1e-12};  ///< integrator relative error tolerance
+  double rel_tol{1e-12};                                 ///< integrator relative error tolerance
   double abs_tol{1e-12};  ///< integrator absolute error tolerance (km, km/s)
 };
 
@@ -78,9 +78,9 @@ enum class InjectionKind { kStandard, kSpherical };
 
 /// One row of the seed's case table.
 struct CaseConfig {
-  std::string id;                      ///< e.g. "1a"
-  double k_sigma{1.0};                 ///< multiplies the injection covariance (> 0)
-  bool mechanization_errors{false};    ///< App. B errors in making corrections on/off
+  std::string id;                    ///< e.g. "1a"
+  double k_sigma{1.0};               ///< multiplies the injection covariance (> 0)
+  bool mechanization_errors{false};  ///< App. B errors in making corrections on/off
   InjectionKind injection{InjectionKind::kStandard};
 };
 

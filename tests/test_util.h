@@ -34,9 +34,8 @@ template <typename DA, typename DB>
   if (!(worst <= tol * scale)) {  // also catches NaN
     std::ostringstream os;
     os.precision(17);
-    os << "matrices differ: worst |a-b| = " << worst << " at (" << i << "," << j
-       << "), allowed " << tol * scale << (kind == Tolerance::kRelative ? " (relative)" : "")
-       << "\na =\n"
+    os << "matrices differ: worst |a-b| = " << worst << " at (" << i << "," << j << "), allowed "
+       << tol * scale << (kind == Tolerance::kRelative ? " (relative)" : "") << "\na =\n"
        << a << "\nb =\n"
        << b << "\na - b =\n"
        << diff;

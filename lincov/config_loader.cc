@@ -98,11 +98,51 @@ std::string NameOf(const std::vector<std::pair<std::string, E>>& names, E value)
 
 // --- Text helpers ---
 
+// Every control character (NUL, newline, ESC, DEL ...) becomes a space, so a message is one
+// printable line whatever bytes a hand-edited (or fuzzed) file puts in a key.
 std::string OneLine(std::string s) {
+  constexpr unsigned char kFirstPrintable = 0x20;
+  constexpr unsigned char kDelete = 0x7f;
   for (char& ch : s) {
-    if (ch == '\n' || ch == '\r') ch = ' ';
+    const auto u = static_cast<unsigned char>(ch);
+    if (u < kFirstPrintable || u == kDelete) ch = ' ';
   }
   return s;
+}
+
+// True if s is well-formed UTF-8 (RFC 3629: no overlong forms, no surrogates, <= U+10FFFF).
+bool IsUtf8(const std::string& s) {
+  std::size_t i = 0;
+  while (i < s.size()) {
+    const auto c = static_cast<unsigned char>(s[i]);
+    int n = 0;
+    unsigned int cp = 0;
+    if (c < 0x80) {
+      ++i;
+      continue;
+    } else if ((c & 0xE0) == 0xC0) {
+      n = 1;
+      cp = c & 0x1F;
+    } else if ((c & 0xF0) == 0xE0) {
+      n = 2;
+      cp = c & 0x0F;
+    } else if ((c & 0xF8) == 0xF0) {
+      n = 3;
+      cp = c & 0x07;
+    } else {
+      return false;
+    }
+    if (i + static_cast<std::size_t>(n) >= s.size()) return false;  // truncated sequence
+    for (int k = 1; k <= n; ++k) {
+      const auto cc = static_cast<unsigned char>(s[i + k]);
+      if ((cc & 0xC0) != 0x80) return false;
+      cp = (cp << 6) | (cc & 0x3F);
+    }
+    const unsigned int min_cp[4] = {0, 0x80, 0x800, 0x10000};
+    if (cp < min_cp[n] || cp > 0x10FFFF || (cp >= 0xD800 && cp <= 0xDFFF)) return false;
+    i += static_cast<std::size_t>(n) + 1;
+  }
+  return true;
 }
 
 std::string Join(const std::string& path, const std::string& key) {
@@ -438,6 +478,10 @@ std::string String(const Context& c, const YAML::Node& n, const std::string& pat
                    const char* what) {
   if (!n.IsScalar() || (n.IsNull() && !IsQuoted(n))) {
     c.Fail(path, n.Mark(), fmt::format("expected {}, found {}", what, Describe(n)));
+  }
+  if (!IsUtf8(n.Scalar())) {
+    c.Fail(path, n.Mark(),
+           fmt::format("expected {} in UTF-8, found bytes that are not UTF-8", what));
   }
   return n.Scalar();
 }

@@ -10,4 +10,6 @@ add_library(lincov::transition ALIAS lincov_transition)
 target_link_libraries(lincov_transition PUBLIC lincov::models PRIVATE lincov_warnings)
 # GCC 12 reports a false -Wmaybe-uninitialized inside Boost.Odeint's RKF78 copy constructor
 # (odeint's own members, inlined into make_controlled); silence it for this one file only.
-set_source_files_properties(propagator.cc PROPERTIES COMPILE_OPTIONS "-Wno-maybe-uninitialized")
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  set_source_files_properties(propagator.cc PROPERTIES COMPILE_OPTIONS "-Wno-maybe-uninitialized")
+endif()

@@ -17,6 +17,7 @@
 #include <thread>
 #include <vector>
 
+#include "lincov/progress_bar.h"
 #include "lincov/psd_check.h"
 #include "models/kepler.h"
 
@@ -25,8 +26,6 @@ namespace c = lincov::constants;
 namespace {
 
 constexpr double kConfidence = 0.95;
-constexpr int kProgressBarWidth = 40;
-constexpr int kProgressUpdates = 100;  // redraws over a run
 
 double Rss(double a, double b) { return std::sqrt(a * a + b * b); }
 
@@ -72,34 +71,6 @@ Matrix46d JacobianAgainst(double t, const Vector6d& x_ref, const EntryLanding& r
   }
   return J;
 }
-
-/// A text progress bar on stderr, drawn only if stderr is a terminal.
-class ProgressBar {
- public:
-  ProgressBar(bool enabled, int total)
-      : enabled_(enabled && total > 0 && isatty(fileno(stderr)) == 1), total_(total) {}
-  /// Called by any thread after a sample; redraws about kProgressUpdates times per run.
-  void Tick() {
-    if (!enabled_) return;
-    const int done = ++done_;
-    const int step = std::max(1, total_ / kProgressUpdates);
-    if (done % step != 0 && done != total_) return;
-    std::lock_guard<std::mutex> lock(mutex_);
-    const int filled = static_cast<int>(static_cast<long>(kProgressBarWidth) * done / total_);
-    std::fprintf(stderr, "\rentry Monte Carlo [%s%s] %3d%% (%d/%d)",
-                 std::string(filled, '#').c_str(),
-                 std::string(kProgressBarWidth - filled, ' ').c_str(),
-                 static_cast<int>(100L * done / total_), done, total_);
-    if (done == total_) std::fprintf(stderr, "\n");
-    std::fflush(stderr);
-  }
-
- private:
-  bool enabled_;
-  int total_;
-  std::atomic<int> done_{0};
-  std::mutex mutex_;
-};
 
 }  // namespace
 
@@ -229,7 +200,7 @@ EntryStatistics RunEntryMonteCarlo(const LunarReturnScenario& scenario, double t
 
   // Per-sample result slots; each sample's stream depends only on (seed, i).
   std::vector<LandingDeviations> results(samples);
-  ProgressBar bar(progress, samples);
+  ProgressBar bar("entry Monte Carlo", progress, samples);
   auto run_range = [&](int first, int stride) {
     for (int i = first; i < samples; i += stride) {
       const Vector6d x = x_ref + DrawSample(F, seed, static_cast<std::uint64_t>(i));

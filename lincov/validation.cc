@@ -25,6 +25,7 @@
 
 #include "lincov/config_loader.h"
 #include "lincov/guidance_law.h"
+#include "lincov/progress_bar.h"
 #include "lincov/psd_check.h"
 #include "models/constants.h"
 #include "models/ephemeris.h"
@@ -40,8 +41,6 @@ constexpr double kKmsToMps = 1e3;
 /// Distinguishes this Monte Carlo's streams from other Monte Carlos run with the same seed
 /// (ASCII "VALI").
 constexpr std::uint32_t kStreamTag = 0x56414c49u;
-constexpr int kProgressBarWidth = 40;
-constexpr int kProgressUpdates = 100;
 /// Exit statuses of RunValidateCommand (lincov/main.cc's convention; 130 = 128 + SIGINT).
 constexpr int kExitOk = 0;
 constexpr int kExitNumerical = 1;
@@ -80,36 +79,6 @@ Vector3d Normal3(std::mt19937_64& rng) {
   boost::random::normal_distribution<double> normal(0.0, 1.0);
   return Vector3d(normal(rng), normal(rng), normal(rng));
 }
-
-/// A text progress bar on stderr, drawn only if stderr is a terminal.
-class ProgressBar {
- public:
-  ProgressBar(bool enabled, int total)
-      : enabled_(enabled && total > 0 && isatty(fileno(stderr)) == 1), total_(total) {}
-  void Tick() {
-    if (!enabled_) return;
-    const int done = ++done_;
-    const int step = std::max(1, total_ / kProgressUpdates);
-    if (done % step != 0 && done != total_) return;
-    std::lock_guard<std::mutex> lock(mutex_);
-    const int filled = static_cast<int>(static_cast<long>(kProgressBarWidth) * done / total_);
-    std::fprintf(stderr, "\rvalidation Monte Carlo [%s%s] %3d%% (%d/%d)",
-                 std::string(filled, '#').c_str(),
-                 std::string(kProgressBarWidth - filled, ' ').c_str(),
-                 static_cast<int>(100L * done / total_), done, total_);
-    if (done == total_) std::fprintf(stderr, "\n");
-    std::fflush(stderr);
-  }
-  void Finish() {
-    if (enabled_ && done_ != total_) std::fprintf(stderr, "\n");
-  }
-
- private:
-  bool enabled_;
-  int total_;
-  std::atomic<int> done_{0};
-  std::mutex mutex_;
-};
 
 /// One flight of one law (steps 2-5 of the header), from the true initial state x0.
 ValidationLawSample Fly(const LunarReturnScenario& sc, const ValidationSetup& setup,
@@ -486,7 +455,7 @@ ValidationReport RunValidation(const LunarReturnScenario& sc, const ValidationOp
   const int n = opt.samples;
   std::vector<ValidationSample> slots(n);
   std::vector<char> done(n, 0);
-  ProgressBar bar(opt.progress, n);
+  ProgressBar bar("validation Monte Carlo", opt.progress, n);
   auto run_range = [&](int first, int stride) {
     for (int i = first; i < n; i += stride) {
       if (opt.cancel != nullptr && opt.cancel->load()) return;

@@ -11,6 +11,7 @@ add_library(lincov_models STATIC
   observation.cc
   mechanization.cc
   approach_guidance.cc
+  mars_dynamics.cc
   circumlunar_guidance.cc
 )
 add_library(lincov::models ALIAS lincov_models)

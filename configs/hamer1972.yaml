@@ -52,5 +52,8 @@ range_determination:
   sigma_bc_arcsec: 20          # seed: B or C "a total 1 sigma error of about 20 seconds of arc"
 
 dynamics:
-  rel_tol: 1.0e-12             # ours: RKF78 step control (Mars two-body)
+  rel_tol: 1.0e-12             # ours: RKF78 step control
   abs_tol: 1.0e-9              # ours: km, km/s
+  sun_third_body: false        # issue 9: Mars two-body, "the Sun as a third body optional"
+                               # (true: Sun from eraPlan94 with the indirect term; the nominal is
+                               # then the periapsis state propagated back with the Sun)

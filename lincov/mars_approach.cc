@@ -20,12 +20,12 @@
 #include "models/ephemeris.h"
 #include "models/gravity.h"
 #include "models/kepler.h"
+#include "models/mars_dynamics.h"
 #include "models/time_scales.h"
 #include "reports/atomic_file.h"
 #include "reports/figure.h"
 #include "reports/table.h"
 #include "transition/lambert.h"
-#include "transition/propagator.h"
 
 namespace lincov {
 namespace c = constants;
@@ -53,6 +53,14 @@ constexpr double kFig6FirstDays = 0.1, kFig6LastDays = 3.0, kFig6StepDays = 0.05
 constexpr double kFig3FirstDeg = 2.0, kFig3LastDeg = 178.0, kFig3StepDeg = 1.0;
 /// The delta_n sweep for plane control covers 90 +/- this, deg.
 constexpr double kPlaneDeltaHalfWidthDeg = 45.0;
+/// Sun table (dynamics.sun_third_body): node spacing, s (Hermite error ~1e-5 km, see
+/// models/mars_dynamics.h), and the margin of its span beyond the flight, s.
+constexpr double kSunTableStepS = 0.25 * kDay;
+constexpr double kSunTableMarginS = kDay;
+/// Velocity step of the central-difference STM with the Sun, km/s (1 cm/s): the flow's second
+/// derivative cancels in the central difference; integration noise ~1e-12 x 2.5e6 km / 2e-5 km/s
+/// ~ 1e-1 s on Phi2 entries of ~1e6 s, 1e-7 relative.
+constexpr double kStmVelocityStepKms = 1e-5;
 
 // Seed 003 Table I (km): rows measurement, scatter, cut-off, total; pattern A and (B) in
 // parentheses; columns T_p = 2.2 and 0.5 days. Table II (deg). Printed beside our values.
@@ -307,7 +315,34 @@ MarsApproachResults RunMarsApproach(const MarsApproachConfig& cfg) {
   const MarsApproachNominal& nom = res.nominal;
   const double mu = nom.mu;
   const double t_mc = cfg.midcourse_days_before_periapsis * kDay;  // before periapsis
-  const Vector6d x_mc = nom.StateBefore(t_mc);
+  // Dynamics: Mars two-body, or with the Sun as a third body (dynamics.sun_third_body). With the
+  // Sun the nominal is the seed's periapsis state propagated back with the Sun (so its periapsis
+  // is the seed's), the Monte Carlo runs with the Sun, and W uses the STM of that flow (central
+  // differences); r_p, eq. (3) and D stay the two-body (osculating) quantities at T_p as in the
+  // seed's procedure.
+  std::shared_ptr<const models::SunFromMarsTable> sun_table;
+  if (cfg.sun_third_body) {
+    sun_table = std::make_shared<const models::SunFromMarsTable>(
+        nom.t_periapsis - t_mc - kSunTableMarginS, nom.t_periapsis + kSunTableMarginS,
+        kSunTableStepS);
+  }
+  const models::MarsApproachDynamics dyn(mu, sun_table);
+  // State at tb1 (s before periapsis) from x0 at tb0.
+  auto flow = [&](double tb0, const Vector6d& x0, double tb1) {
+    return dyn.Propagate(nom.t_periapsis - tb0, x0, nom.t_periapsis - tb1, cfg.rel_tol,
+                         cfg.abs_tol);
+  };
+  auto nominal_at = [&](double tb) {
+    return cfg.sun_third_body ? flow(0.0, nom.x_periapsis, tb) : nom.StateBefore(tb);
+  };
+  const Vector6d x_mc = nominal_at(t_mc);
+  // The frame of the midcourse errors (along V, in-plane and out-of-plane): V at midcourse and
+  // the nominal approach plane. Two-body the osculating plane at midcourse is that plane; with
+  // the Sun it is not (at 2.5e6 km, b / r = 0.2 deg, while the Sun turns V by ~0.6 deg), so the
+  // plane is taken at periapsis: x_frame = [V x h_p; V] has V and that plane's normal h_p.
+  const Vector3d h_p = nom.x_periapsis.head<3>().cross(nom.x_periapsis.tail<3>()).normalized();
+  Vector6d x_frame = x_mc;
+  if (cfg.sun_third_body) x_frame.head<3>() = x_mc.tail<3>().cross(h_p);
   const double sigma_theta = cfg.sigma_theta_arcsec * c::kArcsecToRad;
   const double sigma_alpha = cfg.sigma_alpha_arcsec * c::kArcsecToRad;
   const double lambda = cfg.lambda_deg * c::kDegToRad;
@@ -326,15 +361,13 @@ MarsApproachResults RunMarsApproach(const MarsApproachConfig& cfg) {
         eval.begin());
   };
 
-  const transition::Propagator prop(models::PointMassGravity(mu, {}, nullptr),
-                                    transition::PropagatorOptions{cfg.rel_tol, cfg.abs_tol});
   const MidcoursePattern patterns[2] = {MidcoursePattern::kAlongV, MidcoursePattern::kNormalV};
 
   // Monte Carlo: each sample from its own stream (seed, pattern, index).
   std::vector<std::vector<SampleStates>> mc(2);
   for (int pi = 0; pi < 2; ++pi) {
-    const Vector3d v_hat = x_mc.tail<3>().normalized();
-    const Vector3d h_hat = x_mc.head<3>().cross(x_mc.tail<3>()).normalized();
+    const Vector3d v_hat = x_frame.tail<3>().normalized();
+    const Vector3d h_hat = x_frame.head<3>().cross(x_frame.tail<3>()).normalized();
     const Vector3d n_hat = v_hat.cross(h_hat);
     const Vector3d d = patterns[pi] == MidcoursePattern::kAlongV ? v_hat : n_hat;
     const Vector3d p = patterns[pi] == MidcoursePattern::kAlongV ? n_hat : v_hat;
@@ -352,18 +385,34 @@ MarsApproachResults RunMarsApproach(const MarsApproachConfig& cfg) {
           std::cos(eo) * (std::cos(ei) * d + std::sin(ei) * p) + std::sin(eo) * h_hat;
       Vector6d x = x_mc;
       x.tail<3>() += e * u;
-      double t = -t_mc;
+      double t = t_mc;
       for (double tb : eval) {
-        x = prop.Propagate(t, x, -tb);
-        t = -tb;
+        x = flow(t, x, tb);
+        t = tb;
         mc[pi][k].x.push_back(x);
       }
     }
   }
 
   // Linear W at each evaluation time, per pattern.
-  auto w_at = [&](int pi, double t_before) {
-    return FinalMidcourseDispersion(nom, cfg, patterns[pi], t_before);
+  auto w_at = [&](int pi, double t_before) -> Matrix6d {
+    if (!cfg.sun_third_body) return FinalMidcourseDispersion(nom, cfg, patterns[pi], t_before);
+    // W = Phi W0 Phi^T with W0 = diag(0, W_v): only Phi's velocity columns (Phi2; Phi4) matter.
+    Eigen::Matrix<double, 6, 3> phi_v;
+    for (int i = 0; i < 3; ++i) {
+      Vector6d dx = Vector6d::Zero();
+      dx(3 + i) = kStmVelocityStepKms;
+      phi_v.col(i) = (flow(t_mc, x_mc + dx, t_before) - flow(t_mc, x_mc - dx, t_before)) /
+                     (2.0 * kStmVelocityStepKms);
+    }
+    const Matrix3d wv =
+        MidcourseVelocityCovariance(x_frame, patterns[pi], cfg.dv_sigma_mps / kMpsPerKms,
+                                    cfg.pointing_in_plane_sigma_deg * c::kDegToRad,
+                                    cfg.pointing_out_of_plane_sigma_deg * c::kDegToRad);
+    Matrix6d w = Symmetrize(phi_v * wv * phi_v.transpose());
+    RequirePsd(w, fmt::format("W at T_p = {:.3f} days (pattern {}, with the Sun)", t_before / kDay,
+                              PatternName(patterns[pi])));
+    return w;
   };
 
   /// Linear and MC statistics of a quantity (rp or inclination) against D along l at eval j.
@@ -392,10 +441,44 @@ MarsApproachResults RunMarsApproach(const MarsApproachConfig& cfg) {
   // --- Table I ---
   for (double tp : cfg.t_p_days) {
     const std::size_t j = eval_index(tp);
-    const Vector6d xn = nom.StateBefore(tp * kDay);
+    const Vector6d xn = nominal_at(tp * kDay);
     const double r = xn.head<3>().norm();
     const double theta_n = cfg.theta_n_deg * c::kDegToRad;
+    // The direction of D is built at the measurement time from the nominal line of sight and
+    // orbit plane there, theta_n from the line of sight to Mars. The seed settles this: "The
+    // results in table I apply to a deviation direction taken perpendicular to the nominal
+    // range vector (theta_n = 90 deg)" (Approach-guidance accuracy), with figure 7's "the
+    // deviation lies in the nominal orbital plane and is perpendicular to the nominal radius
+    // vector" and Table II's 89.5-90.5 deg for pattern A.
+    //
+    // Why dr_p/dD is 0.23, not the seed's 0.93, for pattern A at T_p = 0.5 day (seed Table I:
+    // 6.2 km = 0.93 x r sigma_theta, r = 137 700 km). A single angle at a fixed time cannot tell
+    // an along-track (timing) error s from a cross-track one: D = l . dr picks up s (l . V_hat) =
+    // s cos(gamma) for l perpendicular to r (gamma the flight-path angle; cos(gamma) = h / (r V)
+    // = 0.056 at 0.5 day, 0.014 at 2.2 days). Pattern A's 2 m/s along V over 9.5 days gives
+    // sigma_s = 1680 km, i.e. 94 km in D, against the 51 km cross-track part that carries r_p
+    // (1.8 deg of 2 m/s); the regression slope is about 0.91 x 51^2 / (51^2 + 94^2) = 0.21 (0.234
+    // from W with the correlations), and the Monte Carlo with the full dynamics agrees (0.234). A
+    // slope >= 0.84 (6.2 km - 10 %) would need sigma_s cos(gamma) <= 0.3 x 51 km, i.e. an along-V
+    // error <= 0.32 m/s, or a cross-track dispersion 6x ours (uncorrected sigma r_p ~ 290 km),
+    // against the seed's "2 m/sec", "1.8 deg" and "Uncorrected values of dr_p in figures 9 and 10
+    // are less than 200 km". A direction perpendicular to V instead (theta = 90 + 3.2 deg at 0.5
+    // day) does give 0.91, the seed's value, but needs the range in D = r_n cos(theta_n) - r_a
+    // cos(theta_a): eq. (5) with the subtended-angle sigma_r (339 km at 0.5 day) makes sigma_D 20
+    // km (the seed's own "theta_n = 85 deg ... 28 km" example uses the same eq. (5) and slope
+    // 0.93); the along-track ambiguity comes back through the range. At 2.2 days, where cos(gamma)
+    // is 4x smaller, our 0.95 and 26.3 km match the seed's 0.93 and 26.0 km. So the seed's 6.2 km
+    // does not follow from a consistent reading; we keep theta_n measured from the line of sight
+    // and report the perpendicular-to-V direction beside it (Table I ingredients).
     const Vector3d l = DeviationDirection(xn, theta_n, cfg.delta_n_deg * c::kDegToRad);
+    // The comparison direction: perpendicular to the nominal V in the plane of V and t_hat,
+    // tilted delta_n out of the orbit plane like l.
+    const Vector3d h_hat = xn.head<3>().cross(xn.tail<3>()).normalized();
+    Vector3d n_v = xn.tail<3>().normalized().cross(h_hat);
+    if (n_v.dot(DeviationDirection(xn, c::kPi / 2, 0.0)) < 0.0) n_v = -n_v;
+    const double delta_n = cfg.delta_n_deg * c::kDegToRad;
+    const Vector3d l_v = std::cos(delta_n) * n_v + std::sin(delta_n) * h_hat;
+    const double theta_v = models::StarToBodyAngle(l_v, xn.head<3>());
     const double sigma_r =
         models::SigmaRangeSubtended(r, cfg.mars_radius_km, cfg.sigma_radius_km, sigma_alpha);
     const double sigma_d = models::SigmaDeviation(theta_n, r, sigma_r, sigma_theta);
@@ -411,6 +494,16 @@ MarsApproachResults RunMarsApproach(const MarsApproachConfig& cfg) {
       row.slope = s.lin.slope;
       row.slope_mc = s.slope_mc;
       row.measurement_km = std::abs(s.lin.slope) * sigma_d;
+      {
+        Vector6d a_v = Vector6d::Zero();
+        a_v.head<3>() = l_v;
+        const ConditionalFit fv = ConditionalLinearFit(a_v, RpGradient(xn, mu), w);
+        row.theta_perp_v_deg = theta_v * c::kRadToDeg;
+        row.slope_perp_v = fv.slope;
+        row.scatter_perp_v_km = fv.scatter;
+        row.measurement_perp_v_km =
+            std::abs(fv.slope) * models::SigmaDeviation(theta_v, r, sigma_r, sigma_theta);
+      }
       row.scatter_km = s.lin.scatter;
       row.scatter_mc_km = s.scatter_mc;
       row.scatter_mc_quadratic_km = s.scatter_mc_quadratic;
@@ -436,7 +529,7 @@ MarsApproachResults RunMarsApproach(const MarsApproachConfig& cfg) {
 
   // --- Sweeps (Table II) and plane control at the sweep time ---
   const std::size_t js = eval_index(cfg.sweep_t_p_days);
-  const Vector6d xs = nom.StateBefore(cfg.sweep_t_p_days * kDay);
+  const Vector6d xs = nominal_at(cfg.sweep_t_p_days * kDay);
   const double rs = xs.head<3>().norm();
   const double sigma_d_s = rs * sigma_theta;  // eq. (7); range taken as nominal (see notes)
   for (int pi = 0; pi < 2; ++pi) {
@@ -626,12 +719,15 @@ std::vector<Table> MakeTables(const MarsApproachConfig& cfg, const MarsApproachR
     geo.AddRow("transfer: time of flight, days", {(n.t_periapsis - n.t_departure) / kDay});
   }
   geo.notes.push_back(fmt::format(
-      "Orientation: {}; periapsis {} UTC. Dynamics: Mars two-body (GM {} km^3/s^2); the Sun as a "
-      "third body is not modelled.",
+      "Orientation: {}; periapsis {} UTC. Dynamics: Mars (GM {} km^3/s^2){}.",
       cfg.orientation_source == "transfer" ? "asymptote of the Lambert transfer from " +
                                                  cfg.departure_utc + " UTC (eraEpv00, eraPlan94)"
                                            : std::string("explicit"),
-      cfg.arrival_utc, n.mu));
+      cfg.arrival_utc, n.mu,
+      cfg.sun_third_body ? " and the Sun as a third body (eraPlan94, indirect term); the nominal "
+                           "is the periapsis state propagated back with the Sun, the linear W "
+                           "uses its STM, r_p and eq. (3) the osculating conic at T_p"
+                         : " two-body; the Sun as a third body is off (dynamics.sun_third_body)"));
   tables.push_back(geo);
 
   Table t1;
@@ -692,17 +788,34 @@ std::vector<Table> MakeTables(const MarsApproachConfig& cfg, const MarsApproachR
   det.id = "table1_details";
   det.title = "Table I ingredients";
   det.stub_header = "T_p (days), pattern";
-  det.columns = {{"r", "km", 0},          {"sigma_D", "km", 2},        {"dr_p/dD", "", 3},
-                 {"dr_p/dD MC", "", 3},   {"sigma r_p unc.", "km", 1}, {"sigma dr", "km", 1},
-                 {"dV per km", "m/s", 4}, {"RMS dV eq. (3)", "m/s", 3}};
+  det.columns = {{"r", "km", 0},
+                 {"sigma_D", "km", 2},
+                 {"dr_p/dD", "", 3},
+                 {"dr_p/dD MC", "", 3},
+                 {"sigma r_p unc.", "km", 1},
+                 {"sigma dr", "km", 1},
+                 {"dV per km", "m/s", 4},
+                 {"RMS dV eq. (3)", "m/s", 3},
+                 {"theta perp V", "deg", 2},
+                 {"dr_p/dD perp V", "", 3},
+                 {"meas. perp V", "km", 1},
+                 {"scatter perp V", "km", 1}};
   for (const auto& r : res.table1) {
     det.AddRow(fmt::format("{:g}, {}", r.t_p_days, PatternName(r.pattern)),
                {r.r_km, r.sigma_d_km, r.slope, r.slope_mc, r.sigma_rp_uncorrected_km,
-                r.sigma_r_along_km, r.dv_per_km_mps, r.dv_rms_mps});
+                r.sigma_r_along_km, r.dv_per_km_mps, r.dv_rms_mps, r.theta_perp_v_deg,
+                r.slope_perp_v, r.measurement_perp_v_km, r.scatter_perp_v_km});
   }
   det.notes.push_back(
       "Seed: dr_p/dD ~ 0.93 for A at all T_p, 1.06 to 0.90 for B; uncorrected dr_p < 200 km "
       "for A, an order of magnitude more for B; 1 sigma dr < 100 km at the SOI for B.");
+  det.notes.push_back(
+      "Pattern A at T_p = 0.5 day: D perpendicular to r (theta_n = 90 deg, the seed's Table I "
+      "direction) also sees the along-track (timing) dispersion sigma dr through cos(gamma) = "
+      "h/(rV); the slope falls to ~0.23 and the scatter rises. The 'perp V' columns take D "
+      "perpendicular to V instead: the slope is then the seed's ~0.93, but theta is no longer "
+      "90 deg and eq. (5) needs the range (subtended-angle sigma_r), so the measurement row "
+      "grows instead. The seed's 6.2 km (0.93 x r sigma_theta) needs both at once.");
   tables.push_back(det);
 
   Table t2;
@@ -879,6 +992,7 @@ nlohmann::json ResultsToJson(const MarsApproachConfig& cfg, const MarsApproachRe
   j["scenario"] = "mars_approach";
   j["name"] = cfg.name;
   j["v_inf_kms"] = res.nominal.v_inf_kms;
+  j["sun_third_body"] = cfg.sun_third_body;
   j["rp_km"] = res.nominal.rp_km;
   j["sun_out_of_plane_deg"] = res.nominal.sun_out_of_plane_rad * c::kRadToDeg;
   j["table1"] = nlohmann::json::array();
@@ -898,7 +1012,11 @@ nlohmann::json ResultsToJson(const MarsApproachConfig& cfg, const MarsApproachRe
                            {"range_km", r.r_km},
                            {"dv_per_km_mps", r.dv_per_km_mps},
                            {"dv_rms_mps", r.dv_rms_mps},
-                           {"sigma_rp_uncorrected_km", r.sigma_rp_uncorrected_km}});
+                           {"sigma_rp_uncorrected_km", r.sigma_rp_uncorrected_km},
+                           {"theta_perp_v_deg", r.theta_perp_v_deg},
+                           {"slope_perp_v", r.slope_perp_v},
+                           {"measurement_perp_v_km", r.measurement_perp_v_km},
+                           {"scatter_perp_v_km", r.scatter_perp_v_km}});
   }
   j["table2"] = nlohmann::json::array();
   for (const auto& s : res.sweeps) {

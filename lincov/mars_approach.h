@@ -5,8 +5,8 @@
 // dispersion covariance W at each T_p for the error patterns A (along V) and B (normal to V);
 // Table I (measurement, scatter, cut-off, total; linear and Monte Carlo), the Table II direction
 // sweeps, plane-orientation control (appendix), and the midcourse range determination of
-// eqs. (1)-(2) from the transfer's own geometry. Dynamics: Mars two-body (the Sun as third body
-// is not modelled; see the report notes).
+// eqs. (1)-(2) from the transfer's own geometry. Dynamics: Mars two-body, or with the Sun as a
+// third body (dynamics.sun_third_body, models/mars_dynamics.h).
 //
 // Frames: Mars-centred, GCRS axes (J2000 mean equator); heliocentric states on the same axes.
 #include <string>
@@ -98,6 +98,13 @@ struct Table1Row {
   double sigma_r_along_km{0.0};         ///< 1 sigma of the range deviation dr at T_p
   double dv_per_km_mps{0.0};            ///< |dDeltaV/dr_p|, m/s per km (Fig. 6)
   double dv_rms_mps{0.0};               ///< RMS eq. (3) Delta V over the samples, m/s
+  // The same with D perpendicular to the nominal V instead of r (a diagnostic of the seed's
+  // dr_p/dD ~ 0.93; see the comment in RunMarsApproach): theta of that direction, linear slope
+  // and scatter, and the measurement row from eq. (5) at that theta (range now needed).
+  double theta_perp_v_deg{0.0};
+  double slope_perp_v{0.0};
+  double scatter_perp_v_km{0.0};
+  double measurement_perp_v_km{0.0};
 };
 
 /// One point of a direction sweep.

@@ -188,6 +188,9 @@ const std::map<std::string, std::map<std::string, Field>>& Schema() {
         Num(&C::sigma_bc_arcsec, 0, false, kInf, false, "arcsec");
     s["dynamics"]["rel_tol"] = Num(&C::rel_tol, 0, true, 1e-3, false, "");
     s["dynamics"]["abs_tol"] = Num(&C::abs_tol, 0, true, 1e-3, false, "");
+    Field sun{Kind::kString, -kInf, kInf, false, false, "", nullptr, {"true", "false"}};
+    sun.set = [](C& c, const YAML::Node& n) { c.sun_third_body = n.Scalar() == "true"; };
+    s["dynamics"]["sun_third_body"] = sun;
     return s;
   }();
   return schema;

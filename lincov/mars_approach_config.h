@@ -70,7 +70,8 @@ struct MarsApproachConfig {
 
   // --- dynamics ---
   double rel_tol{1e-12};
-  double abs_tol{1e-9};  ///< km, km/s
+  double abs_tol{1e-9};        ///< km, km/s
+  bool sun_third_body{false};  ///< issue 9: "with the Sun as a third body optional" (eraPlan94)
 };
 
 /// Reads, applies overrides ("KEY=VALUE", VALUE as YAML), validates.

@@ -241,6 +241,58 @@ TEST(MarsApproachTest, TableIMeasurementAndCutoffRows) {
               1e-9);
 }
 
+// Why pattern A's 0.5-day measurement row is ~1.6 km, not the seed's 6.2 km (= 0.93 r
+// sigma_theta): with D perpendicular to r_n (the seed's theta_n = 90 deg) the along-track
+// dispersion enters D through cos(gamma) = h / (r V). The oracles: the Monte Carlo slope through
+// trajectories propagated numerically (not through W), and the geometry of the nominal state.
+TEST(MarsApproachTest, PatternAAtHalfDaySeesTheAlongTrackDispersion) {
+  using P = MidcoursePattern;
+  const Table1Row& a = Row(0.5, P::kAlongV);
+  // The slope with theta_n = 90 deg is far below the seed's 0.93 ...
+  EXPECT_LT(a.slope, 0.3);
+  // ... and the Monte Carlo agrees: its slope's standard error with 300 samples is about
+  // scatter / (sigma_D sqrt(n)) = 39 / (107 x 17) = 0.02; 0.07 is 3.3 of them.
+  EXPECT_NEAR(a.slope_mc, a.slope, 0.07);
+  // D perpendicular to V recovers the seed's 0.93 within 10 % ...
+  EXPECT_NEAR(a.slope_perp_v, 0.93, 0.093);
+  // ... at theta = 90 deg + cos(delta_n) asin(h / (r V)) (the angle between r and -V), ...
+  const MarsApproachConfig cfg = SmallConfig();
+  const Vector6d x = BuildMarsApproachNominal(cfg).StateBefore(0.5 * c::kSecondsPerDay);
+  const double h = x.head<3>().cross(x.tail<3>()).norm();
+  const double off = std::asin(h / (x.head<3>().norm() * x.tail<3>().norm()));
+  EXPECT_NEAR(std::cos((a.theta_perp_v_deg) * c::kDegToRad),
+              -std::cos(cfg.delta_n_deg * c::kDegToRad) * std::sin(off), 1e-9);
+  // ... where eq. (5) needs the range: the subtended-angle sigma_r makes the row > 2 x 6.2 km.
+  EXPECT_GT(a.measurement_perp_v_km, 2.0 * 6.2);
+  // At 2.2 days cos(gamma) is 4x smaller and theta_n = 90 deg gives the seed's 0.93 (10 %).
+  EXPECT_NEAR(Row(2.2, P::kAlongV).slope, 0.93, 0.093);
+}
+
+// Sun as a third body (dynamics.sun_third_body): the nominal is the periapsis state propagated
+// back with the Sun, W uses that flow's STM (central differences), the Monte Carlo the same
+// dynamics. Oracles: the Monte Carlo slope (no STM) for pattern B, where the regression is tight
+// (scatter / sigma r_p < 0.06, standard error < 0.5 % with 100 samples; nonlinearity gave 1.2 %
+// two-body): 5 %; and the two-body rows, which the Sun changes little over the 10 days (the
+// tidal gradient mu_S / d^3 ~ 1.4e-14 s^-2 times (10 days)^2 ~ 1e-2 of the STM: 10 %).
+TEST(MarsApproachTest, SunAsThirdBody) {
+  MarsApproachConfig cfg = SmallConfig(100);
+  cfg.sun_third_body = true;
+  const MarsApproachResults sun = RunMarsApproach(cfg);
+  ASSERT_EQ(sun.table1.size(), Results().table1.size());
+  for (std::size_t i = 0; i < sun.table1.size(); ++i) {
+    const Table1Row& s = sun.table1[i];
+    const Table1Row& t = Results().table1[i];
+    EXPECT_TRUE(std::isfinite(s.total_km) && std::isfinite(s.scatter_mc_km));
+    EXPECT_NEAR(s.measurement_km, t.measurement_km, 0.1 * t.measurement_km) << i;
+    EXPECT_NEAR(s.sigma_rp_uncorrected_km, t.sigma_rp_uncorrected_km,
+                0.1 * t.sigma_rp_uncorrected_km)
+        << i;
+    if (s.pattern == MidcoursePattern::kNormalV) {
+      EXPECT_NEAR(s.slope_mc, s.slope, 0.05 * s.slope) << i;
+    }
+  }
+}
+
 // The cut-off row's eq. (3) sensitivity against the r_p gradient along the lambda = 90 deg
 // impulse (independent route: dr_p/dDeltaV = grad_v r_p . u). 1e-3 relative: the eq. (3)
 // central difference over +/-1 km carries the curvature of Delta V(r_p) (~1e-4).
@@ -302,7 +354,16 @@ TEST(MarsApproachTest, CommandWritesReportAndJson) {
                             "cutoff_km", "total_km"}) {
       EXPECT_TRUE(row.contains(key)) << key;
     }
+    // The linear rows do not depend on the Monte Carlo: the JSON equals the run's values.
+    const MidcoursePattern p = row.at("pattern").get<std::string>() == "A"
+                                   ? MidcoursePattern::kAlongV
+                                   : MidcoursePattern::kNormalV;
+    const Table1Row& r = Row(row.at("t_p_days").get<double>(), p);
+    EXPECT_EQ(row.at("measurement_km").get<double>(), r.measurement_km);
+    EXPECT_EQ(row.at("cutoff_km").get<double>(), r.cutoff_km);
+    EXPECT_EQ(row.at("total_km").get<double>(), r.total_km);
   }
+  EXPECT_EQ(j.at("sun_third_body").get<bool>(), false);
   EXPECT_TRUE(std::filesystem::exists(dir / "report" / "tables.md"));
   EXPECT_TRUE(std::filesystem::exists(dir / "report" / "tables.csv"));
   EXPECT_EQ(RunMarsApproachCommand(kConfig, {"guidance.theta_n_deg=200"}, "", ""), 2);

@@ -51,3 +51,50 @@ dynamics:
   # Boost.Odeint RKF78 tolerances (relative; absolute in km, km/s).
   rel_tol: 1.0e-12
   abs_tol: 1.0e-12
+
+# Seed 000 Table 1 "INITIAL ERRORS", RMS at translunar injection, in the injection state's local
+# frame: altitude (radial), range (downrange, in the plane), track (along the orbit normal);
+# uncorrelated. W: deviations of the actual trajectory; P: uncertainties of the estimate.
+initial_errors:
+  deviation_position_mi: [11.92, 2.88, 0.74]
+  uncertainty_position_mi: [0.96, 1.44, 0.37]
+  deviation_velocity_mph: [15.62, 8.88, 10.2]
+  uncertainty_velocity_mph: [7.81, 4.44, 5.1]
+  # Multiplies all of the above (trade studies: 10 for "ten times worse").
+  scale: 1.0
+
+# Seed 000 Table 1 "SYSTEM ERRORS" and the sighting schedule (ours: the seed assumes Battin's
+# navigation without giving a schedule).
+navigation:
+  # Star-horizon sextant angle: sigma^2 = sextant^2 + (horizon / range)^2.
+  sextant_arcsec: 10.0
+  earth_horizon_mi: 1.0
+  moon_horizon_mi: 0.5
+  # One sighting an hour from TLI + 1 h to 1 h before the nominal perigee, none in the hour after
+  # a correction; each against the nearer body's lit horizon with the catalogue star (24 bright
+  # stars) that most reduces the position variance, within the sextant's range and at least
+  # 20 deg from the Sun.
+  sighting_interval_h: 1.0
+  first_sighting_h: 1.0
+  quiet_after_correction_h: 1.0
+  last_sighting_before_perigee_h: 1.0
+  min_star_horizon_deg: 10.0
+  max_star_horizon_deg: 120.0
+  min_sun_angle_deg: 20.0
+  # Velocity-correction errors (1 sigma): magnitude .1 %, angle .1 % read as 1 mrad per axis;
+  # the errors in measuring the correction made: .01 %, .01 % (0.1 mrad).
+  correction_magnitude: 1.0e-3
+  correction_angle_rad: 1.0e-3
+  measurement_magnitude: 1.0e-4
+  measurement_angle_rad: 1.0e-4
+
+# Whole-flight Monte Carlo with the nonlinear laws (the seed ran 5 samples per procedure).
+monte_carlo:
+  samples: 1000
+  seed: 1963
+  # 0: all hardware threads; the results do not depend on it.
+  threads: 0
+
+report:
+  # imperial: mph and statute miles as the seed prints them; si: m/s and km.
+  units: imperial

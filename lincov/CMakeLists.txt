@@ -21,6 +21,9 @@ add_library(lincov_core STATIC
   validation.cc
   circumlunar_config.cc
   circumlunar.cc
+  circumlunar_analysis.cc
+  circumlunar_monte_carlo.cc
+  circumlunar_report.cc
 )
 add_library(lincov::core ALIAS lincov_core)
 # cli.cc (the command line) uses CLI11, header-only.

@@ -67,10 +67,4 @@ struct TimeCoefficientStudy {
 };
 TimeCoefficientStudy StudyTimeCoefficient(const CircumlunarScenario& s);
 
-/// `lincov run CONFIG` for `scenario: circumlunar`: loads, targets, runs the perfect flights of
-/// the configured procedures, writes report files (Markdown, CSV) to out_dir (if not empty) and
-/// JSON to json_path (if not empty; "-" for stdout). Returns 0, 2 on bad input, 1 on failure.
-int RunCircumlunarCommand(const std::string& config_path, const std::vector<std::string>& overrides,
-                          const std::string& out_dir, const std::string& json_path);
-
 }  // namespace lincov

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 
+#include <cmath>
 #include <fstream>
 #include <map>
 #include <set>
@@ -61,6 +62,27 @@ struct Reader {
             double hi, const std::string& what) {
     if (m[key]) *out = Number(m[key], sec + "." + key, lo, hi, what);
   }
+  // A number read by Read() that must be whole.
+  double Integer(const YAML::Node& m, const std::string& path, double v) {
+    if (v != std::floor(v)) {
+      const std::string key = path.substr(path.rfind('.') + 1);
+      throw ConfigError(Where(src, m[key]), path, "expected an integer, found " + Describe(m[key]));
+    }
+    return v;
+  }
+  // A list of three non-negative numbers (altitude, range, track).
+  void Triple(const YAML::Node& m, const std::string& sec, const char* key, double* out, double hi,
+              const std::string& what) {
+    const YAML::Node n = m[key];
+    if (!n) return;
+    const std::string path = sec + "." + key;
+    if (!n.IsSequence() || n.size() != 3) {
+      throw ConfigError(Where(src, n), path,
+                        "expected a list of 3 (altitude, range, track), found " + Describe(n));
+    }
+    for (std::size_t i = 0; i < 3; ++i)
+      out[i] = Number(n[i], fmt::format("{}[{}]", path, i), 0.0, hi, what);
+  }
   std::string Text(const YAML::Node& n, const std::string& path) {
     if (!n.IsScalar())
       throw ConfigError(Where(src, n), path, "expected a string, found " + Describe(n));
@@ -79,7 +101,8 @@ void ApplyOverride(YAML::Node root, const std::string& text) {
     if (!node[path[i].key] || !node[path[i].key].IsMap()) {
       throw ConfigError("--set " + key, path[i].key, "expected an existing section, found none");
     }
-    node = node[path[i].key];
+    YAML::Node child = node[path[i].key];
+    node.reset(child);  // not "node = ...": that assigns through the reference into root
   }
   try {
     node[path.back().key] = YAML::Load(value);
@@ -90,7 +113,9 @@ void ApplyOverride(YAML::Node root, const std::string& text) {
 
 CircumlunarConfig Validate(const YAML::Node& root, const std::string& src) {
   Reader r{src};
-  r.Keys(root, "", {"scenario", "name", "reference", "points", "guidance", "dynamics"});
+  r.Keys(root, "",
+         {"scenario", "name", "reference", "points", "guidance", "initial_errors", "navigation",
+          "monte_carlo", "report", "dynamics"});
   CircumlunarConfig cfg;
   cfg.source_path = src;
   if (!root["scenario"] || r.Text(root["scenario"], "scenario") != "circumlunar") {
@@ -165,6 +190,83 @@ CircumlunarConfig Validate(const YAML::Node& root, const std::string& src) {
         throw ConfigError(Where(src, u), "guidance.time_coefficient_units",
                           "expected one of h/km^2, h/mi^2, s/ft^2, s/km^2, found '" +
                               x.time_coefficient_units + "'");
+      }
+    }
+  }
+  if (const YAML::Node m = root["initial_errors"]) {
+    r.Keys(m, "initial_errors",
+           {"deviation_position_mi", "uncertainty_position_mi", "deviation_velocity_mph",
+            "uncertainty_velocity_mph", "scale"});
+    auto& x = cfg.initial_errors;
+    r.Triple(m, "initial_errors", "deviation_position_mi", x.deviation_position_mi, 1e4,
+             "miles in [0, 1e4]");
+    r.Triple(m, "initial_errors", "uncertainty_position_mi", x.uncertainty_position_mi, 1e4,
+             "miles in [0, 1e4]");
+    r.Triple(m, "initial_errors", "deviation_velocity_mph", x.deviation_velocity_mph, 1e4,
+             "mph in [0, 1e4]");
+    r.Triple(m, "initial_errors", "uncertainty_velocity_mph", x.uncertainty_velocity_mph, 1e4,
+             "mph in [0, 1e4]");
+    r.Read(m, "initial_errors", "scale", &x.scale, 0.0, 1e3, "a factor in [0, 1000]");
+  }
+  if (const YAML::Node m = root["navigation"]) {
+    r.Keys(m, "navigation",
+           {"sextant_arcsec", "earth_horizon_mi", "moon_horizon_mi", "sighting_interval_h",
+            "first_sighting_h", "quiet_after_correction_h", "last_sighting_before_perigee_h",
+            "min_star_horizon_deg", "max_star_horizon_deg", "min_sun_angle_deg",
+            "correction_magnitude", "correction_angle_rad", "measurement_magnitude",
+            "measurement_angle_rad"});
+    auto& x = cfg.navigation;
+    r.Read(m, "navigation", "sextant_arcsec", &x.sextant_arcsec, 1e-3, 3600.0,
+           "arcsec in [0.001, 3600]");
+    r.Read(m, "navigation", "earth_horizon_mi", &x.earth_horizon_mi, 0.0, 100.0,
+           "miles in [0, 100]");
+    r.Read(m, "navigation", "moon_horizon_mi", &x.moon_horizon_mi, 0.0, 100.0, "miles in [0, 100]");
+    r.Read(m, "navigation", "sighting_interval_h", &x.sighting_interval_h, 0.05, 24.0,
+           "h in [0.05, 24]");
+    r.Read(m, "navigation", "first_sighting_h", &x.first_sighting_h, 0.0, 100.0, "h in [0, 100]");
+    r.Read(m, "navigation", "quiet_after_correction_h", &x.quiet_after_correction_h, 0.0, 24.0,
+           "h in [0, 24]");
+    r.Read(m, "navigation", "last_sighting_before_perigee_h", &x.last_sighting_before_perigee_h,
+           0.0, 48.0, "h in [0, 48]");
+    r.Read(m, "navigation", "min_star_horizon_deg", &x.min_star_horizon_deg, 0.0, 180.0,
+           "deg in [0, 180]");
+    r.Read(m, "navigation", "max_star_horizon_deg", &x.max_star_horizon_deg, 0.0, 180.0,
+           "deg in [0, 180]");
+    if (x.max_star_horizon_deg <= x.min_star_horizon_deg) {
+      throw ConfigError(Where(src, m), "navigation.max_star_horizon_deg",
+                        fmt::format("expected more than min_star_horizon_deg ({}), found {}",
+                                    x.min_star_horizon_deg, x.max_star_horizon_deg));
+    }
+    r.Read(m, "navigation", "min_sun_angle_deg", &x.min_sun_angle_deg, 0.0, 90.0, "deg in [0, 90]");
+    r.Read(m, "navigation", "correction_magnitude", &x.correction_magnitude, 0.0, 0.5,
+           "a fraction in [0, 0.5]");
+    r.Read(m, "navigation", "correction_angle_rad", &x.correction_angle_rad, 0.0, 0.5,
+           "rad in [0, 0.5]");
+    r.Read(m, "navigation", "measurement_magnitude", &x.measurement_magnitude, 0.0, 0.5,
+           "a fraction in [0, 0.5]");
+    r.Read(m, "navigation", "measurement_angle_rad", &x.measurement_angle_rad, 0.0, 0.5,
+           "rad in [0, 0.5]");
+  }
+  if (const YAML::Node m = root["monte_carlo"]) {
+    r.Keys(m, "monte_carlo", {"samples", "seed", "threads"});
+    auto& x = cfg.monte_carlo;
+    double v = x.samples;
+    r.Read(m, "monte_carlo", "samples", &v, 0.0, 1e6, "an integer in [0, 1e6]");
+    x.samples = static_cast<int>(r.Integer(m, "monte_carlo.samples", v));
+    v = static_cast<double>(x.seed);
+    r.Read(m, "monte_carlo", "seed", &v, 0.0, 4294967295.0, "an integer in [0, 2^32)");
+    x.seed = static_cast<std::uint64_t>(r.Integer(m, "monte_carlo.seed", v));
+    v = x.threads;
+    r.Read(m, "monte_carlo", "threads", &v, 0.0, 256.0, "an integer in [0, 256]");
+    x.threads = static_cast<int>(r.Integer(m, "monte_carlo.threads", v));
+  }
+  if (const YAML::Node m = root["report"]) {
+    r.Keys(m, "report", {"units"});
+    if (m["units"]) {
+      cfg.report_units = r.Text(m["units"], "report.units");
+      if (cfg.report_units != "imperial" && cfg.report_units != "si") {
+        throw ConfigError(Where(src, m["units"]), "report.units",
+                          "expected imperial or si, found '" + cfg.report_units + "'");
       }
     }
   }

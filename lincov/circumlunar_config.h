@@ -4,6 +4,7 @@
 // Errors are lincov::ConfigError with the one-line message of config_loader.h:
 //   FILE:LINE:COLUMN: KEY.PATH: expected WHAT, found WHAT
 // Overrides "KEY.PATH=VALUE" are applied to the YAML tree before validation.
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -40,12 +41,58 @@ struct CircumlunarGuidanceConfig {
   double reentry_speed_ratio{16.0};
 };
 
+/// Seed 000 Table 1 "INITIAL ERRORS" (RMS, at translunar injection), in the local frame of the
+/// injection state: altitude (radial), range (in the orbit plane, perpendicular to radial, along
+/// the motion), track (along the orbit normal). Uncorrelated. Position: statute miles;
+/// velocity: mph.
+struct CircumlunarInitialErrorsConfig {
+  double deviation_position_mi[3]{11.92, 2.88, 0.74};   ///< W: altitude, range, track
+  double uncertainty_position_mi[3]{0.96, 1.44, 0.37};  ///< P: altitude, range, track
+  double deviation_velocity_mph[3]{15.62, 8.88, 10.2};  ///< W
+  double uncertainty_velocity_mph[3]{7.81, 4.44, 5.1};  ///< P
+  /// Multiplies every Table 1 initial error (trade studies: "ten times worse").
+  double scale{1.0};
+};
+
+/// Seed 000 Table 1 "SYSTEM ERRORS" and our sighting schedule (see configs/levine1963.yaml).
+struct CircumlunarNavigationConfig {
+  double sextant_arcsec{10.0};           ///< sextant angle error, 1 sigma
+  double earth_horizon_mi{1.0};          ///< Earth horizon uncertainty, 1 sigma
+  double moon_horizon_mi{0.5};           ///< Moon horizon uncertainty, 1 sigma
+  double sighting_interval_h{1.0};       ///< one star-horizon sighting every this
+  double first_sighting_h{1.0};          ///< after TLI
+  double quiet_after_correction_h{1.0};  ///< no sighting within this after a correction
+  double last_sighting_before_perigee_h{1.0};
+  double min_star_horizon_deg{10.0};  ///< usable star-horizon angles (sextant range)
+  double max_star_horizon_deg{120.0};
+  double min_sun_angle_deg{20.0};  ///< no star this close to the Sun (glare)
+  /// Velocity-correction errors: magnitude (fraction) and pointing (rad per axis), 1 sigma;
+  /// the seed's ".1 %" angle read as 1 mrad.
+  double correction_magnitude{1e-3};
+  double correction_angle_rad{1e-3};
+  /// Errors in measuring the correction made (the seed's ".01 %", ".01 %").
+  double measurement_magnitude{1e-4};
+  double measurement_angle_rad{1e-4};
+};
+
+struct CircumlunarMonteCarloConfig {
+  int samples{1000};
+  std::uint64_t seed{1963};
+  int threads{0};  ///< 0: all hardware threads (results do not depend on it)
+};
+
 struct CircumlunarConfig {
   std::string source_path;
   std::string name;
   CircumlunarReferenceConfig reference;
   CircumlunarPointsConfig points;
   CircumlunarGuidanceConfig guidance;
+  CircumlunarInitialErrorsConfig initial_errors;
+  CircumlunarNavigationConfig navigation;
+  CircumlunarMonteCarloConfig monte_carlo;
+  /// Report tables in "imperial" (mph, statute miles, as the seed prints them) or "si" (m/s,
+  /// km). results.json always carries the imperial keys of the issue.
+  std::string report_units{"imperial"};
   double rel_tol{1e-12};
   double abs_tol{1e-12};
 };

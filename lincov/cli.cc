@@ -18,7 +18,7 @@
 #include <thread>
 #include <vector>
 
-#include "lincov/circumlunar.h"
+#include "lincov/circumlunar_report.h"
 #include "lincov/config_loader.h"
 #include "lincov/lunar_return.h"
 #include "lincov/lunar_return_report.h"

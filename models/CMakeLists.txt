@@ -13,6 +13,7 @@ add_library(lincov_models STATIC
   approach_guidance.cc
   mars_dynamics.cc
   circumlunar_guidance.cc
+  star_horizon.cc
 )
 add_library(lincov::models ALIAS lincov_models)
 target_include_directories(lincov_models PUBLIC ${PROJECT_SOURCE_DIR})

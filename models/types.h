@@ -17,5 +17,7 @@ using Matrix36d = Eigen::Matrix<double, 3, 6>;
 using Matrix63d = Eigen::Matrix<double, 6, 3>;
 using Matrix64d = Eigen::Matrix<double, 6, 4>;
 using Matrix46d = Eigen::Matrix<double, 4, 6>;
+using RowVector6d = Eigen::Matrix<double, 1, 6>;
+using Matrix12d = Eigen::Matrix<double, 12, 12>;
 
 }  // namespace lincov

@@ -217,6 +217,19 @@ ceres::Solver::Summary Solve(const Shooter& shooter, std::array<double, 4>* u,
   ceres::Problem problem;
   auto* cost = new ShootingCost(shooter, *u, free, residuals, guess);
   problem.AddResidualBlock(cost, nullptr, p.data());
+  // A guess stage may start where the trajectory is undefined (e.g. no perilune): that is an
+  // expected outcome, reported as a failed stage, without Ceres logging an error for it.
+  {
+    std::vector<double> r(residuals);
+    const double* params[] = {p.data()};
+    if (!cost->Evaluate(params, r.data(), nullptr)) {
+      ceres::Solver::Summary failed;
+      failed.termination_type = ceres::FAILURE;
+      failed.final_cost = std::numeric_limits<double>::infinity();
+      failed.message = "the starting point does not evaluate";
+      return failed;
+    }
+  }
   ceres::Solver::Options options;
   options.linear_solver_type = ceres::DENSE_QR;
   options.max_num_iterations = 60;

@@ -65,5 +65,38 @@ TEST(CircumlunarConfig, RejectsUnknownKey) {
   }
 }
 
+TEST(CircumlunarConfig, OverrideChangesOneKeyAndKeepsTheRest) {
+  // Regression: the override walk once assigned through a yaml-cpp reference and replaced the
+  // whole tree with the section.
+  const CircumlunarConfig cfg = LoadCircumlunarConfig(
+      "configs/levine1963.yaml", {"initial_errors.scale=0.1", "monte_carlo.samples=7"});
+  EXPECT_EQ(cfg.initial_errors.scale, 0.1);
+  EXPECT_EQ(cfg.monte_carlo.samples, 7);
+  EXPECT_EQ(cfg.reference.perilune_altitude_km, 150.0);
+  EXPECT_EQ(cfg.initial_errors.deviation_velocity_mph[0], 15.62);
+}
+
+TEST(CircumlunarConfig, RejectsBadNumbers) {
+  const std::string base = "scenario: circumlunar\n";
+  auto message = [&](const std::string& text) {
+    try {
+      LoadCircumlunarConfigFromString(base + text, "x.yaml");
+    } catch (const ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(message("monte_carlo:\n  samples: 2.5\n")
+                .find("monte_carlo.samples: expected an "
+                      "integer"),
+            std::string::npos);
+  EXPECT_NE(message("initial_errors:\n  deviation_position_mi: [1, 2]\n")
+                .find("initial_errors.deviation_position_mi: expected a list of 3"),
+            std::string::npos);
+  EXPECT_NE(message("navigation:\n  min_star_horizon_deg: 50\n  max_star_horizon_deg: 40\n")
+                .find("navigation.max_star_horizon_deg"),
+            std::string::npos);
+}
+
 }  // namespace
 }  // namespace lincov

@@ -49,6 +49,10 @@ constexpr double kVinfLoKms = 0.05, kVinfHiKms = 30.0;
 constexpr double kRpStepKm = 1.0;
 /// Figure 6 abscissae: time to periapsis, days.
 constexpr double kFig6FirstDays = 0.1, kFig6LastDays = 3.0, kFig6StepDays = 0.05;
+/// Figure 18 curves: plane changes, deg. They bracket the Monte Carlo's RMS plane tilts (0.15 deg
+/// for pattern A, 0.22 deg for B with the seed's errors) so the points and the curves share the
+/// plot.
+constexpr double kFig18PlaneChangeDeg[] = {0.1, 0.2, 0.4};
 /// Figure 3 abscissae: angle B, deg.
 constexpr double kFig3FirstDeg = 2.0, kFig3LastDeg = 178.0, kFig3StepDeg = 1.0;
 /// The delta_n sweep for plane control covers 90 +/- this, deg.
@@ -615,10 +619,14 @@ MarsApproachResults RunMarsApproach(const MarsApproachConfig& cfg) {
     pc.dv_pc_rms_mps = std::sqrt(ssdv / cfg.samples) * kMpsPerKms;
     res.plane.push_back(pc);
 
-    // Samples for the figures (Table I direction and the plane direction).
+    // Samples for the figures (Table I direction, the plane direction, and Figs. 7-8: in the
+    // nominal plane perpendicular to r_n, and that rotated kFig8RotationDeg in the plane).
     std::vector<ScatterSample> pts;
     const Vector3d l_rp =
         DeviationDirection(xs, cfg.theta_n_deg * c::kDegToRad, cfg.delta_n_deg * c::kDegToRad);
+    const Vector3d l_perp_r = DeviationDirection(xs, c::kPi / 2, 0.0);
+    const Vector3d l_rotated =
+        DeviationDirection(xs, c::kPi / 2 + kFig8RotationDeg * c::kDegToRad, 0.0);
     for (int k = 0; k < cfg.samples; ++k) {
       const Vector6d& xa = mc[pi][k].x[js];
       ScatterSample q;
@@ -627,9 +635,42 @@ MarsApproachResults RunMarsApproach(const MarsApproachConfig& cfg) {
       q.di_deg = (models::Inclination(xa) - models::Inclination(xs)) * c::kRadToDeg;
       q.d_plane_km = models::DeviationFromPositions(l_plane, xa.head<3>(), xs.head<3>());
       q.dv_eq3_mps = ApproachDeltaVEq3(xa, lambda, nom.rp_km, mu).lesser * kMpsPerKms;
+      q.gamma_deg = models::FlightPathAngle(xa) * c::kRadToDeg;
+      q.d_perp_r_km = models::DeviationFromPositions(l_perp_r, xa.head<3>(), xs.head<3>());
+      q.d_rotated_km = models::DeviationFromPositions(l_rotated, xa.head<3>(), xs.head<3>());
       pts.push_back(q);
     }
     res.samples.push_back(std::move(pts));
+
+    // Figs. 13 and 18 at every evaluation time: D perpendicular to r_n in the nominal plane
+    // (theta_n = 90 deg, delta_n = 0, the seed's Fig. 13) against dr_p of the osculating conic,
+    // and the plane change from the perturbed to the nominal orbit plane.
+    std::vector<DeviationAtTime> by_time;
+    std::vector<PlaneChangeAtTime> plane_by_time;
+    for (std::size_t j = 0; j < eval.size(); ++j) {
+      const Vector6d xn = nominal_at(eval[j]);
+      const Vector3d l = DeviationDirection(xn, c::kPi / 2, 0.0);
+      const Vector3d hn = xn.head<3>().cross(xn.tail<3>()).normalized();
+      const double rp_n = PeriapsisRadiusT(xn, mu);
+      DeviationAtTime dt;
+      dt.t_p_days = eval[j] / kDay;
+      double ss_tilt = 0, ss_dv = 0;
+      for (int k = 0; k < cfg.samples; ++k) {
+        const Vector6d& xa = mc[pi][k].x[j];
+        dt.d_km.push_back(models::DeviationFromPositions(l, xa.head<3>(), xn.head<3>()));
+        dt.drp_km.push_back(PeriapsisRadiusT(xa, mu) - rp_n);
+        const Vector3d ha = xa.head<3>().cross(xa.tail<3>()).normalized();
+        const double phi = std::atan2(ha.cross(hn).norm(), ha.dot(hn));
+        const double dv = models::PlaneChangeDeltaV(xa.tail<3>().norm(), phi).dv;
+        ss_tilt += phi * phi;
+        ss_dv += dv * dv;
+      }
+      by_time.push_back(std::move(dt));
+      plane_by_time.push_back({eval[j] / kDay, std::sqrt(ss_tilt / cfg.samples) * c::kRadToDeg,
+                               std::sqrt(ss_dv / cfg.samples) * kMpsPerKms});
+    }
+    res.deviation_at_times.push_back(std::move(by_time));
+    res.plane_change_at_times.push_back(std::move(plane_by_time));
   }
 
   // --- Figure 6 ---
@@ -637,6 +678,17 @@ MarsApproachResults RunMarsApproach(const MarsApproachConfig& cfg) {
     res.fig6_t_days.push_back(t);
     res.fig6_dv_per_km_mps.push_back(DvPerKm(nom.StateBefore(t * kDay), lambda, nom.rp_km, mu) *
                                      kMpsPerKms);
+  }
+
+  // --- Figure 18: Delta V_pc on the nominal for fixed plane changes, on Fig. 6's time grid ---
+  res.fig18_phi_deg.assign(std::begin(kFig18PlaneChangeDeg), std::end(kFig18PlaneChangeDeg));
+  for (double phi_deg : res.fig18_phi_deg) {
+    std::vector<double> dv;
+    for (double t : res.fig6_t_days) {
+      const double v = nom.StateBefore(t * kDay).tail<3>().norm();
+      dv.push_back(models::PlaneChangeDeltaV(v, phi_deg * c::kDegToRad).dv * kMpsPerKms);
+    }
+    res.fig18_dv_pc_mps.push_back(std::move(dv));
   }
 
   // --- Range determination 5 days from Earth (transfer geometry) ---
@@ -892,8 +944,26 @@ std::vector<Table> MakeTables(const MarsApproachConfig& cfg, const MarsApproachR
   return tables;
 }
 
-std::vector<reports::Figure> MakeFigures(const MarsApproachConfig& cfg,
-                                         const MarsApproachResults& res) {
+/// The least-squares line through (d, y) drawn from min(d) to max(d) (the seed's lines "faired
+/// through the data points"); slope_out receives its slope.
+reports::Series FittedLineSeries(const std::vector<double>& d, const std::vector<double>& y,
+                                 const std::string& name, double* slope_out) {
+  const double k = FitLine(d, y).first;
+  double md = 0, my = 0;
+  for (std::size_t i = 0; i < d.size(); ++i) md += d[i] / d.size(), my += y[i] / d.size();
+  const double dmin = *std::min_element(d.begin(), d.end());
+  const double dmax = *std::max_element(d.begin(), d.end());
+  if (slope_out) *slope_out = k;
+  return {name,
+          {dmin, dmax},
+          {my + k * (dmin - md), my + k * (dmax - md)},
+          reports::SeriesStyle::kLines};
+}
+
+}  // namespace
+
+std::vector<reports::Figure> MakeMarsApproachFigures(const MarsApproachConfig& cfg,
+                                                     const MarsApproachResults& res) {
   std::vector<reports::Figure> figs;
   for (std::size_t pi = 0; pi < res.samples.size(); ++pi) {
     const std::string p = PatternName(res.sweeps[pi].pattern);
@@ -984,8 +1054,83 @@ std::vector<reports::Figure> MakeFigures(const MarsApproachConfig& cfg,
     f3.markers.push_back({res.range.b_moon_deg, "B on the transfer"});
     figs.push_back(f3);
   }
+
+  // Figs. 7 and 8: gamma vs D for pattern A (the seed's Figs. 7-11 have the midcourse errors
+  // along V), D perpendicular to r_n in the nominal plane and that direction rotated.
+  for (std::size_t pi = 0; pi < res.samples.size(); ++pi) {
+    if (res.sweeps[pi].pattern != MidcoursePattern::kAlongV) continue;
+    for (int which = 0; which < 2; ++which) {
+      std::vector<double> d, gamma;
+      for (const auto& q : res.samples[pi]) {
+        d.push_back(which == 0 ? q.d_perp_r_km : q.d_rotated_km);
+        gamma.push_back(q.gamma_deg);
+      }
+      const double scatter = FitLine(d, gamma).second;
+      double k = 0;
+      reports::Series line = FittedLineSeries(d, gamma, "", &k);
+      line.name = fmt::format("fitted line, slope {:.4g} deg/km", k);
+      reports::Figure f;
+      f.name = which == 0 ? "fig7_gamma_vs_D" : "fig8_gamma_vs_D_rotated";
+      f.title = fmt::format(
+          "Seed 003 Fig. {}: γ vs D (θn = {:g}°, δn = 0°, T_p = {:g} day, A); scatter {:.4f}°",
+          which == 0 ? 7 : 8, which == 0 ? 90.0 : 90.0 + kFig8RotationDeg, cfg.sweep_t_p_days,
+          scatter);
+      f.x = {"D", "km"};
+      f.y = {"Flight-path angle γ", "deg"};
+      f.series.push_back({"perturbed trajectories", d, gamma, reports::SeriesStyle::kPoints});
+      f.series.push_back(line);
+      figs.push_back(f);
+    }
+  }
+
+  // Fig. 13: dr_p vs D (theta_n = 90 deg, delta_n = 0) at each measurement time.
+  for (std::size_t pi = 0; pi < res.deviation_at_times.size(); ++pi) {
+    const std::string p = PatternName(res.sweeps[pi].pattern);
+    reports::Figure f;
+    f.name = "fig13_rp_vs_D_times_" + p;
+    f.title = fmt::format(
+        "Seed 003 Fig. 13: effect of measurement time on D (θn = 90°, δn = 0°, pattern {})", p);
+    f.x = {"D", "km"};
+    f.y = {"Δr_p", "km"};
+    for (const DeviationAtTime& dt : res.deviation_at_times[pi]) {
+      f.series.push_back({fmt::format("T_p = {:g} days", dt.t_p_days), dt.d_km, dt.drp_km,
+                          reports::SeriesStyle::kPoints});
+    }
+    for (const DeviationAtTime& dt : res.deviation_at_times[pi]) {
+      double k = 0;
+      reports::Series line = FittedLineSeries(dt.d_km, dt.drp_km, "", &k);
+      line.name = fmt::format("fit, T_p = {:g} days, slope {:.3f}", dt.t_p_days, k);
+      f.series.push_back(line);
+    }
+    figs.push_back(f);
+  }
+
+  // Fig. 18: Delta V_pc vs time to periapsis, curves for fixed plane changes on the nominal and
+  // the Monte Carlo's RMS at the measurement times.
+  reports::Figure f18;
+  f18.name = "fig18_plane_change_dv";
+  f18.title = "Seed 003 Fig. 18: plane-change ΔV_pc = 2 V sin(φ/2) (appendix)";
+  f18.x = {"Time to periapsis", "days"};
+  f18.y = {"ΔV_pc", "m/s"};
+  for (std::size_t i = 0; i < res.fig18_phi_deg.size(); ++i) {
+    f18.series.push_back({fmt::format("φ = {:g}°, nominal V", res.fig18_phi_deg[i]),
+                          res.fig6_t_days, res.fig18_dv_pc_mps[i], reports::SeriesStyle::kLines});
+  }
+  for (std::size_t pi = 0; pi < res.plane_change_at_times.size(); ++pi) {
+    std::vector<double> t, dv;
+    for (const PlaneChangeAtTime& pc : res.plane_change_at_times[pi]) {
+      t.push_back(pc.t_p_days);
+      dv.push_back(pc.rms_dv_pc_mps);
+    }
+    f18.series.push_back(
+        {fmt::format("Monte Carlo RMS, pattern {}", PatternName(res.sweeps[pi].pattern)), t, dv,
+         reports::SeriesStyle::kLinesPoints});
+  }
+  figs.push_back(f18);
   return figs;
 }
+
+namespace {
 
 nlohmann::json ResultsToJson(const MarsApproachConfig& cfg, const MarsApproachResults& res) {
   nlohmann::json j;
@@ -1074,7 +1219,7 @@ int RunMarsApproachCommand(const std::string& config_path,
     std::cout << reports::ToMarkdown(tables);
     const std::string json = DumpJson(ResultsToJson(cfg, res));
     if (!out_dir.empty()) {
-      const std::vector<reports::Figure> figs = MakeFigures(cfg, res);
+      const std::vector<reports::Figure> figs = MakeMarsApproachFigures(cfg, res);
       const bool have_gnuplot = reports::GnuplotAvailable();
       reports::WriteReportDirectory(out_dir, [&](reports::ReportDirectory& dir) {
         dir.Write("tables.md", reports::ToMarkdown(tables));

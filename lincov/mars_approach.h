@@ -14,6 +14,7 @@
 
 #include "lincov/mars_approach_config.h"
 #include "models/types.h"
+#include "reports/figure.h"
 
 namespace lincov {
 
@@ -162,7 +163,35 @@ struct RangeDetermination {
 
 /// Monte Carlo points at the sweep T_p (for the figures).
 struct ScatterSample {
-  double d_km, drp_km, di_deg, d_plane_km, dv_eq3_mps;
+  double d_km;          ///< D at the config's (theta_n, delta_n), km (Figs. 9-11)
+  double drp_km;        ///< r_p - nominal r_p, km
+  double di_deg;        ///< inclination change, deg (Figs. 16-17)
+  double d_plane_km;    ///< D at theta_n = delta_n = 90 deg, km
+  double dv_eq3_mps;    ///< eq. (3) Delta V, lesser root, m/s
+  double gamma_deg;     ///< flight-path angle of the perturbed trajectory, deg (Figs. 7-8)
+  double d_perp_r_km;   ///< D in the nominal plane perpendicular to r_n (theta_n = 90, delta_n = 0)
+  double d_rotated_km;  ///< D with that direction rotated kFig8RotationDeg in the plane (Fig. 8)
+};
+
+/// Fig. 8: the deviation direction of Fig. 7 rotated this much in the nominal orbital plane
+/// (theta_n = 90 deg + this, delta_n = 0). The seed: "its direction has been changed 2 deg in the
+/// nominal orbital plane"; it gives no sign, we increase theta_n.
+inline constexpr double kFig8RotationDeg = 2.0;
+
+/// Fig. 13: D (theta_n = 90 deg, delta_n = 0) and dr_p of every Monte Carlo trajectory at one
+/// measurement time (one of guidance.t_p_days or sweep.t_p_days).
+struct DeviationAtTime {
+  double t_p_days{0.0};
+  std::vector<double> d_km;    ///< one per sample
+  std::vector<double> drp_km;  ///< one per sample
+};
+
+/// Fig. 18 (appendix): the plane change of the Monte Carlo trajectories at one time: RMS angle
+/// phi between the perturbed and nominal orbit planes and RMS Delta V_pc = 2 V sin(phi/2).
+struct PlaneChangeAtTime {
+  double t_p_days{0.0};
+  double rms_tilt_deg{0.0};
+  double rms_dv_pc_mps{0.0};
 };
 
 struct MarsApproachResults {
@@ -173,10 +202,27 @@ struct MarsApproachResults {
   RangeDetermination range;
   std::vector<std::vector<ScatterSample>> samples;  ///< per pattern
   std::vector<double> fig6_t_days, fig6_dv_per_km_mps;
+  /// Fig. 13: per pattern, per evaluation time (decreasing T_p).
+  std::vector<std::vector<DeviationAtTime>> deviation_at_times;
+  /// Fig. 18: per pattern, per evaluation time (decreasing T_p).
+  std::vector<std::vector<PlaneChangeAtTime>> plane_change_at_times;
+  /// Fig. 18 curves: Delta V_pc (m/s) on the nominal for plane changes fig18_phi_deg[i], at the
+  /// times fig6_t_days: fig18_dv_pc_mps[i][k].
+  std::vector<double> fig18_phi_deg;
+  std::vector<std::vector<double>> fig18_dv_pc_mps;
 };
 
-/// Runs the whole analysis (Monte Carlo with config.samples, config.seed; deterministic).
+/// Runs the whole analysis (Monte Carlo with config.samples, config.seed; deterministic). Sample
+/// k of pattern p (0 = A, 1 = B) draws, from std::mt19937_64 seeded with std::seed_seq{seed low
+/// 32 bits, seed high 32 bits, p, k}, three std::normal_distribution(0, 1) values in this order:
+/// the Delta V magnitude error, the in-plane and the out-of-plane pointing errors (so a sample
+/// does not depend on the number of samples, and tests can redraw it).
 MarsApproachResults RunMarsApproach(const MarsApproachConfig& config);
+
+/// The report's figures (figures/NAME.svg): Figs. 3, 6, 7, 8, 9-12, 13, 16-17, 18 and the
+/// Table II sweeps, from the results alone (no recomputation; deterministic).
+std::vector<reports::Figure> MakeMarsApproachFigures(const MarsApproachConfig& config,
+                                                     const MarsApproachResults& results);
 
 /// `lincov run` for `scenario: mars_approach`: loads config_path with overrides, runs, prints a
 /// summary, writes the report directory out_dir (tables.md, tables.csv, results.json,

@@ -4,7 +4,8 @@
 //   (b) the engine for one case and law (RunLinearCovariance, case 1b)
 //   (c) RunLunarReturn: 8 cases x 2 laws with the entry phase (App. D, 1000 samples per law)
 //   (d) one validation sample (both laws) and RunValidation of 1000 samples (case 1b)
-// and the growth of (a), (b) and (d) with the number of observations (40, 400, 4000).
+// and the growth of (a), (b) and (d) with the number of observations (40, 400, 4000);
+//   (e) the circumlunar linear analysis, one Monte Carlo sample, 1000 samples (1 and 2 threads).
 //
 // Run (Release):
 //   build/bench/lincov_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
@@ -15,6 +16,7 @@
 #include <memory>
 #include <string>
 
+#include "lincov/circumlunar_monte_carlo.h"
 #include "lincov/config_loader.h"
 #include "lincov/engine.h"
 #include "lincov/guidance_law.h"
@@ -126,6 +128,66 @@ void BM_Validation1000(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_Validation1000)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+}  // namespace
+}  // namespace lincov
+
+namespace lincov {
+namespace {
+
+// (e) The circumlunar scenario (seed 000): the linear analysis of one procedure (sighting plan
+// given), one whole-flight Monte Carlo sample with the nonlinear laws and the EKF, and the
+// 1000-sample Monte Carlo of one procedure.
+const std::string kCircumlunarConfig = std::string(LINCOV_SOURCE_DIR) + "/configs/levine1963.yaml";
+
+struct CircumlunarBench {
+  CircumlunarScenario s;
+  InitialCovariances ic;
+  std::vector<Sighting> plan;
+  CircumlunarLinear linear;
+};
+const CircumlunarBench& Circumlunar() {
+  static const CircumlunarBench b = [] {
+    CircumlunarBench x{
+        BuildCircumlunarScenario(LoadCircumlunarConfig(kCircumlunarConfig)), {}, {}, {}};
+    x.ic = CircumlunarInitialCovariances(x.s);
+    x.plan = PlanSightings(x.s, x.ic);
+    x.linear = AnalyseCircumlunarLinear(x.s, "3", x.ic, x.plan);
+    return x;
+  }();
+  return b;
+}
+
+void BM_CircumlunarLinear(benchmark::State& state) {
+  const CircumlunarBench& b = Circumlunar();
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(AnalyseCircumlunarLinear(b.s, "3", b.ic, b.plan));
+  }
+}
+BENCHMARK(BM_CircumlunarLinear)->Unit(benchmark::kMillisecond);
+
+void BM_CircumlunarSample(benchmark::State& state) {
+  const CircumlunarBench& b = Circumlunar();
+  std::uint64_t i = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(FlyCircumlunarSample(b.s, "3", b.ic, b.plan, b.linear, 1963, i++));
+  }
+}
+BENCHMARK(BM_CircumlunarSample)->Unit(benchmark::kMillisecond);
+
+void BM_CircumlunarMonteCarlo1000(benchmark::State& state) {
+  const CircumlunarBench& b = Circumlunar();
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(RunCircumlunarMonteCarlo(b.s, "3", b.ic, b.plan, b.linear, 1000, 1963,
+                                                      static_cast<int>(state.range(0)), false));
+  }
+}
+BENCHMARK(BM_CircumlunarMonteCarlo1000)
+    ->Arg(1)
+    ->Arg(2)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(1);
 
 }  // namespace
 }  // namespace lincov

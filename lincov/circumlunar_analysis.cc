@@ -286,6 +286,9 @@ CircumlunarLinear AnalyseCircumlunarLinear(const CircumlunarScenario& s, const s
       const Matrix6d Sx = sum * Sigma * sum.transpose();
       const Matrix3d Cg = G * Sx * G.transpose();
       out.C[k] = Cg;
+      out.w_position_before_mi[k] =
+          std::sqrt(Sigma.topLeftCorner<3, 3>().trace()) / c::kKmPerStatuteMile;
+      out.w_velocity_before_mph[k] = std::sqrt(Sigma.block<3, 3>(3, 3).trace()) * kMphPerKms;
       const Vector3d dv = out.nominal.dv[k];
       const Matrix3d M = dv * dv.transpose() + Cg;
       out.perfect_mph[k] = dv.norm() * kMphPerKms;

@@ -113,6 +113,10 @@ struct CircumlunarLinear {
   /// Covariance of the commanded correction about its nominal, G Sx G^T (3x3, km^2/s^2).
   std::array<Matrix3d, kCircumlunarPoints> C{};
   std::array<double, kCircumlunarPoints> perfect_mph{};
+  /// RSS position (mi) and velocity (mph) dispersion of the actual state (W) just before each
+  /// correction.
+  std::array<double, kCircumlunarPoints> w_position_before_mi{};
+  std::array<double, kCircumlunarPoints> w_velocity_before_mph{};
   std::array<double, kCircumlunarPoints> rms_mph{};
   double total_rms_mph{0.0};    ///< sum of the RMS corrections (see the report note)
   double last_event_time{0.0};  ///< the last sighting, TDB s: the terminal expansion point

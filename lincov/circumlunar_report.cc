@@ -120,8 +120,8 @@ CircumlunarResults RunCircumlunar(const CircumlunarScenario& s, bool progress) {
     const Matrix3d L = llt.matrixL();
     int below = 0;
     double ms_below = 0.0;  // sum of |dv_3|^2 (mph^2) over the draws below the threshold
+    SampleStream rng(cfg.monte_carlo.seed, 0, kRuleStreamTag);  // one stream: serial loop
     for (int i = 0; i < kRuleDraws; ++i) {
-      SampleStream rng(cfg.monte_carlo.seed, static_cast<std::uint64_t>(i), kRuleStreamTag);
       const Vector3d z(rng.Normal(), rng.Normal(), rng.Normal());
       const double m = (mean + L * z).norm() * kMphPerKms;
       if (m < sides.threshold_mph) {
@@ -344,7 +344,9 @@ std::vector<reports::Table> CircumlunarTables(const CircumlunarScenario& s,
                    {"MC 95% lo", u.speed_unit, 2},
                    {"MC 95% hi", u.speed_unit, 2},
                    {"Seed runs 1-5", u.speed_unit, 0},
-                   {"Seed RMS of 5", u.speed_unit, 1}};
+                   {"Seed RMS of 5", u.speed_unit, 1},
+                   {"W position before", u.dist_unit, 1},
+                   {"W velocity before", u.speed_unit, 2}};
       double perfect_total = 0.0;
       for (int k = 0; k < kCircumlunarPoints; ++k) {
         perfect_total += lin.perfect_mph[k];
@@ -365,6 +367,8 @@ std::vector<reports::Table> CircumlunarTables(const CircumlunarScenario& s,
         } else {
           cells.insert(cells.end(), 2, reports::Cell{});
         }
+        cells.push_back(Num(lin.w_position_before_mi[k] * u.dist));
+        cells.push_back(Num(lin.w_velocity_before_mph[k] * u.speed));
         t.AddRow(std::to_string(k + 1), std::move(cells));
       }
       std::vector<reports::Cell> total = {Text("sum of RMS"), Num(perfect_total * u.speed),
@@ -381,6 +385,7 @@ std::vector<reports::Table> CircumlunarTables(const CircumlunarScenario& s,
       } else {
         total.insert(total.end(), 2, reports::Cell{});
       }
+      total.insert(total.end(), 2, reports::Cell{});
       t.AddRow("Total", std::move(total));
       if (p.mc) {
         t.notes.push_back(fmt::format(

@@ -38,10 +38,13 @@ guidance:
   procedures: ["1", "2", "3", "4", "rule"]
   # Sec. 8 rule: position guidance to point 4 if it costs less than this, else perilune guidance.
   rule_threshold_mph: 20.0
-  # Sec. 7's empirical Delta t_p = 16e-10 r_o (r_p - r'_p). Units: hours and statute miles
-  # (2.22e-6 s/km^2), the closest of the plausible unit systems to the conic's
-  # (d t_p/d r_p)/r_o on our return leg (1.9e-5 ... 2.4e-5 s/km^2 at points 4-6; s/ft^2 would
-  # be 1.7e-2, 780 times too large). It is still 10x below the conic value: see the notes.
+  # Sec. 7's empirical Delta t_p = 16e-10 r_o (r_p - r'_p): "the change in perigee time due to
+  # the correction". Units: hours and statute miles (2.22e-6 s/km^2). Measured on our reference
+  # (report table "time_coefficient"): the perigee-time change the law's own correction makes,
+  # per unit of achieved r_p change and of r_o, is 2.24e-6, 2.22e-6, 2.52e-6 s/km^2 at points
+  # 4, 5, 6; h/km^2 would be 5.8e-6 and s/ft^2 1.7e-2. (The conic family's d t_p / d r_p at a
+  # fixed central angle is 10x larger: the insensitive-direction projection of step 4 removes
+  # most of that time change.)
   time_coefficient: 16.0e-10
   time_coefficient_units: "h/mi^2"
   # Sec. 5: re-entry at circular speed, "sixteen times as fast as a point fixed to the earth".

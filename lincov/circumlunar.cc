@@ -167,6 +167,24 @@ TimeCoefficientStudy StudyTimeCoefficient(const CircumlunarScenario& s) {
     };
     out.r0_km[i] = r0.norm();
     out.k_conic_s_per_km2[i] = (t_of(kStepKm) - t_of(-kStepKm)) / (2.0 * kStepKm) / r0.norm();
+    // The law's own correction: +-10 km of desired perigee radius (the achieved change is
+    // linear in it to ~1e-3 on this scale; the event finder's 1e-9 s is negligible).
+    constexpr double kLawStepKm = 10.0;
+    auto flown = [&](double dr, double* rp_flown) {
+      models::PerigeeTarget target = s.perigee_target;
+      target.r_p += dr;
+      Vector6d y = x;
+      y.tail<3>() += models::PerigeeGuidance(t, x, target, models::PerigeeVariant::kOriginal,
+                                             s.guidance_dynamics);
+      const auto rv = [](double, const Vector6d& z) { return z.head<3>().dot(z.tail<3>()); };
+      const auto tp = s.dynamics.propagator->FindEvent(t, y, ref.perigee_time + 86400.0, rv);
+      if (!tp) throw std::runtime_error("time-coefficient study: no perigee");
+      *rp_flown = s.dynamics.propagator->Propagate(t, y, *tp).head<3>().norm();
+      return *tp;
+    };
+    double rp_plus = 0.0, rp_minus = 0.0;
+    const double dt = flown(kLawStepKm, &rp_plus) - flown(-kLawStepKm, &rp_minus);
+    out.k_law_s_per_km2[i] = dt / (rp_plus - rp_minus) / r0.norm();
   }
   return out;
 }

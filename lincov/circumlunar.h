@@ -61,9 +61,13 @@ PerfectRun RunPerfect(const CircumlunarScenario& s, const std::string& id);
 
 /// Sec. 7's Delta t_p = k r_o (r_p - r'_p) against the conic: at points 4-6 of the reference,
 /// k_conic = (d t_p / d r_p) / r_o (s/km^2) of the pericentre conic of step 3.
+/// k_law: the same ratio for the change the law's correction actually makes: the original
+/// perigee law (procedure 1) aimed at r_p +- 10 km, its dv applied, the flight integrated to
+/// perigee with the full dynamics: (d t_p / d r_p achieved) / r_o.
 struct TimeCoefficientStudy {
   std::array<double, 3> r0_km{};
   std::array<double, 3> k_conic_s_per_km2{};
+  std::array<double, 3> k_law_s_per_km2{};
 };
 TimeCoefficientStudy StudyTimeCoefficient(const CircumlunarScenario& s);
 

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "lincov/central_difference.h"
 #include "lincov/psd_check.h"
 #include "models/constants.h"
 #include "models/star_horizon.h"
@@ -232,15 +233,8 @@ Matrix3d CorrectionErrorCovariance(const Matrix3d& M, double magnitude_sigma, do
 Matrix36d CircumlunarGuidanceMatrix(const CircumlunarScenario& s, const std::string& id, int k,
                                     double t, const Vector6d& x, double pos_step_km,
                                     double vel_step_kms) {
-  Matrix36d G;
-  for (int j = 0; j < 6; ++j) {
-    const double h = j < 3 ? pos_step_km : vel_step_kms;
-    Vector6d xp = x, xm = x;
-    xp(j) += h;
-    xm(j) -= h;
-    G.col(j) = (CircumlunarCorrection(s, id, k, t, xp) - CircumlunarCorrection(s, id, k, t, xm)) /
-               (2.0 * h);
-  }
+  const auto g = [&](const Vector6d& y) { return CircumlunarCorrection(s, id, k, t, y); };
+  const Matrix36d G = CentralDifference<3, 6>(g, x, StateSteps<6>(pos_step_km, vel_step_kms));
   return G;
 }
 
@@ -343,16 +337,15 @@ CircumlunarLinear AnalyseCircumlunarLinear(const CircumlunarScenario& s, const s
     return TerminalConditions(s, *t_ip, prop.Propagate(t_l, x_true, *t_ip));
   };
   out.terminal_mean = F(Vector12d::Zero());
-  Eigen::Matrix<double, kTerminalQuantities, 12> JF;
-  for (int j = 0; j < 12; ++j) {
-    const double h = (j % 6) < 3 ? kGuidanceStepKm : kGuidanceStepKms;
-    Vector12d zp = Vector12d::Zero(), zm = Vector12d::Zero();
-    zp(j) = h;
-    zm(j) = -h;
-    TerminalVector d = F(zp) - F(zm);
-    d(7) = WrapDeg(d(7));
-    JF.col(j) = d / (2.0 * h);
-  }
+  // The longitude change is wrapped, so a difference across +-180 deg stays small.
+  const auto F_unwrapped = [&](const Vector12d& z) {
+    TerminalVector v = F(z);
+    v(7) = WrapDeg(v(7) - out.terminal_mean(7));
+    return v;
+  };
+  const Eigen::Matrix<double, kTerminalQuantities, 12> JF =
+      CentralDifference<kTerminalQuantities, 12>(F_unwrapped, Vector12d::Zero(),
+                                                 StateSteps<12>(kGuidanceStepKm, kGuidanceStepKms));
   const TerminalVector var = (JF * out.sigma_last * JF.transpose()).diagonal();
   for (int q = 0; q < kTerminalQuantities; ++q) {
     out.terminal_rms(q) =

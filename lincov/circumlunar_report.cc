@@ -237,7 +237,8 @@ nlohmann::json CircumlunarResultsJson(const CircumlunarScenario& s, const Circum
   for (int i = 0; i < 3; ++i) {
     tj.push_back({{"point", 4 + i},
                   {"r0_km", r.time_coefficient.r0_km[i]},
-                  {"k_conic_s_per_km2", r.time_coefficient.k_conic_s_per_km2[i]}});
+                  {"k_conic_s_per_km2", r.time_coefficient.k_conic_s_per_km2[i]},
+                  {"k_law_s_per_km2", r.time_coefficient.k_law_s_per_km2[i]}});
   }
   j["time_coefficient_study"] = tj;
   j["time_coefficient_used_s_per_km2"] = s.perigee_target.time_coefficient;
@@ -479,15 +480,23 @@ std::vector<reports::Table> CircumlunarTables(const CircumlunarScenario& s,
     t.id = "time_coefficient";
     t.title = "Sec. 7's Delta t_p = k r_o (r_p - r'_p) against the conic's (d t_p / d r_p) / r_o";
     t.stub_header = "Point";
-    t.columns = {{"r_o", "km", 0}, {"k conic", "s/km^2", 8}, {"k used", "s/km^2", 8}};
+    t.columns = {{"r_o", "km", 0},
+                 {"k conic", "s/km^2", 8},
+                 {"k of the law's correction", "s/km^2", 8},
+                 {"k used", "s/km^2", 8}};
     for (int i = 0; i < 3; ++i) {
-      t.AddRow(std::to_string(4 + i),
-               {Num(r.time_coefficient.r0_km[i]), Num(r.time_coefficient.k_conic_s_per_km2[i]),
-                Num(s.perigee_target.time_coefficient)});
+      t.AddRow(
+          std::to_string(4 + i),
+          {Num(r.time_coefficient.r0_km[i]), Num(r.time_coefficient.k_conic_s_per_km2[i]),
+           Num(r.time_coefficient.k_law_s_per_km2[i]), Num(s.perigee_target.time_coefficient)});
     }
     t.notes.push_back(fmt::format(
-        "k = {:g} {} as configured; the seed's 16e-10 in h/mi^2 is 2.22e-6 s/km^2 (in s/ft^2 it "
-        "would be 1.7e-2).",
+        "k = {:g} {} as configured. k conic: d t_p / d r_p / r_o along the step-3 conics "
+        "(fixed central angle); k of the law's correction: the perigee-time change the original "
+        "law's dv actually makes per achieved km of r_p, over r_o (full dynamics, +-10 km "
+        "aims). The latter is the seed's \"change in perigee time due to the correction\", and "
+        "16e-10 matches it in hours and statute miles (2.22e-6 s/km^2); in h/km^2 it would be "
+        "5.8e-6, in s/ft^2 1.7e-2.",
         cfg.guidance.time_coefficient, cfg.guidance.time_coefficient_units));
     out.push_back(t);
   }

@@ -17,6 +17,7 @@
 #include <thread>
 #include <vector>
 
+#include "lincov/central_difference.h"
 #include "lincov/progress_bar.h"
 #include "lincov/psd_check.h"
 #include "models/kepler.h"
@@ -53,22 +54,16 @@ EntryLanding RequireReference(double t, const Vector6d& x_ref, const models::Ear
 Matrix46d JacobianAgainst(double t, const Vector6d& x_ref, const EntryLanding& ref,
                           const models::EarthRotation& earth, const models::LandingSite& site,
                           double h_r, double h_v) {
-  Matrix46d J;
-  for (int k = 0; k < 6; ++k) {
-    const double h = k < 3 ? h_r : h_v;
-    Vector6d xp = x_ref, xm = x_ref;
-    xp(k) += h;
-    xm(k) -= h;
-    const LandingDeviations dp = DeviationAgainst(t, xp, ref, earth, site);
-    const LandingDeviations dm = DeviationAgainst(t, xm, ref, earth, site);
-    if (!dp.ok || !dm.ok) {
-      throw NumericalError(
-          fmt::format("entry Jacobian: perturbed state (component {}, step {}) "
-                      "does not reach entry: {}",
-                      k, h, dp.ok ? dm.failure : dp.failure));
+  const auto f = [&](const Vector6d& x) {
+    const LandingDeviations d = DeviationAgainst(t, x, ref, earth, site);
+    if (!d.ok) {
+      throw NumericalError(fmt::format(
+          "entry Jacobian: a perturbed state (steps {} km, {} km/s) does not reach entry: {}", h_r,
+          h_v, d.failure));
     }
-    J.col(k) = (dp.AsVector() - dm.AsVector()) / (2.0 * h);
-  }
+    return d.AsVector();
+  };
+  const Matrix46d J = CentralDifference<4, 6>(f, x_ref, StateSteps<6>(h_r, h_v));
   return J;
 }
 

@@ -48,11 +48,19 @@ TEST(Circumlunar, TimeCoefficientStudy) {
   // The conic's (d t_p / d r_p) / r_o at points 4-6 (s/km^2), printed for the units choice of
   // sec. 7's 16e-10; it must be finite and of one sign along the return leg.
   const TimeCoefficientStudy tc = StudyTimeCoefficient(Scenario());
+  // Sec. 7's 16e-10 in hours and statute miles, in s/km^2.
+  const double k_seed = 16e-10 * c::kSecondsPerHour / (c::kKmPerStatuteMile * c::kKmPerStatuteMile);
   for (int i = 0; i < 3; ++i) {
-    std::printf("point %d: r0 %.0f km, k_conic %.4g s/km^2\n", 4 + i, tc.r0_km[i],
-                tc.k_conic_s_per_km2[i]);
+    std::printf("point %d: r0 %.0f km, k_conic %.4g, k_law %.4g s/km^2 (seed in h/mi^2: %.4g)\n",
+                4 + i, tc.r0_km[i], tc.k_conic_s_per_km2[i], tc.k_law_s_per_km2[i], k_seed);
     EXPECT_TRUE(std::isfinite(tc.k_conic_s_per_km2[i]));
     EXPECT_GT(tc.k_conic_s_per_km2[i] * tc.k_conic_s_per_km2[0], 0.0);
+    // The units question of the issue: the change in perigee time that the law's own
+    // correction makes matches 16e-10 in h/mi^2 (measured 2.24, 2.22, 2.52e-6 s/km^2 against
+    // 2.22e-6 at points 4, 5, 6); 20 % allows the formula's being "empirical" (it ignores the
+    // variation with r_o that the point-6 value shows), while the next candidate units, h/km^2
+    // and s/ft^2, are 2.6x and 7700x off.
+    EXPECT_NEAR(tc.k_law_s_per_km2[i], k_seed, 0.2 * k_seed) << "point " << 4 + i;
   }
 }
 

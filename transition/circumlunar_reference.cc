@@ -2,6 +2,7 @@
 
 #include <ceres/ceres.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <limits>
@@ -12,6 +13,7 @@
 #include "models/constants.h"
 #include "models/kepler.h"
 #include "models/landing.h"
+#include "transition/shooting.h"
 
 namespace lincov::transition {
 namespace {
@@ -33,14 +35,6 @@ constexpr double kStopCostKm2 = 1e-9;
 // 1e-9 km/s step moves the return perigee by ~1e-3 km, 1e6 times the integration noise, while
 // the truncation error (quadratic terms) stays below 1e-6 relative.
 constexpr std::array<double, 4> kJacobianSteps = {1e-6, 1e-8, 1e-8, 1e-8};
-
-class StopWhenConverged : public ceres::IterationCallback {
- public:
-  ceres::CallbackReturnType operator()(const ceres::IterationSummary& summary) override {
-    return summary.cost < kStopCostKm2 ? ceres::SOLVER_TERMINATE_SUCCESSFULLY
-                                       : ceres::SOLVER_CONTINUE;
-  }
-};
 
 double SignedPlaneAngle(const Vector3d& u_e, const Vector3d& u_l, const Vector3d& n) {
   return std::atan2(u_e.cross(u_l).dot(n), u_e.dot(u_l));
@@ -153,96 +147,21 @@ class Shooter {
   Vector3d moon_pole_;
 };
 
-class ShootingCost : public ceres::CostFunction {
- public:
-  ShootingCost(const Shooter& shooter, std::array<double, 4> fixed, std::array<bool, 4> free,
-               int residuals, bool guess)
-      : shooter_(shooter), fixed_(fixed), free_(free), guess_(guess) {
-    int n = 0;
-    for (bool f : free_) n += f ? 1 : 0;
-    mutable_parameter_block_sizes()->push_back(n);
-    set_num_residuals(residuals);
-  }
-
-  bool Evaluate(double const* const* parameters, double* residuals,
-                double** jacobians) const override {
-    const std::array<double, 4> u = Expand(parameters[0]);
-    try {
-      const Residuals r0 = shooter_.Evaluate(u.data(), guess_);
-      for (int i = 0; i < num_residuals(); ++i) residuals[i] = r0.r[i];
-      if (jacobians != nullptr && jacobians[0] != nullptr) {
-        const int n = parameter_block_sizes()[0];
-        int col = 0;
-        for (int k = 0; k < 4; ++k) {
-          if (!free_[k]) continue;
-          std::array<double, 4> up = u, um = u;
-          up[k] += kJacobianSteps[k];
-          um[k] -= kJacobianSteps[k];
-          const Residuals rp = shooter_.Evaluate(up.data(), guess_);
-          const Residuals rm = shooter_.Evaluate(um.data(), guess_);
-          for (int i = 0; i < num_residuals(); ++i) {
-            jacobians[0][i * n + col] = (rp.r[i] - rm.r[i]) / (2.0 * kJacobianSteps[k]);
-          }
-          ++col;
-        }
-      }
-    } catch (const std::exception&) {
-      return false;  // e.g. a trial without perilune or return: Ceres shrinks the step
-    }
-    return true;
-  }
-
-  std::array<double, 4> Expand(const double* p) const {
-    std::array<double, 4> u = fixed_;
-    int col = 0;
-    for (int k = 0; k < 4; ++k) {
-      if (free_[k]) u[k] = p[col++];
-    }
-    return u;
-  }
-
- private:
-  const Shooter& shooter_;
-  std::array<double, 4> fixed_;
-  std::array<bool, 4> free_;
-  bool guess_;
-};
-
-ceres::Solver::Summary Solve(const Shooter& shooter, std::array<double, 4>* u,
-                             std::array<bool, 4> free, int residuals, bool guess) {
-  std::vector<double> p;
-  for (int k = 0; k < 4; ++k) {
-    if (free[k]) p.push_back((*u)[k]);
-  }
-  ceres::Problem problem;
-  auto* cost = new ShootingCost(shooter, *u, free, residuals, guess);
-  problem.AddResidualBlock(cost, nullptr, p.data());
-  // A guess stage may start where the trajectory is undefined (e.g. no perilune): that is an
-  // expected outcome, reported as a failed stage, without Ceres logging an error for it.
-  {
-    std::vector<double> r(residuals);
-    const double* params[] = {p.data()};
-    if (!cost->Evaluate(params, r.data(), nullptr)) {
-      ceres::Solver::Summary failed;
-      failed.termination_type = ceres::FAILURE;
-      failed.final_cost = std::numeric_limits<double>::infinity();
-      failed.message = "the starting point does not evaluate";
-      return failed;
-    }
-  }
-  ceres::Solver::Options options;
-  options.linear_solver_type = ceres::DENSE_QR;
+// The targeting's solves: the first `residuals` of the shooter's residuals over the unknowns
+// marked free (a trial without perilune or return throws: Ceres shrinks the step).
+ceres::Solver::Summary Solve(const Shooter& shooter, ShootingVector* u, const ShootingMask& free,
+                             int residuals, bool guess) {
+  ShootingOptions options;
+  options.jacobian_steps = kJacobianSteps;
+  options.stop_cost = kStopCostKm2;
   options.max_num_iterations = 60;
-  options.function_tolerance = 1e-16;
-  options.gradient_tolerance = 1e-16;
   options.parameter_tolerance = 1e-15;
-  options.logging_type = ceres::SILENT;
-  StopWhenConverged stop;
-  options.callbacks.push_back(&stop);
-  ceres::Solver::Summary summary;
-  ceres::Solve(options, &problem, &summary);
-  *u = cost->Expand(p.data());
-  return summary;
+  return SolveShooting(
+      [&](const ShootingVector& x, double* r) {
+        const Residuals res = shooter.Evaluate(x.data(), guess);
+        std::copy_n(res.r.begin(), residuals, r);
+      },
+      residuals, free, options, u);
 }
 
 // Position angle theta (from the Earth->Moon direction at t0, in the Moon's plane) at which the

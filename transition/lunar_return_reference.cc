@@ -8,10 +8,12 @@
 #include <limits>
 #include <optional>
 #include <stdexcept>
+#include <vector>
 
 #include "models/constants.h"
 #include "models/kepler.h"
 #include "models/landing.h"
+#include "transition/shooting.h"
 
 namespace lincov::transition {
 namespace {
@@ -43,13 +45,6 @@ constexpr double kConvergedCostKm2 = 1e-8;
 // integrator's step-sequence noise (~1e-5 km) makes further steps fail at random.
 constexpr double kStopCostKm2 = 1e-9;
 
-class StopWhenConverged : public ceres::IterationCallback {
- public:
-  ceres::CallbackReturnType operator()(const ceres::IterationSummary& summary) override {
-    return summary.cost < kStopCostKm2 ? ceres::SOLVER_TERMINATE_SUCCESSFULLY
-                                       : ceres::SOLVER_CONTINUE;
-  }
-};
 // Central-difference steps of the solver's Jacobian: epoch (h), theta (rad), speed (km/s),
 // phi (rad). Chosen so each residual moves by >= 1e-4 km, 1e5 times the integration noise
 // (~1e-9 km at rel_tol 1e-12), while truncation error stays below 1e-6 relative.
@@ -145,85 +140,23 @@ class Shooter {
   const LunarReturnDynamics& dyn_;
 };
 
-// Ceres cost: the first `kResiduals` residuals over the parameters not held fixed. Jacobian by
-// central differences with the steps above (each evaluation is a full 57.6 h propagation).
-class ShootingCost : public ceres::CostFunction {
- public:
-  ShootingCost(const Shooter& shooter, std::array<double, 4> fixed, std::array<bool, 4> free,
-               int residuals, bool approach)
-      : shooter_(shooter), fixed_(fixed), free_(free), approach_(approach) {
-    int n = 0;
-    for (bool f : free_) n += f ? 1 : 0;
-    mutable_parameter_block_sizes()->push_back(n);
-    set_num_residuals(residuals);
-  }
-
-  bool Evaluate(double const* const* parameters, double* residuals,
-                double** jacobians) const override {
-    std::array<double, 4> u = Expand(parameters[0]);
-    try {
-      const Residuals r0 = shooter_.Evaluate(u.data(), approach_);
-      for (int i = 0; i < num_residuals(); ++i) residuals[i] = r0.r[i];
-      if (jacobians != nullptr && jacobians[0] != nullptr) {
-        const int n = parameter_block_sizes()[0];
-        int col = 0;
-        for (int k = 0; k < 4; ++k) {
-          if (!free_[k]) continue;
-          std::array<double, 4> up = u, um = u;
-          up[k] += kJacobianSteps[k];
-          um[k] -= kJacobianSteps[k];
-          const Residuals rp = shooter_.Evaluate(up.data(), approach_);
-          const Residuals rm = shooter_.Evaluate(um.data(), approach_);
-          for (int i = 0; i < num_residuals(); ++i) {
-            jacobians[0][i * n + col] = (rp.r[i] - rm.r[i]) / (2.0 * kJacobianSteps[k]);
-          }
-          ++col;
-        }
-      }
-    } catch (const std::exception&) {
-      return false;  // e.g. the trial trajectory hits the Earth: Ceres shrinks the step
-    }
-    return true;
-  }
-
-  std::array<double, 4> Expand(const double* p) const {
-    std::array<double, 4> u = fixed_;
-    int col = 0;
-    for (int k = 0; k < 4; ++k) {
-      if (free_[k]) u[k] = p[col++];
-    }
-    return u;
-  }
-
- private:
-  const Shooter& shooter_;
-  std::array<double, 4> fixed_;
-  std::array<bool, 4> free_;
-  bool approach_;
-};
-
-ceres::Solver::Summary Solve(const Shooter& shooter, std::array<double, 4>* u,
-                             std::array<bool, 4> free, int residuals, bool approach) {
-  std::vector<double> p;
-  for (int k = 0; k < 4; ++k) {
-    if (free[k]) p.push_back((*u)[k]);
-  }
-  ceres::Problem problem;
-  auto* cost = new ShootingCost(shooter, *u, free, residuals, approach);
-  problem.AddResidualBlock(cost, nullptr, p.data());
-  ceres::Solver::Options options;
-  options.linear_solver_type = ceres::DENSE_QR;
+// The targeting's solves: the first `residuals` of the shooter's residuals over the unknowns
+// marked free (e.g. a trial trajectory that hits the Earth throws: Ceres shrinks the step).
+// Jacobian by central differences with the steps above (each evaluation is a full 57.6 h
+// propagation).
+ceres::Solver::Summary Solve(const Shooter& shooter, ShootingVector* u, const ShootingMask& free,
+                             int residuals, bool approach) {
+  ShootingOptions options;
+  options.jacobian_steps = kJacobianSteps;
+  options.stop_cost = kStopCostKm2;
   options.max_num_iterations = 50;
-  options.function_tolerance = 1e-16;
-  options.gradient_tolerance = 1e-16;
   options.parameter_tolerance = 1e-14;
-  options.logging_type = ceres::SILENT;
-  StopWhenConverged stop;
-  options.callbacks.push_back(&stop);
-  ceres::Solver::Summary summary;
-  ceres::Solve(options, &problem, &summary);
-  *u = cost->Expand(p.data());
-  return summary;
+  return SolveShooting(
+      [&](const ShootingVector& x, double* r) {
+        const Residuals res = shooter.Evaluate(x.data(), approach);
+        std::copy_n(res.r.begin(), residuals, r);
+      },
+      residuals, free, options, u);
 }
 
 // Patched-conic residuals (flight time, perigee radius) for epoch t0, theta, speed.

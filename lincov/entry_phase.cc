@@ -10,14 +10,13 @@
 #include <boost/random/normal_distribution.hpp>
 #include <cmath>
 #include <cstdio>
-#include <exception>
 #include <mutex>
 #include <random>
 #include <stdexcept>
-#include <thread>
 #include <vector>
 
 #include "lincov/central_difference.h"
+#include "lincov/parallel_for.h"
 #include "lincov/progress_bar.h"
 #include "lincov/psd_check.h"
 #include "models/kepler.h"
@@ -196,33 +195,11 @@ EntryStatistics RunEntryMonteCarlo(const LunarReturnScenario& scenario, double t
   // Per-sample result slots; each sample's stream depends only on (seed, i).
   std::vector<LandingDeviations> results(samples);
   ProgressBar bar("entry Monte Carlo", progress, samples);
-  auto run_range = [&](int first, int stride) {
-    for (int i = first; i < samples; i += stride) {
-      const Vector6d x = x_ref + DrawSample(F, seed, static_cast<std::uint64_t>(i));
-      results[i] = DeviationAgainst(t_final, x, ref, earth, site);
-      bar.Tick();
-    }
-  };
-  const int workers = std::max(1, std::min(threads, samples));
-  if (workers == 1) {
-    run_range(0, 1);
-  } else {
-    std::vector<std::thread> pool;
-    std::vector<std::exception_ptr> errors(workers);
-    for (int w = 0; w < workers; ++w) {
-      pool.emplace_back([&, w] {
-        try {
-          run_range(w, workers);
-        } catch (...) {
-          errors[w] = std::current_exception();
-        }
-      });
-    }
-    for (auto& th : pool) th.join();
-    for (auto& e : errors) {
-      if (e) std::rethrow_exception(e);
-    }
-  }
+  ParallelFor(samples, std::max(threads, 1), [&](int i) {
+    const Vector6d x = x_ref + DrawSample(F, seed, static_cast<std::uint64_t>(i));
+    results[i] = DeviationAgainst(t_final, x, ref, earth, site);
+    bar.Tick();
+  });
 
   // Reduction in index order (two passes: mean square, then the spread of the squares).
   EntryStatistics out;

@@ -7,9 +7,9 @@
 #include <exception>
 #include <map>
 #include <sstream>
-#include <thread>
 #include <utility>
 
+#include "lincov/parallel_for.h"
 #include "lincov/results_json.h"
 #include "models/constants.h"
 #include "models/time_scales.h"
@@ -755,28 +755,17 @@ std::string ReportResultsJson(const LunarReturnScenario& scenario,
 std::vector<std::string> RenderSvgs(const std::vector<Figure>& figures,
                                     const ReportOptions& options) {
   std::vector<std::string> svgs(figures.size());
+  // Errors are kept per figure (not rethrown by ParallelFor) so that a cancellation wins over
+  // them, and the first failing figure in figure order is the one reported.
   std::vector<std::exception_ptr> errors(figures.size());
-  const std::size_t workers = std::max<std::size_t>(
-      1, std::min<std::size_t>(static_cast<std::size_t>(std::max(options.threads, 1)),
-                               figures.size()));
-  auto draw = [&](std::size_t w) {
-    for (std::size_t i = w; i < figures.size(); i += workers) {
-      try {
-        CheckCancel(options.cancel);
-        svgs[i] = reports::RenderSvg(figures[i], options.gnuplot);
-      } catch (...) {
-        errors[i] = std::current_exception();
-        return;
-      }
+  ParallelFor(static_cast<int>(figures.size()), std::max(options.threads, 1), [&](int i) {
+    try {
+      CheckCancel(options.cancel);
+      svgs[i] = reports::RenderSvg(figures[i], options.gnuplot);
+    } catch (...) {
+      errors[i] = std::current_exception();
     }
-  };
-  if (workers == 1) {
-    draw(0);
-  } else {
-    std::vector<std::thread> pool;
-    for (std::size_t w = 0; w < workers; ++w) pool.emplace_back(draw, w);
-    for (auto& th : pool) th.join();
-  }
+  });
   CheckCancel(options.cancel);
   for (const auto& e : errors) {
     if (e) std::rethrow_exception(e);

@@ -1,10 +1,11 @@
 #include "lincov/lunar_return_run.h"
 
+#include <algorithm>
 #include <cmath>
-#include <thread>
 
 #include "lincov/entry_phase.h"
 #include "lincov/error_budget.h"
+#include "lincov/parallel_for.h"
 #include "models/constants.h"
 
 namespace lincov {
@@ -119,7 +120,7 @@ LunarReturnResults RunLunarReturn(const LunarReturnScenario& sc, int threads) {
   out.cases.resize(sc.config.cases.size());
   const FixedTimeOfArrival fta(*sc.table, sc.t_perigee());
   const FixedLandingSite fls(*sc.table, sc.t_perigee(), sc.psi_p);
-  auto run_case = [&](std::size_t i) {
+  auto run_case = [&](int i) {
     const CaseConfig& cs = sc.config.cases[i];
     CaseResult& cr = out.cases[i];
     cr.config = cs;
@@ -131,27 +132,7 @@ LunarReturnResults RunLunarReturn(const LunarReturnScenario& sc, int threads) {
   };
   // Static partition of cases over threads: each case writes only its own slot, so the result
   // is the same for any thread count.
-  const std::size_t n = out.cases.size();
-  const std::size_t workers = std::max<std::size_t>(1, std::min<std::size_t>(threads, n));
-  if (workers == 1) {
-    for (std::size_t i = 0; i < n; ++i) run_case(i);
-  } else {
-    std::vector<std::thread> pool;
-    std::vector<std::exception_ptr> errors(workers);
-    for (std::size_t w = 0; w < workers; ++w) {
-      pool.emplace_back([&, w] {
-        try {
-          for (std::size_t i = w; i < n; i += workers) run_case(i);
-        } catch (...) {
-          errors[w] = std::current_exception();
-        }
-      });
-    }
-    for (auto& th : pool) th.join();
-    for (auto& e : errors) {
-      if (e) std::rethrow_exception(e);
-    }
-  }
+  ParallelFor(static_cast<int>(out.cases.size()), std::max(threads, 1), run_case);
 
   // Figure 1: RMS position estimation error, case 3a over 1a, after each observation.
   const CaseResult* c1a = nullptr;

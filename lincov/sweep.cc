@@ -2,16 +2,17 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <exception>
 #include <map>
 #include <nlohmann/json.hpp>
-#include <thread>
 
 #include "lincov/config_loader.h"
 #include "lincov/lunar_return.h"
 #include "lincov/lunar_return_run.h"
+#include "lincov/parallel_for.h"
 #include "lincov/results_json.h"
 #include "reports/atomic_file.h"
 #include "reports/html_report.h"
@@ -244,17 +245,10 @@ SweepResults RunSweep(const std::string& config_path,
     }
   };
   auto cancelled = [&] { return options.cancel != nullptr && options.cancel->load(); };
-  // Static partition: point i on worker i mod workers, each point its own slot.
-  const std::size_t workers = std::max<std::size_t>(
-      1,
-      std::min<std::size_t>(static_cast<std::size_t>(std::max(options.threads, 1)), grid.size()));
-  std::vector<std::thread> pool;
-  for (std::size_t w = 0; w < workers; ++w) {
-    pool.emplace_back([&, w] {
-      for (std::size_t i = w; i < grid.size() && !cancelled(); i += workers) run_point(i);
-    });
-  }
-  for (auto& th : pool) th.join();
+  // Static partition (ParallelFor), each point its own slot; a cancelled sweep skips the rest.
+  ParallelFor(static_cast<int>(grid.size()), std::max(options.threads, 1), [&](int i) {
+    if (!cancelled()) run_point(static_cast<std::size_t>(i));
+  });
   if (cancelled()) throw Interrupted();
   for (const auto& e : bad_input) {
     if (e) std::rethrow_exception(e);

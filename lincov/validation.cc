@@ -21,10 +21,10 @@
 #include <random>
 #include <sstream>
 #include <stdexcept>
-#include <thread>
 
 #include "lincov/config_loader.h"
 #include "lincov/guidance_law.h"
+#include "lincov/parallel_for.h"
 #include "lincov/progress_bar.h"
 #include "lincov/psd_check.h"
 #include "models/constants.h"
@@ -456,34 +456,12 @@ ValidationReport RunValidation(const LunarReturnScenario& sc, const ValidationOp
   std::vector<ValidationSample> slots(n);
   std::vector<char> done(n, 0);
   ProgressBar bar("validation Monte Carlo", opt.progress, n);
-  auto run_range = [&](int first, int stride) {
-    for (int i = first; i < n; i += stride) {
-      if (opt.cancel != nullptr && opt.cancel->load()) return;
-      slots[i] = RunValidationSample(sc, setup, opt.seed, static_cast<std::uint64_t>(i));
-      done[i] = 1;
-      bar.Tick();
-    }
-  };
-  const int workers = std::max(1, std::min(opt.threads, n));
-  if (workers == 1) {
-    run_range(0, 1);
-  } else {
-    std::vector<std::thread> pool;
-    std::vector<std::exception_ptr> errors(workers);
-    for (int w = 0; w < workers; ++w) {
-      pool.emplace_back([&, w] {
-        try {
-          run_range(w, workers);
-        } catch (...) {
-          errors[w] = std::current_exception();
-        }
-      });
-    }
-    for (auto& th : pool) th.join();
-    for (auto& e : errors) {
-      if (e) std::rethrow_exception(e);
-    }
-  }
+  ParallelFor(n, std::max(opt.threads, 1), [&](int i) {
+    if (opt.cancel != nullptr && opt.cancel->load()) return;  // cancelled: the slot stays undone
+    slots[i] = RunValidationSample(sc, setup, opt.seed, static_cast<std::uint64_t>(i));
+    done[i] = 1;
+    bar.Tick();
+  });
   bar.Finish();
 
   // Reduction in index order.

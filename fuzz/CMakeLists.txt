@@ -1,8 +1,14 @@
 # libFuzzer targets (issue 7). Built only with -DLINCOV_BUILD_FUZZERS=ON and clang; the top-level
 # CMakeLists.txt then adds -fsanitize=fuzzer-no-link to every target, and LINCOV_SANITIZE=ON adds
 # ASan and UBSan. Run them with scripts/fuzz.sh (seed corpus, time limit, crash = failure).
-add_executable(config_loader_fuzzer config_loader_fuzzer.cc)
-target_link_libraries(config_loader_fuzzer PRIVATE lincov::core lincov_warnings)
+# The fuzzer compiles only what the config loader needs (its two sources), not lincov::core: the
+# instrumented build of the whole tree cost CI ~3 minutes for code the fuzzer never calls.
+add_executable(config_loader_fuzzer config_loader_fuzzer.cc
+                                    ${PROJECT_SOURCE_DIR}/lincov/config_loader.cc
+                                    ${PROJECT_SOURCE_DIR}/models/time_scales.cc)
+target_include_directories(config_loader_fuzzer PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(config_loader_fuzzer PRIVATE yaml-cpp fmt::fmt Eigen3::Eigen erfa::erfa
+                                                   lincov_warnings)
 target_compile_options(config_loader_fuzzer PRIVATE -fsanitize=fuzzer)
 target_link_options(config_loader_fuzzer PRIVATE -fsanitize=fuzzer)
 # The shipped config that the `--set` half of the fuzzer overrides ($LINCOV_FUZZ_CONFIG wins).

@@ -93,8 +93,10 @@ CircumlunarScenario BuildCircumlunarScenario(const CircumlunarConfig& config) {
   return s;
 }
 
-Vector3d CircumlunarCorrection(const CircumlunarScenario& s, const std::string& id, int k, double t,
-                               const Vector6d& x_hat, std::string* law) {
+namespace {
+
+Vector3d CorrectionOfLaw(const CircumlunarScenario& s, const std::string& id, int k, double t,
+                         const Vector6d& x_hat, std::string* law) {
   const auto& g = s.guidance_dynamics;
   auto set = [law](const char* name) {
     if (law != nullptr) *law = name;
@@ -129,6 +131,22 @@ Vector3d CircumlunarCorrection(const CircumlunarScenario& s, const std::string& 
       return models::PerigeeGuidance(t, x_hat, s.perigee_target, v, g);
     }
   }
+}
+
+}  // namespace
+
+Vector3d CircumlunarCorrection(const CircumlunarScenario& s, const std::string& id, int k, double t,
+                               const Vector6d& x_hat, std::string* law) {
+  std::string name;
+  const Vector3d dv = CorrectionOfLaw(s, id, k, t, x_hat, &name);
+  if (law != nullptr) *law = name;
+  if (!dv.allFinite()) {
+    throw std::runtime_error(fmt::format(
+        "{} guidance at point {} gave a non-finite correction: its conic is undefined for this "
+        "estimate",
+        name, k + 1));
+  }
+  return dv;
 }
 
 PerfectRun RunPerfect(const CircumlunarScenario& s, const std::string& id) {

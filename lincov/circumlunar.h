@@ -44,6 +44,8 @@ CircumlunarScenario BuildCircumlunarScenario(const CircumlunarConfig& config);
 
 /// The correction at point k (0-based) for procedure `id` from the estimate x_hat at t.
 /// *law names the law used ("position", "perilune", "perigee", ...).
+/// @throws std::runtime_error if the law's conic is undefined for x_hat (a non-finite dv), or
+/// its integration finds no perilune / perigee.
 Vector3d CircumlunarCorrection(const CircumlunarScenario& s, const std::string& id, int k, double t,
                                const Vector6d& x_hat, std::string* law = nullptr);
 

@@ -31,6 +31,40 @@ Vector3d ErrorOf(const Vector3d& dv, double magnitude, double angle, SampleStrea
   return magnitude * n * dv + angle * theta.cross(dv);
 }
 
+// After a failure: whether the actual trajectory from (t0, x0) hits the Moon or the Earth's
+// surface within a day (the usual cause of a "non-finite state": a conic law steering through a
+// body), scanned in steps short against the fall through the last radius (10 s at > 2 km/s: < 20
+// km). Returns e.g. "impacts the Moon at T h after TLI", or "" if it finds no impact.
+constexpr double kImpactScanStepS = 10.0;
+constexpr double kImpactScanSpanS = 86400.0;
+std::string FindImpact(const CircumlunarScenario& s, double t0, const Vector6d& x0) {
+  const transition::Propagator& prop = *s.dynamics.propagator;
+  if (!x0.allFinite()) return "";
+  double t = t0;
+  Vector6d x = x0;
+  try {
+    while (t < t0 + kImpactScanSpanS) {
+      const Vector3d r_moon = s.dynamics.ephemeris->State(models::Body::kMoon, t).r;
+      const bool moon = (x.head<3>() - r_moon).norm() < c::kRadiusMoon;
+      // The Earth's surface, not the entry radius: every flight crosses 6500 km at its end,
+      // while a vacuum perigee below the surface (38 km above it nominally) is a failure.
+      const bool earth = x.head<3>().norm() < c::kRadiusEarth;
+      if (moon || earth) {
+        return fmt::format("{} at {:.2f} h after TLI",
+                           moon ? "impacts the Moon" : "reaches the Earth's surface (in vacuum)",
+                           (t - s.reference.tli_time) / c::kSecondsPerHour);
+      }
+      x = prop.Propagate(t, x, t + kImpactScanStepS);
+      t += kImpactScanStepS;
+    }
+  } catch (const std::exception&) {
+    // The scan itself reached the singularity: it is an impact, at about t.
+    return fmt::format("passes through a body's centre at {:.2f} h after TLI",
+                       (t - s.reference.tli_time) / c::kSecondsPerHour);
+  }
+  return "";
+}
+
 SampleStatistic Statistic(const std::vector<double>& d) {
   SampleStatistic out;
   const double n = static_cast<double>(d.size());
@@ -109,7 +143,10 @@ CircumlunarSample FlyCircumlunarSample(const CircumlunarScenario& s, const std::
     out.terminal = TerminalConditions(s, *t_ip, prop.Propagate(t, x, *t_ip));
   } catch (const std::exception& ex) {
     out.ok = false;
-    out.failure = fmt::format("sample {}: {}", i, ex.what());
+    out.impact = FindImpact(s, t, x);
+    out.failure = out.impact.empty()
+                      ? fmt::format("sample {}: {}", i, ex.what())
+                      : fmt::format("sample {}: the actual trajectory {}", i, out.impact);
   }
   return out;
 }
@@ -138,6 +175,7 @@ CircumlunarMonteCarlo RunCircumlunarMonteCarlo(const CircumlunarScenario& s, con
   for (const CircumlunarSample& r : runs) {
     if (!r.ok) {
       if (out.failed++ == 0) out.first_failure = r.failure;
+      out.impacts += r.impact.empty() ? 0 : 1;
       continue;
     }
     double sum = 0.0;

@@ -15,8 +15,10 @@
 //     estimate is advanced by the measured correction dv + eps + nu, P grows by its covariance.
 //   * terminal conditions at indicated perigee: the estimate's first r.v = 0 after the last
 //     sighting; the actual state then (TerminalConditions).
-// A sample that fails (no perilune or perigee found, the law's conic undefined) is counted and
-// left out of the statistics, with the first failure's message.
+// A sample that fails (no perilune or perigee found, the law's conic undefined, a trajectory
+// through a body) is counted and left out of the statistics, with the first failure's message;
+// a failed sample's actual trajectory is then scanned for an impact on the Moon or the Earth,
+// counted separately.
 #include <array>
 #include <cstdint>
 #include <string>
@@ -29,6 +31,9 @@ namespace lincov {
 struct CircumlunarSample {
   bool ok{true};
   std::string failure;
+  /// On failure, if the actual trajectory hits the Moon or the Earth's surface (in vacuum)
+  /// within a day: what and when (e.g. "impacts the Moon at 64.12 h after TLI"); else empty.
+  std::string impact;
   std::array<double, kCircumlunarPoints> dv_mph{};      ///< commanded |dv| at each point
   std::array<bool, kCircumlunarPoints> position_law{};  ///< the law used was position guidance
   TerminalVector terminal{TerminalVector::Zero()};
@@ -53,6 +58,7 @@ struct CircumlunarMonteCarlo {
   std::string id;
   int samples{0};
   int failed{0};
+  int impacts{0};  ///< failed samples whose actual trajectory hit a body (see impact)
   std::string first_failure;
   std::array<SampleStatistic, kCircumlunarPoints> dv_mph{};
   SampleStatistic total_mph;   ///< of the per-sample total sum_k |dv_k|

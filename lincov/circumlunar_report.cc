@@ -214,6 +214,7 @@ nlohmann::json CircumlunarResultsJson(const CircumlunarScenario& s, const Circum
       pj["total_mc_rms_of_sum_mph"] = mc.total_mph.rms;
       pj["mc_samples"] = mc.samples;
       pj["mc_failed"] = mc.failed;
+      pj["mc_impacts"] = mc.impacts;
       pj["mc_point3_position_guidance"] = mc.point3_position;
       for (int q = 0; q < kTerminalQuantities; ++q) {
         const std::string key = std::string(TerminalKeys()[q]) + "_mc";
@@ -390,10 +391,11 @@ std::vector<reports::Table> CircumlunarTables(const CircumlunarScenario& s,
       t.AddRow("Total", std::move(total));
       if (p.mc) {
         t.notes.push_back(fmt::format(
-            "Monte Carlo: {} samples (seed {}), {} failed{}; RMS of the per-sample total "
+            "Monte Carlo: {} samples (seed {}), {} failed ({} by impact){}; RMS of the "
+            "per-sample total "
             "sum |dv_k|: {:.1f} {} (95 % {:.1f}-{:.1f}). Linear RMS = sqrt(|dv_nominal|^2 + "
             "tr G Sigma G^T).",
-            p.mc->samples, cfg.monte_carlo.seed, p.mc->failed,
+            p.mc->samples, cfg.monte_carlo.seed, p.mc->failed, p.mc->impacts,
             p.mc->failed ? " (first: " + p.mc->first_failure + ")" : "",
             p.mc->total_mph.rms * u.speed, u.speed_unit, p.mc->total_mph.lo * u.speed,
             p.mc->total_mph.hi * u.speed));

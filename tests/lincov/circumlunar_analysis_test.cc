@@ -172,6 +172,27 @@ TEST(CircumlunarAnalysis, LinearMatchesMonteCarloInTheLinearRegime) {
   }
 }
 
+// With ten times Table 1's errors some flights fail (measured: 27 % of procedure 1's; the
+// perilune law's conic undefined at point 2, or an impact). Each failure must say why in the
+// guidance's or the flight's terms, not as the integrator's "non-finite state".
+TEST(CircumlunarAnalysis, FailuresAreNamed) {
+  const CircumlunarScenario s = BuildCircumlunarScenario(
+      LoadCircumlunarConfig("configs/levine1963.yaml", {"initial_errors.scale=10"}));
+  const InitialCovariances ic = CircumlunarInitialCovariances(s);
+  const std::vector<Sighting> plan = PlanSightings(s, ic);
+  const CircumlunarLinear lin = AnalyseCircumlunarLinear(s, "1", ic, plan);
+  int failed = 0;
+  constexpr int kSamples = 24;
+  for (int i = 0; i < kSamples; ++i) {
+    const CircumlunarSample r = FlyCircumlunarSample(s, "1", ic, plan, lin, 1963, i);
+    if (r.ok) continue;
+    ++failed;
+    EXPECT_EQ(r.failure.find("non-finite state"), std::string::npos) << r.failure;
+  }
+  EXPECT_GT(failed, 0);
+  EXPECT_LT(failed, kSamples);
+}
+
 TEST(CircumlunarAnalysis, MonteCarloIsIndependentOfThreads) {
   const auto& s = Scenario();
   const InitialCovariances ic = CircumlunarInitialCovariances(s);

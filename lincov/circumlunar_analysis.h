@@ -9,7 +9,7 @@
 //    e = x_hat - x (estimate minus actual). Its covariance Sigma (12x12) starts as
 //    diag(W0, P0) (Table 1, independent deviations and uncertainties) and moves by
 //      propagation   z <- diag(Phi, Phi) z                       (Phi of the nominal flight; (C1))
-//      sighting      e <- (I - K H) e - K n,   K = P H^T / (H P H^T + sigma^2)   ((C2), scalar)
+//      sighting      e <- (I - K H) e + K n,   K = P H^T / (H P H^T + sigma^2)   ((C2), scalar)
 //      correction k  dx <- dx + B G_k (dx + e) + B eps,  e <- e + B nu
 //    with B = [0; I] (6x3), G_k = d g_k / d x_hat (3x6) by central differences of the law at the
 //    nominal state, eps the execution error and nu the error in measuring the correction made:

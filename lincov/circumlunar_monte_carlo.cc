@@ -20,14 +20,16 @@ namespace c = lincov::constants;
 constexpr double kMphPerKms = c::kSecondsPerHour / c::kKmPerStatuteMile;
 // Stream tag of this Monte Carlo (distinct from the lunar-return ones).
 constexpr std::uint32_t kStreamTag = 0x1e71e963u;
-// Number of samples kept for the seed-like five-run tables.
-constexpr int kFirstRuns = 5;
 
 double RadialRate(double, const Vector6d& x) { return x.head<3>().dot(x.tail<3>()); }
 
 Vector3d ErrorOf(const Vector3d& dv, double magnitude, double angle, SampleStream& rng) {
   const double n = rng.Normal();
-  const Vector3d theta(rng.Normal(), rng.Normal(), rng.Normal());
+  // Named draws: the order of a constructor's arguments is unspecified.
+  const double t1 = rng.Normal();
+  const double t2 = rng.Normal();
+  const double t3 = rng.Normal();
+  const Vector3d theta(t1, t2, t3);
   return magnitude * n * dv + angle * theta.cross(dv);
 }
 
@@ -186,7 +188,6 @@ CircumlunarMonteCarlo RunCircumlunarMonteCarlo(const CircumlunarScenario& s, con
     total.push_back(sum);
     for (int q = 0; q < kTerminalQuantities; ++q) term[q].push_back(r.terminal(q));
     out.point3_position += r.position_law[2] ? 1 : 0;
-    if (static_cast<int>(out.first_runs.size()) < kFirstRuns) out.first_runs.push_back(r);
   }
   for (int k = 0; k < kCircumlunarPoints; ++k) {
     out.dv_mph[k] = Statistic(dv[k]);

@@ -64,8 +64,7 @@ struct CircumlunarMonteCarlo {
   SampleStatistic total_mph;   ///< of the per-sample total sum_k |dv_k|
   double sum_of_rms_mph{0.0};  ///< sum_k RMS_k: comparable with the linear total
   std::array<SampleStatistic, kTerminalQuantities> terminal{};
-  int point3_position{0};                     ///< samples whose point-3 law was position guidance
-  std::vector<CircumlunarSample> first_runs;  ///< the first five samples, as the seed's tables
+  int point3_position{0};  ///< samples whose point-3 law was position guidance
 };
 
 /// `samples` samples (>= 2) on `threads` workers (<= 0: all); the result does not depend on

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include <Eigen/Eigenvalues>
 #include <cmath>
 #include <iostream>
 #include <utility>
@@ -116,13 +117,19 @@ CircumlunarResults RunCircumlunar(const CircumlunarScenario& s, bool progress) {
     const CircumlunarLinear per = AnalyseCircumlunarLinear(s, "3", r.ic, r.plan);
     // dv_3 under the position law: N(dv_nom, C_3).
     const Vector3d mean = pos.nominal.dv[2];
-    const Eigen::LLT<Matrix3d> llt(pos.C[2] + Matrix3d::Identity() * 1e-30);
-    const Matrix3d L = llt.matrixL();
+    // A square root of the PSD C_3 that a rank-deficient C_3 cannot break (negative rounding
+    // eigenvalues clamped to 0), unlike a Cholesky factor.
+    const Eigen::SelfAdjointEigenSolver<Matrix3d> eig(0.5 * (pos.C[2] + pos.C[2].transpose()));
+    const Matrix3d L =
+        eig.eigenvectors() * eig.eigenvalues().cwiseMax(0.0).cwiseSqrt().asDiagonal();
     int below = 0;
     double ms_below = 0.0;  // sum of |dv_3|^2 (mph^2) over the draws below the threshold
     SampleStream rng(cfg.monte_carlo.seed, 0, kRuleStreamTag);  // one stream: serial loop
     for (int i = 0; i < kRuleDraws; ++i) {
-      const Vector3d z(rng.Normal(), rng.Normal(), rng.Normal());
+      const double z1 = rng.Normal();  // named: argument order is unspecified
+      const double z2 = rng.Normal();
+      const double z3 = rng.Normal();
+      const Vector3d z(z1, z2, z3);
       const double m = (mean + L * z).norm() * kMphPerKms;
       if (m < sides.threshold_mph) {
         ++below;
@@ -130,9 +137,10 @@ CircumlunarResults RunCircumlunar(const CircumlunarScenario& s, bool progress) {
       }
     }
     sides.p_position_linear = static_cast<double>(below) / kRuleDraws;
-    if (p.mc)
+    if (p.mc && p.mc->samples > p.mc->failed) {
       sides.p_position_mc =
           static_cast<double>(p.mc->point3_position) / (p.mc->samples - p.mc->failed);
+    }
     for (int k = 0; k < kCircumlunarPoints; ++k) {
       sides.rms_position_side[k] = pos.rms_mph[k];
       sides.rms_perilune_side[k] = per.rms_mph[k];
@@ -373,32 +381,44 @@ std::vector<reports::Table> CircumlunarTables(const CircumlunarScenario& s,
         cells.push_back(Num(lin.w_velocity_before_mph[k] * u.speed));
         t.AddRow(std::to_string(k + 1), std::move(cells));
       }
+      // Two totals, each compared like with like: the sum of the per-point RMS (linear and
+      // Monte Carlo), and the RMS over runs of the per-run total sum_k |dv_k| (Monte Carlo and
+      // the seed's five TOTAL entries); the second is never larger (Minkowski).
       std::vector<reports::Cell> total = {Text("sum of RMS"), Num(perfect_total * u.speed),
                                           Num(lin.total_rms_mph * u.speed)};
+      total.push_back(p.mc ? Num(p.mc->sum_of_rms_mph * u.speed) : reports::Cell{});
+      total.insert(total.end(), 6, reports::Cell{});
+      t.AddRow("Total", std::move(total));
+      std::vector<reports::Cell> per_run = {Text("RMS of run totals"), reports::Cell{},
+                                            reports::Cell{}};
       if (p.mc) {
-        total.push_back(Num(p.mc->sum_of_rms_mph * u.speed));
-        total.insert(total.end(), 2, reports::Cell{});
+        per_run.push_back(Num(p.mc->total_mph.rms * u.speed));
+        per_run.push_back(Num(p.mc->total_mph.lo * u.speed));
+        per_run.push_back(Num(p.mc->total_mph.hi * u.speed));
       } else {
-        total.insert(total.end(), 3, reports::Cell{});
+        per_run.insert(per_run.end(), 3, reports::Cell{});
       }
       if (si >= 0) {
-        total.push_back(Text(Runs5(seed000::kTotalMph[si], u.speed)));
-        total.push_back(Num(Rms5(seed000::kTotalMph[si]) * u.speed));
+        per_run.push_back(Text(Runs5(seed000::kTotalMph[si], u.speed)));
+        per_run.push_back(Num(Rms5(seed000::kTotalMph[si]) * u.speed));
       } else {
-        total.insert(total.end(), 2, reports::Cell{});
+        per_run.insert(per_run.end(), 2, reports::Cell{});
       }
-      total.insert(total.end(), 2, reports::Cell{});
-      t.AddRow("Total", std::move(total));
+      per_run.insert(per_run.end(), 2, reports::Cell{});
+      t.AddRow("Total per run", std::move(per_run));
+      if (lin.id == "rule") {
+        t.notes.push_back(
+            "Linear columns: the branch the nominal takes at point 3 (position guidance; its "
+            "nominal correction is far below the threshold, so G is that law's); the linear "
+            "answer for the rule itself is the mixture of table point3_rule.");
+      }
       if (p.mc) {
         t.notes.push_back(fmt::format(
-            "Monte Carlo: {} samples (seed {}), {} failed ({} by impact){}; RMS of the "
-            "per-sample total "
-            "sum |dv_k|: {:.1f} {} (95 % {:.1f}-{:.1f}). Linear RMS = sqrt(|dv_nominal|^2 + "
-            "tr G Sigma G^T).",
+            "Monte Carlo: {} samples (seed {}), {} failed ({} by impact){}. Linear RMS = "
+            "sqrt(|dv_nominal|^2 + tr G Sigma G^T). W before: RSS dispersion of the actual "
+            "state just before the correction (linear).",
             p.mc->samples, cfg.monte_carlo.seed, p.mc->failed, p.mc->impacts,
-            p.mc->failed ? " (first: " + p.mc->first_failure + ")" : "",
-            p.mc->total_mph.rms * u.speed, u.speed_unit, p.mc->total_mph.lo * u.speed,
-            p.mc->total_mph.hi * u.speed));
+            p.mc->failed ? " (first: " + p.mc->first_failure + ")" : ""));
       }
       out.push_back(t);
     }

@@ -67,7 +67,10 @@ StarHorizonMeasurement MeasureStarHorizon(const Vector3d& r, const Vector3d& r_b
   m.theta = std::atan2(sin_psi, cos_psi) - m.gamma;
   const double cos_g = std::cos(m.gamma);
   m.H.head<3>() = w.transpose() / rho - radius_km / (rho * rho * cos_g) * u_b.transpose();
-  const double horizon_angle = horizon_sigma_km / rho;
+  // The horizon's height error seen from the tangent distance rho cos(gamma) (Table 1's "horizon"
+  // over the range to the horizon): d gamma = dh / (rho cos gamma); near the Moon (150 km,
+  // cos gamma = 0.39) this is 2.6x the error over the range to the centre.
+  const double horizon_angle = horizon_sigma_km / (rho * std::cos(m.gamma));
   m.sigma = std::sqrt(sextant_sigma_rad * sextant_sigma_rad + horizon_angle * horizon_angle);
   // Limb point: along the tangent ray at angle gamma from u_b towards the star, at the tangent
   // distance rho cos(gamma).

@@ -6,9 +6,12 @@
 //
 //   d = r_body - r (km, GCRS), rho = |d|, u_b = d / rho, gamma = asin(R / rho),
 //   theta = acos(s . u_b) - gamma       (rad; s the unit star direction, GCRS J2000),
-//   sigma^2 = sigma_sextant^2 + (sigma_horizon / rho)^2     (Table 1: 10", 1 mi Earth, 0.5 mi Moon)
+//   sigma^2 = sigma_sextant^2 + (sigma_horizon / (rho cos gamma))^2
+//                                                     (Table 1: 10", 1 mi Earth, 0.5 mi Moon)
 // The horizon error sigma_horizon (km) is the uncertainty in the height of the horizon the
-// navigator sights, seen from range rho. H = d theta / d[r; v] (1x6, rad/km; velocity columns 0):
+// navigator sights, seen from the range to the horizon, the tangent distance rho cos(gamma)
+// (a height change dh moves gamma = asin(R / rho) by dh / (rho cos gamma)). H = d theta / d[r; v]
+// (1x6, rad/km; velocity columns 0):
 //   d theta / d r = w^T / rho - R / (rho^2 cos gamma) u_b^T,  w = unit(s - (s.u_b) u_b).
 #include <string>
 #include <vector>

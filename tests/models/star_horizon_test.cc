@@ -47,7 +47,9 @@ TEST(StarHorizonTest, ConstructedGeometry) {
   const double gamma = std::asin(c::kRadiusEarth / rho);
   EXPECT_NEAR(m.theta, 0.5 * c::kPi - gamma, 1e-15);
   EXPECT_NEAR(m.gamma, gamma, 1e-15);
-  EXPECT_NEAR(m.sigma, std::hypot(kSextant, kHorizonKm / rho), 1e-18);
+  // Horizon error over the tangent distance sqrt(rho^2 - R^2).
+  const double tangent = std::sqrt(rho * rho - c::kRadiusEarth * c::kRadiusEarth);
+  EXPECT_NEAR(m.sigma, std::hypot(kSextant, kHorizonKm / tangent), 1e-18);
   // The limb point lies on the surface, on the +y side, and its radius is perpendicular to the
   // line of sight (tangency).
   EXPECT_NEAR(m.horizon_point.norm(), c::kRadiusEarth, 1e-8);

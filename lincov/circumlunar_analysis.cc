@@ -25,7 +25,7 @@ double RadialRate(double, const Vector6d& x) { return x.head<3>().dot(x.tail<3>(
 constexpr int kTargetIterations = 8;
 
 struct Raw {
-  double t_h, r_mi, vr_mph, heading_deg, range_mi, incl_deg, lat_deg, lon_deg;
+  double t_h, r_mi, vr_mph, heading_deg, range_mi, incl_deg, lat_deg, lon_deg, crossrange_mi;
 };
 
 Raw RawConditions(const CircumlunarScenario& s, double t, const Vector6d& x) {
@@ -61,6 +61,8 @@ Raw RawConditions(const CircumlunarScenario& s, double t, const Vector6d& x) {
   out.heading_deg = heading * c::kRadToDeg;
   out.range_mi = std::atan2(u.cross(u_target).norm(), u.dot(u_target)) * c::kRadiusEarth /
                  c::kKmPerStatuteMile;
+  out.crossrange_mi =
+      std::asin(std::clamp(n.dot(u_target), -1.0, 1.0)) * c::kRadiusEarth / c::kKmPerStatuteMile;
   out.incl_deg = std::acos(std::clamp(n.dot(earth.Pole()), -1.0, 1.0)) * c::kRadToDeg;
   out.lat_deg = std::asin(r_itrs.z() / r_itrs.norm()) * c::kRadToDeg;
   out.lon_deg = std::atan2(r_itrs.y(), r_itrs.x()) * c::kRadToDeg;
@@ -98,8 +100,9 @@ Matrix12d BlockDiag(const Matrix6d& a, const Matrix6d& b) {
 
 const std::array<const char*, kTerminalQuantities>& TerminalKeys() {
   static const std::array<const char*, kTerminalQuantities> k = {
-      "perigee_time_h",     "perigee_radius_mi", "radial_velocity_mph", "heading_error_deg",
-      "range_to_target_mi", "inclination_deg",   "perigee_lat_deg",     "perigee_lon_deg"};
+      "perigee_time_h",    "perigee_radius_mi",  "radial_velocity_mph",
+      "heading_error_deg", "range_to_target_mi", "inclination_deg",
+      "perigee_lat_deg",   "perigee_lon_deg",    "crossrange_mi"};
   return k;
 }
 
@@ -112,7 +115,8 @@ const std::array<const char*, kTerminalQuantities>& TerminalLabels() {
       "Change in range perigee to target (miles)",
       "Change in inclination angle (degrees)",
       "Change in perigee latitude (degrees)",
-      "Change in perigee longitude (degrees)"};
+      "Change in perigee longitude (degrees)",
+      "Crossrange of target from the orbit plane (miles; ours)"};
   return k;
 }
 
@@ -121,7 +125,8 @@ TerminalVector TerminalConditions(const CircumlunarScenario& s, double t_ip, con
   const Raw b = RawConditions(s, s.reference.perigee_time, s.reference.perigee_state);
   TerminalVector out;
   out << a.t_h - b.t_h, a.r_mi - b.r_mi, a.vr_mph, a.heading_deg, a.range_mi - b.range_mi,
-      a.incl_deg - b.incl_deg, a.lat_deg - b.lat_deg, WrapDeg(a.lon_deg - b.lon_deg);
+      a.incl_deg - b.incl_deg, a.lat_deg - b.lat_deg, WrapDeg(a.lon_deg - b.lon_deg),
+      a.crossrange_mi;
   return out;
 }
 

@@ -42,21 +42,25 @@
 
 namespace lincov {
 
-inline constexpr int kTerminalQuantities = 8;
+inline constexpr int kTerminalQuantities = 9;
+/// The first eight are the seed's Tables 6-9 rows.
+inline constexpr int kSeedTerminalQuantities = 8;
 
 /// Table 6-9 rows in the seed's order and units, relative to the reference:
 ///  0 change in perigee time, h; 1 change in perigee radius, mi; 2 actual radial velocity, mph;
 ///  3 error in heading to target, deg; 4 change in range perigee -> target, mi;
 ///  5 change in inclination, deg; 6 change in perigee latitude, deg; 7 change in perigee
-///  longitude, deg.
+///  longitude, deg; and ours: 8 crossrange of the target from the orbit plane, mi (R_E asin(n.u_T),
+///  positive to the left of the motion): the robust form of 3 when the target is close to the
+///  vehicle's subpoint, where a heading to it is undefined.
 using TerminalVector = Eigen::Matrix<double, kTerminalQuantities, 1>;
 
-/// JSON keys of the eight quantities (results.json `terminal`).
+/// JSON keys of the quantities (results.json `terminal`).
 const std::array<const char*, kTerminalQuantities>& TerminalKeys();
 /// Row labels as the seed prints them.
 const std::array<const char*, kTerminalQuantities>& TerminalLabels();
 
-/// The eight quantities for the actual state x (km, km/s, GCRS) at indicated perigee time t_ip
+/// The quantities for the actual state x (km, km/s, GCRS) at indicated perigee time t_ip
 /// (TDB s). Target: the site at t_L = t_ip + (t_L0 - t_p0) + (alpha - alpha0) / (16 w), the
 /// law's own re-entry model (sec. 5: the nominal perigee-to-landing time plus the extra angle
 /// alpha from the vehicle to the site covered at 16 times the Earth's rate w); heading error:

@@ -42,13 +42,13 @@ Units UnitsOf(const std::string& name) {
 }
 // Per terminal quantity: factor from the seed's unit and the unit shown.
 double TerminalFactor(const Units& u, int q) {
-  if (q == 1 || q == 4) return u.dist;
+  if (q == 1 || q == 4 || q == 8) return u.dist;
   if (q == 2) return u.speed;
   return 1.0;
 }
 std::string TerminalUnit(const Units& u, int q) {
   if (q == 0) return "h";
-  if (q == 1 || q == 4) return u.dist_unit;
+  if (q == 1 || q == 4 || q == 8) return u.dist_unit;
   if (q == 2) return u.speed_unit;
   return "deg";
 }
@@ -444,7 +444,7 @@ std::vector<reports::Table> CircumlunarTables(const CircumlunarScenario& s,
         } else {
           cells.insert(cells.end(), 4, reports::Cell{});
         }
-        if (si >= 0) {
+        if (si >= 0 && q < kSeedTerminalQuantities) {
           cells.push_back(Text(Runs5(seed000::kTerminal[si][q], f)));
           cells.push_back(Num(Rms5(seed000::kTerminal[si][q]) * f));
         } else {

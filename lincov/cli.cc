@@ -330,7 +330,10 @@ int RunCli(int argc, char** argv) {
       "130 interrupted."};
   app.set_version_flag("--version", std::string(kVersion));
   app.require_subcommand(1);
-  Options o;
+  // One Options per subcommand: CLI11 writes an option's default into its variable when the
+  // option is defined, so two subcommands sharing a variable (run's -o "report", sweep's -o
+  // "sweep") would leave the last definition's default for both.
+  Options ot, orun, oval, osw;
   const std::string set_help =
       "Override a config value by its YAML path, validated like the file; repeatable (e.g. "
       "errors.cutoff_sigma_mps=0.05, schedule.corrections[2].time_h=53, cases[0].k_sigma=2)";
@@ -338,49 +341,49 @@ int RunCli(int argc, char** argv) {
 
   auto* traj =
       app.add_subcommand("trajectory", "Target the reference trajectory, print its summary");
-  traj->add_option("config", o.config, "Scenario YAML file (e.g. configs/mclean1966.yaml)")
+  traj->add_option("config", ot.config, "Scenario YAML file (e.g. configs/mclean1966.yaml)")
       ->required()
       ->check(CLI::ExistingFile);
-  traj->add_option("--json", o.json, "Also write the reference summary as JSON to FILE");
-  traj->add_option("--oem", o.oem, "Also write the reference as a CCSDS OEM 2.0 (KVN) file");
-  traj->add_option("--oem-step", o.oem_step_s, "OEM state spacing, s (1 to 86400)")
+  traj->add_option("--json", ot.json, "Also write the reference summary as JSON to FILE");
+  traj->add_option("--oem", ot.oem, "Also write the reference as a CCSDS OEM 2.0 (KVN) file");
+  traj->add_option("--oem-step", ot.oem_step_s, "OEM state spacing, s (1 to 86400)")
       ->default_val(600.0)
       ->check(CLI::Range(1.0, 86400.0));
-  traj->add_option("--set", o.set, set_help);
+  traj->add_option("--set", ot.set, set_help);
 
   auto* run = app.add_subcommand(
       "run", "Run every case with FTA and FLS guidance and write the report directory");
-  run->add_option("config", o.config, "Scenario YAML file (e.g. configs/mclean1966.yaml)")
+  run->add_option("config", orun.config, "Scenario YAML file (e.g. configs/mclean1966.yaml)")
       ->required()
       ->check(CLI::ExistingFile);
-  run->add_option("-o,--output", o.out_dir,
+  run->add_option("-o,--output", orun.out_dir,
                   "Report directory (tables, figures, index.html); replaced atomically")
       ->default_val("report");
-  run->add_option("--format", o.formats,
+  run->add_option("--format", orun.formats,
                   "Table files to write, comma list of md, csv, tex, json (figures and "
                   "index.html are always written)")
       ->default_val(kAllFormats);
-  run->add_option("--seed", o.seed,
+  run->add_option("--seed", orun.seed,
                   "Seed of the entry-phase Monte Carlo (overrides entry.seed; default: the "
                   "config's, 1965 in the shipped one)");
-  run->add_option("--threads", o.threads, threads_help + ", 1 to 256")
+  run->add_option("--threads", orun.threads, threads_help + ", 1 to 256")
       ->default_val(1)
       ->check(CLI::Range(1, 256));
-  run->add_option("--set", o.set, set_help);
-  run->add_option("--json", o.json, "Also write results.json to FILE");
-  run->add_option("--compare", o.compare,
+  run->add_option("--set", orun.set, set_help);
+  run->add_option("--json", orun.json, "Also write results.json to FILE");
+  run->add_option("--compare", orun.compare,
                   "Second scenario to compare with (e.g. configs/mclean1966_revised.yaml): adds "
                   "the schedule comparison table; --set and --seed apply to both")
       ->check(CLI::ExistingFile);
 
-  run->add_option("--oem", o.oem,
+  run->add_option("--oem", orun.oem,
                   "Also write the reference with the W and P covariances after each correction "
                   "of one case and law as a CCSDS OEM 2.0 (KVN) file (km^2, km^2/s, km^2/s^2)");
-  run->add_option("--oem-case", o.oem_case, "Case of the --oem covariances")->default_val("1b");
-  run->add_option("--oem-law", o.oem_law, "Guidance law of the --oem covariances: fta or fls")
+  run->add_option("--oem-case", orun.oem_case, "Case of the --oem covariances")->default_val("1b");
+  run->add_option("--oem-law", orun.oem_law, "Guidance law of the --oem covariances: fta or fls")
       ->default_val("fls")
       ->check(CLI::IsMember({"fta", "fls"}));
-  run->add_option("--oem-step", o.oem_step_s, "OEM state spacing, s (1 to 86400)")
+  run->add_option("--oem-step", orun.oem_step_s, "OEM state spacing, s (1 to 86400)")
       ->default_val(600.0)
       ->check(CLI::Range(1.0, 86400.0));
 
@@ -388,48 +391,49 @@ int RunCli(int argc, char** argv) {
       "validate",
       "Monte Carlo of the whole nonlinear flight (true trajectory, onboard filter, App. B "
       "correction errors, entry) against the linear results of one case");
-  validate->add_option("config", o.config, "Scenario YAML file (e.g. configs/mclean1966.yaml)")
+  validate->add_option("config", oval.config, "Scenario YAML file (e.g. configs/mclean1966.yaml)")
       ->required()
       ->check(CLI::ExistingFile);
-  validate->add_option("--case", o.case_id, "Case id")->default_val("1b");
-  validate->add_option("--samples", o.samples, "Number of sampled flights, 2 to 1000000")
+  validate->add_option("--case", oval.case_id, "Case id")->default_val("1b");
+  validate->add_option("--samples", oval.samples, "Number of sampled flights, 2 to 1000000")
       ->default_val(2000)
       ->check(CLI::Range(2, 1000000));
-  validate->add_option("--seed", o.seed, "Seed of the per-sample random streams (default 1)");
-  validate->add_option("--threads", o.threads, threads_help + ", 1 to 256")
+  validate->add_option("--seed", oval.seed, "Seed of the per-sample random streams (default 1)");
+  validate->add_option("--threads", oval.threads, threads_help + ", 1 to 256")
       ->default_val(1)
       ->check(CLI::Range(1, 256));
-  validate->add_option("--json", o.json, "Also write the comparison as JSON to FILE");
-  validate->add_option("--set", o.set, set_help);
+  validate->add_option("--json", oval.json, "Also write the comparison as JSON to FILE");
+  validate->add_option("--set", oval.set, set_help);
 
   auto* sweep = app.add_subcommand(
       "sweep",
       "Run the scenario over a grid of config values (trade study) and write a table "
       "and figures");
-  sweep->add_option("config", o.config, "Scenario YAML file (e.g. configs/mclean1966.yaml)")
+  sweep->add_option("config", osw.config, "Scenario YAML file (e.g. configs/mclean1966.yaml)")
       ->required()
       ->check(CLI::ExistingFile);
   sweep
-      ->add_option("--vary", o.vary,
+      ->add_option("--vary", osw.vary,
                    "KEY=V1,V2,... or KEY=START:STOP:STEP (STOP included), KEY a YAML path as "
                    "for --set; repeatable: the grid is the cartesian product, the first --vary "
                    "slowest")
       ->required();
-  sweep->add_option("-o,--output", o.out_dir, "Sweep directory (replaced atomically)")
+  sweep->add_option("-o,--output", osw.out_dir, "Sweep directory (replaced atomically)")
       ->default_val("sweep");
-  sweep->add_option("--format", o.formats, "Table files, comma list of md, csv, tex, json")
+  sweep->add_option("--format", osw.formats, "Table files, comma list of md, csv, tex, json")
       ->default_val(kAllFormats);
   const int hw = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   sweep
-      ->add_option("--threads", o.threads,
+      ->add_option("--threads", osw.threads,
                    fmt::format("{}, 1 to 256 (default: the number of CPUs)", threads_help))
       ->default_val(hw)
       ->check(CLI::Range(1, 256));
-  sweep->add_option("--case", o.case_id,
+  sweep->add_option("--case", osw.case_id,
                     "Case shown in detail (total and final correction, perigee-altitude error); "
                     "default 1b, or the first case if there is no 1b");
-  sweep->add_option("--seed", o.seed, "Seed of the entry-phase Monte Carlo (overrides entry.seed)");
-  sweep->add_option("--set", o.set, set_help + "; applied before the --vary values");
+  sweep->add_option("--seed", osw.seed,
+                    "Seed of the entry-phase Monte Carlo (overrides entry.seed)");
+  sweep->add_option("--set", osw.set, set_help + "; applied before the --vary values");
 
   try {
     app.parse(argc, argv);
@@ -442,10 +446,10 @@ int RunCli(int argc, char** argv) {
   }
 
   try {
-    if (traj->parsed()) return DoTrajectory(o);
-    if (run->parsed()) return DoRun(o);
-    if (validate->parsed()) return DoValidate(o);
-    return DoSweep(o);
+    if (traj->parsed()) return DoTrajectory(ot);
+    if (run->parsed()) return DoRun(orun);
+    if (validate->parsed()) return DoValidate(oval);
+    return DoSweep(osw);
   } catch (const Interrupted&) {
     std::fputs("lincov: interrupted; no report written\n", stderr);
     return kExitInterrupted;
@@ -456,6 +460,7 @@ int RunCli(int argc, char** argv) {
     std::fprintf(stderr, "lincov: %s\n", e.what());
     return kExitBadInput;
   } catch (const std::invalid_argument& e) {
+    const Options& o = traj->parsed() ? ot : run->parsed() ? orun : validate->parsed() ? oval : osw;
     std::fprintf(stderr, "lincov: %s: %s\n", o.config.c_str(), e.what());
     return kExitBadInput;
   } catch (const reports::GnuplotError& e) {

@@ -70,6 +70,7 @@ TEST(CircumlunarAnalysis, ReferenceHasZeroTerminalChanges) {
   for (int q : {0, 1, 4, 5, 6, 7}) EXPECT_EQ(t(q), 0.0) << TerminalKeys()[q];
   EXPECT_LT(std::abs(t(2)), 1e-4);
   EXPECT_LT(std::abs(t(3)), 1e-2);
+  EXPECT_LT(std::abs(t(8)), 1e-3);  // crossrange, mi: the site is in the reference's plane
 }
 
 TEST(CircumlunarAnalysis, SightingPlanFollowsTheSchedule) {

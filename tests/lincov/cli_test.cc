@@ -172,6 +172,21 @@ TEST_F(CliTest, HelpListsSubcommandsAndOptionsWithUnitsAndDefaults) {
   }
 }
 
+// Regression: run and sweep once shared the -o variable, so `lincov run CONFIG` wrote to sweep/
+// (CLI11 stores each option's default when it is defined; the last definition won).
+TEST_F(CliTest, RunWithoutOutputWritesReportInTheWorkingDirectory) {
+  const fs::path cwd = tmp_ / "cwd";
+  fs::create_directories(cwd);
+  const std::string config = fs::absolute("configs/levine1963.yaml").string();
+  const std::string cmd = "cd " + Quote(cwd.string()) + " && " + Quote(binary_) + " run " +
+                          Quote(config) +
+                          " --set monte_carlo.samples=0 --set 'guidance.procedures=[\"3\"]'"
+                          " > /dev/null 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  EXPECT_TRUE(fs::exists(cwd / "report" / "results.json"));
+  EXPECT_FALSE(fs::exists(cwd / "sweep"));
+}
+
 TEST_F(CliTest, VersionAndMissingSubcommand) {
   const Result v = Run({"--version"});
   EXPECT_EQ(v.status, 0);

@@ -313,6 +313,21 @@ Matrix3d MidcourseVelocityCovariance(const Vector6d& x, MidcoursePattern pattern
                sin2(sigma_out) * h_hat * h_hat.transpose());
 }
 
+Vector3d MidcourseErrorSample(const MarsApproachConfig& cfg, int p, int k, const Vector3d& along,
+                              const Vector3d& across, const Vector3d& normal) {
+  std::seed_seq seq{static_cast<std::uint32_t>(cfg.seed & 0xffffffffu),
+                    static_cast<std::uint32_t>(cfg.seed >> 32), static_cast<std::uint32_t>(p),
+                    static_cast<std::uint32_t>(k)};
+  std::mt19937_64 rng(seq);
+  std::normal_distribution<double> normal01(0.0, 1.0);
+  const double e = normal01(rng) * cfg.dv_sigma_mps / kMpsPerKms;
+  const double ei = normal01(rng) * cfg.pointing_in_plane_sigma_deg * c::kDegToRad;
+  const double eo = normal01(rng) * cfg.pointing_out_of_plane_sigma_deg * c::kDegToRad;
+  const Vector3d u =
+      std::cos(eo) * (std::cos(ei) * along + std::sin(ei) * across) + std::sin(eo) * normal;
+  return e * u;
+}
+
 MarsApproachResults RunMarsApproach(const MarsApproachConfig& cfg) {
   MarsApproachResults res;
   res.nominal = BuildMarsApproachNominal(cfg);
@@ -377,18 +392,8 @@ MarsApproachResults RunMarsApproach(const MarsApproachConfig& cfg) {
     const Vector3d p = patterns[pi] == MidcoursePattern::kAlongV ? n_hat : v_hat;
     mc[pi].resize(cfg.samples);
     for (int k = 0; k < cfg.samples; ++k) {
-      std::seed_seq seq{static_cast<std::uint32_t>(cfg.seed & 0xffffffffu),
-                        static_cast<std::uint32_t>(cfg.seed >> 32), static_cast<std::uint32_t>(pi),
-                        static_cast<std::uint32_t>(k)};
-      std::mt19937_64 rng(seq);
-      std::normal_distribution<double> normal(0.0, 1.0);
-      const double e = normal(rng) * cfg.dv_sigma_mps / kMpsPerKms;
-      const double ei = normal(rng) * cfg.pointing_in_plane_sigma_deg * c::kDegToRad;
-      const double eo = normal(rng) * cfg.pointing_out_of_plane_sigma_deg * c::kDegToRad;
-      const Vector3d u =
-          std::cos(eo) * (std::cos(ei) * d + std::sin(ei) * p) + std::sin(eo) * h_hat;
       Vector6d x = x_mc;
-      x.tail<3>() += e * u;
+      x.tail<3>() += MidcourseErrorSample(cfg, pi, k, d, p, h_hat);
       double t = t_mc;
       for (double tb : eval) {
         x = flow(t, x, tb);

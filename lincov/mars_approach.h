@@ -219,6 +219,13 @@ struct MarsApproachResults {
 /// does not depend on the number of samples, and tests can redraw it).
 MarsApproachResults RunMarsApproach(const MarsApproachConfig& config);
 
+/// The final-midcourse velocity error (3x1, km/s) of sample k of pattern index p (the draws
+/// above): magnitude N(0, dv_sigma) along the unit direction tilted from `along` towards
+/// `across` by the in-plane pointing error and towards `normal` by the out-of-plane one. Used by
+/// RunMarsApproach with the error frame of the approach, and by tests to redraw a sample.
+Vector3d MidcourseErrorSample(const MarsApproachConfig& config, int p, int k, const Vector3d& along,
+                              const Vector3d& across, const Vector3d& normal);
+
 /// The report's figures (figures/NAME.svg): Figs. 3, 6, 7, 8, 9-12, 13, 16-17, 18 and the
 /// Table II sweeps, from the results alone (no recomputation; deterministic).
 std::vector<reports::Figure> MakeMarsApproachFigures(const MarsApproachConfig& config,

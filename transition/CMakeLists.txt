@@ -6,6 +6,7 @@ add_library(lincov_transition STATIC
   lunar_return_reference.cc
   circumlunar_reference.cc
   shooting.cc
+  site_crossing.cc
 )
 add_library(lincov::transition ALIAS lincov_transition)
 target_link_libraries(lincov_transition PUBLIC lincov::models PRIVATE lincov_warnings)

@@ -14,6 +14,7 @@
 #include "models/kepler.h"
 #include "models/landing.h"
 #include "transition/shooting.h"
+#include "transition/site_crossing.h"
 
 namespace lincov::transition {
 namespace {
@@ -80,11 +81,6 @@ double EntryTimingResidual(const Vector6d& x, double entry_radius_km) {
   const double dt =
       models::TimeToPeriapsis(x, c::kGmEarth) - models::TimeToPeriapsis(at_entry, c::kGmEarth);
   return x.tail<3>().norm() * dt;
-}
-
-// In-plane angle from u_e to u_l measured in the direction of motion (normal n).
-double SignedPlaneAngle(const Vector3d& u_e, const Vector3d& u_l, const Vector3d& n) {
-  return std::atan2(u_e.cross(u_l).dot(n), u_e.dot(u_l));
 }
 
 class Shooter {
@@ -273,46 +269,16 @@ LunarReturnReference TargetLunarReturn(const LunarReturnSpec& spec,
     const Vector3d r_e = r.entry_state.head<3>();
     const Vector3d n = r_e.cross(r.entry_state.tail<3>()).normalized();
     const Vector3d u_e = r_e.normalized();
-    constexpr double kScanStepH = 0.05;
-    constexpr double kPhiMin = 0.05, kPhiMax = 1.5;  // rad: an entry range an Apollo-type
-                                                     // vehicle can fly
-    double best_score = std::numeric_limits<double>::infinity();
-    double best_offset = u[0], best_phi = u[3];
-    double prev_f = 0.0, prev_phi = 0.0;
-    const double window_h = spec.epoch_search_window_s / c::kSecondsPerHour;
-    bool have_prev = false;
-    for (double off = -window_h; off <= window_h; off += kScanStepH) {
-      // phi by fixed-point iteration of phi = angle(u_e, u_L(t_E + off + t_F(phi))).
-      double phi = spec.phi_guess_rad;
-      Vector3d u_l;
-      for (int it = 0; it < 30; ++it) {
-        u_l = dyn.earth->SiteUnitGcrs(
-            spec.site, r.entry_time + off * c::kSecondsPerHour + models::FlightTimeFromEntry(phi));
-        phi = SignedPlaneAngle(u_e, u_l, n);
-        if (phi < 0.0) phi += 2.0 * c::kPi;
-      }
-      const double f = n.dot(u_l);
-      if (have_prev && (prev_f <= 0.0) != (f <= 0.0) && phi > kPhiMin && phi < kPhiMax &&
-          std::abs(phi - prev_phi) < 0.1) {
-        const double off_root = u[0] + off - kScanStepH * f / (f - prev_f);
-        const double score = std::abs(phi - spec.phi_guess_rad) + 0.01 * std::abs(off_root);
-        if (score < best_score) {
-          best_score = score;
-          best_offset = off_root;
-          best_phi = phi;
-        }
-      }
-      prev_f = f;
-      prev_phi = phi;
-      have_prev = true;
-    }
-    if (!std::isfinite(best_score)) {
+    const std::optional<SiteCrossing> crossing =
+        ScanSiteCrossing(*dyn.earth, spec.site, r.entry_time, u_e, n,
+                         spec.epoch_search_window_s / c::kSecondsPerHour, spec.phi_guess_rad, u[0]);
+    if (!crossing) {
       throw std::runtime_error(
           "reference: no TEI epoch within the search window puts the landing site in the return "
           "plane with an entry range angle between 0.05 and 1.5 rad");
     }
-    u[0] = best_offset;
-    u[3] = best_phi;
+    u[0] = crossing->epoch_offset_h;
+    u[3] = crossing->phi_rad;
     Solve(shooter, &u, {false, true, true, false}, 2, true);
   }
 

@@ -591,8 +591,9 @@ TEST(MarsApproachFiguresTest, Fig18PlaneChangeDeltaV) {
       EXPECT_NEAR(mc.y[j] / mc.y[0], v_ratio, 2e-3);
     }
     // Two-body the plane of each trajectory is the plane of its midcourse state, so the tilt is
-    // exact from the midcourse velocity error alone: redraw the run's errors from its documented
-    // streams (RunMarsApproach) and take the angle between r x (v + dv) and r x v at midcourse.
+    // exact from the midcourse velocity error alone: redraw the run's errors (MidcourseErrorSample,
+    // the draw RunMarsApproach uses) and take the angle between r x (v + dv) and r x v at
+    // midcourse.
     const Vector6d x_mc = n.StateBefore(cfg.midcourse_days_before_periapsis * c::kSecondsPerDay);
     const Vector3d r_mc = x_mc.head<3>(), v_mc = x_mc.tail<3>();
     const Vector3d v_hat = v_mc.normalized(), h_hat = r_mc.cross(v_mc).normalized();
@@ -601,17 +602,8 @@ TEST(MarsApproachFiguresTest, Fig18PlaneChangeDeltaV) {
     const Vector3d across = p == MidcoursePattern::kAlongV ? n_hat : v_hat;
     double m2 = 0;
     for (int k = 0; k < cfg.samples; ++k) {
-      std::seed_seq seq{static_cast<std::uint32_t>(cfg.seed & 0xffffffffu),
-                        static_cast<std::uint32_t>(cfg.seed >> 32), static_cast<std::uint32_t>(pi),
-                        static_cast<std::uint32_t>(k)};
-      std::mt19937_64 rng(seq);
-      std::normal_distribution<double> normal(0.0, 1.0);
-      const double e = normal(rng) * cfg.dv_sigma_mps / 1000.0;
-      const double ei = normal(rng) * cfg.pointing_in_plane_sigma_deg * c::kDegToRad;
-      const double eo = normal(rng) * cfg.pointing_out_of_plane_sigma_deg * c::kDegToRad;
-      const Vector3d u =
-          std::cos(eo) * (std::cos(ei) * along + std::sin(ei) * across) + std::sin(eo) * h_hat;
-      const Vector3d ha = r_mc.cross(v_mc + e * u).normalized();
+      const Vector3d dv = MidcourseErrorSample(cfg, pi, k, along, across, h_hat);
+      const Vector3d ha = r_mc.cross(v_mc + dv).normalized();
       const double phi = std::atan2(ha.cross(h_hat).norm(), ha.dot(h_hat));
       m2 += phi * phi / cfg.samples;
     }

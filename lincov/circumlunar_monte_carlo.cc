@@ -117,8 +117,8 @@ CircumlunarSample FlyCircumlunarSample(const CircumlunarScenario& s, const std::
       t = e.t;
       if (e.sighting >= 0) {
         const Sighting& g = plan[e.sighting];
-        const double z =
-            MeasureSighting(s, g, x).theta + rng.Normal() * MeasureSighting(s, g, x).sigma;
+        const models::StarHorizonMeasurement truth = MeasureSighting(s, g, x);
+        const double z = truth.theta + rng.Normal() * truth.sigma;
         const models::StarHorizonMeasurement m = MeasureSighting(s, g, xh);
         const double var = m.sigma * m.sigma;
         const Vector6d K = P * m.H.transpose() / (m.H.dot(P * m.H.transpose()) + var);

@@ -113,8 +113,15 @@ CircumlunarResults RunCircumlunar(const CircumlunarScenario& s, bool progress) {
     if (p.linear.id != "rule") continue;
     RuleSides sides;
     sides.threshold_mph = cfg.guidance.rule_threshold_mph;
-    const CircumlunarLinear pos = AnalyseCircumlunarLinear(s, "4", r.ic, r.plan);
-    const CircumlunarLinear per = AnalyseCircumlunarLinear(s, "3", r.ic, r.plan);
+    // Procedures 4 and 3 are the rule's two sides: reuse them if the config ran them.
+    auto side = [&](const char* id) {
+      for (const CircumlunarProcedureResult& q : r.procedures) {
+        if (q.linear.id == id) return q.linear;
+      }
+      return AnalyseCircumlunarLinear(s, id, r.ic, r.plan);
+    };
+    const CircumlunarLinear pos = side("4");
+    const CircumlunarLinear per = side("3");
     // dv_3 under the position law: N(dv_nom, C_3).
     const Vector3d mean = pos.nominal.dv[2];
     // A square root of the PSD C_3 that a rank-deficient C_3 cannot break (negative rounding

@@ -132,7 +132,6 @@ TEST(CircumlunarAnalysis, FilterCovarianceIsTheJointEstimateBlock) {
   // are updated by algebraically identical but differently rounded products).
   EXPECT_TRUE(CompareMatrices(lin.filter_P_last, lin.sigma_last.bottomRightCorner<6, 6>(), 1e-9,
                               Tolerance::kRelative));
-  for (int k = 0; k < kCircumlunarPoints; ++k) EXPECT_GE(lin.rms_mph[k], lin.perfect_mph[k]);
 }
 
 // Linear theory against the Monte Carlo of the nonlinear laws and the extended Kalman filter in

@@ -16,13 +16,13 @@
 #include <memory>
 #include <string>
 
-#include "lincov/circumlunar_monte_carlo.h"
-#include "lincov/config_loader.h"
-#include "lincov/engine.h"
-#include "lincov/guidance_law.h"
-#include "lincov/lunar_return.h"
-#include "lincov/lunar_return_run.h"
-#include "lincov/validation.h"
+#include "lincov/circumlunar/circumlunar_monte_carlo.h"
+#include "lincov/lunar_return/config_loader.h"
+#include "lincov/engine/engine.h"
+#include "lincov/engine/guidance_law.h"
+#include "lincov/lunar_return/lunar_return.h"
+#include "lincov/lunar_return/lunar_return_run.h"
+#include "lincov/lunar_return/validation.h"
 
 namespace lincov {
 namespace {

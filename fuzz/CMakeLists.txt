@@ -4,7 +4,8 @@
 # The fuzzer compiles only what the config loader needs (its two sources), not lincov::core: the
 # instrumented build of the whole tree cost CI ~3 minutes for code the fuzzer never calls.
 add_executable(config_loader_fuzzer config_loader_fuzzer.cc
-                                    ${PROJECT_SOURCE_DIR}/lincov/config_loader.cc
+                                    ${PROJECT_SOURCE_DIR}/lincov/lunar_return/config_loader.cc
+                                    ${PROJECT_SOURCE_DIR}/lincov/config/config_error.cc
                                     ${PROJECT_SOURCE_DIR}/models/time_scales.cc)
 target_include_directories(config_loader_fuzzer PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(config_loader_fuzzer PRIVATE yaml-cpp fmt::fmt Eigen3::Eigen erfa::erfa

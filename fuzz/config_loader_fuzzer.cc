@@ -26,7 +26,7 @@
 #include <string>
 #include <vector>
 
-#include "lincov/config_loader.h"
+#include "lincov/lunar_return/config_loader.h"
 
 #ifndef LINCOV_FUZZ_CONFIG_PATH
 #error "LINCOV_FUZZ_CONFIG_PATH must name configs/mclean1966.yaml (see fuzz/CMakeLists.txt)"

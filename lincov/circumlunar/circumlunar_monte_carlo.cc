@@ -1,0 +1,201 @@
+#include "lincov/circumlunar/circumlunar_monte_carlo.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <exception>
+
+#include "lincov/lunar_return/entry_phase.h"  // MeanSquareInterval, SamplingFactor
+#include "lincov/sampling/parallel_for.h"
+#include "lincov/sampling/progress_bar.h"
+#include "lincov/sampling/psd_check.h"
+#include "lincov/sampling/sample_stream.h"
+#include "models/constants.h"
+
+namespace lincov {
+namespace {
+
+namespace c = lincov::constants;
+constexpr double kMphPerKms = c::kSecondsPerHour / c::kKmPerStatuteMile;
+// Stream tag of this Monte Carlo (distinct from the lunar-return ones).
+constexpr std::uint32_t kStreamTag = 0x1e71e963u;
+
+double RadialRate(double, const Vector6d& x) { return x.head<3>().dot(x.tail<3>()); }
+
+Vector3d ErrorOf(const Vector3d& dv, double magnitude, double angle, SampleStream& rng) {
+  const double n = rng.Normal();
+  // Named draws: the order of a constructor's arguments is unspecified.
+  const double t1 = rng.Normal();
+  const double t2 = rng.Normal();
+  const double t3 = rng.Normal();
+  const Vector3d theta(t1, t2, t3);
+  return magnitude * n * dv + angle * theta.cross(dv);
+}
+
+// After a failure: whether the actual trajectory from (t0, x0) hits the Moon or the Earth's
+// surface within a day (the usual cause of a "non-finite state": a conic law steering through a
+// body), scanned in steps short against the fall through the last radius (10 s at > 2 km/s: < 20
+// km). Returns e.g. "impacts the Moon at T h after TLI", or "" if it finds no impact.
+constexpr double kImpactScanStepS = 10.0;
+constexpr double kImpactScanSpanS = 86400.0;
+std::string FindImpact(const CircumlunarScenario& s, double t0, const Vector6d& x0) {
+  const transition::Propagator& prop = *s.dynamics.propagator;
+  if (!x0.allFinite()) return "";
+  double t = t0;
+  Vector6d x = x0;
+  try {
+    while (t < t0 + kImpactScanSpanS) {
+      const Vector3d r_moon = s.dynamics.ephemeris->State(models::Body::kMoon, t).r;
+      const bool moon = (x.head<3>() - r_moon).norm() < c::kRadiusMoon;
+      // The Earth's surface, not the entry radius: every flight crosses 6500 km at its end,
+      // while a vacuum perigee below the surface (38 km above it nominally) is a failure.
+      const bool earth = x.head<3>().norm() < c::kRadiusEarth;
+      if (moon || earth) {
+        return fmt::format("{} at {:.2f} h after TLI",
+                           moon ? "impacts the Moon" : "reaches the Earth's surface (in vacuum)",
+                           (t - s.reference.tli_time) / c::kSecondsPerHour);
+      }
+      x = prop.Propagate(t, x, t + kImpactScanStepS);
+      t += kImpactScanStepS;
+    }
+  } catch (const std::exception&) {
+    // The scan itself reached the singularity: it is an impact, at about t.
+    return fmt::format("passes through a body's centre at {:.2f} h after TLI",
+                       (t - s.reference.tli_time) / c::kSecondsPerHour);
+  }
+  return "";
+}
+
+SampleStatistic Statistic(const std::vector<double>& d) {
+  SampleStatistic out;
+  const double n = static_cast<double>(d.size());
+  if (d.size() < 2) return out;
+  double ms = 0.0, mean = 0.0;
+  for (double x : d) {
+    ms += x * x;
+    mean += x;
+  }
+  ms /= n;
+  mean /= n;
+  double spread = 0.0;
+  for (double x : d) spread += std::pow(x * x - ms, 2);
+  const double se = std::sqrt(spread / (n - 1.0) / n);
+  const auto [lo, hi] = MeanSquareInterval(ms, se);
+  out.rms = std::sqrt(ms);
+  out.lo = lo;
+  out.hi = hi;
+  out.mean = mean;
+  return out;
+}
+
+}  // namespace
+
+CircumlunarSample FlyCircumlunarSample(const CircumlunarScenario& s, const std::string& id,
+                                       const InitialCovariances& ic,
+                                       const std::vector<Sighting>& plan,
+                                       const CircumlunarLinear& nominal, std::uint64_t seed,
+                                       std::uint64_t i) {
+  const auto& nav = s.config.navigation;
+  const transition::Propagator& prop = *s.dynamics.propagator;
+  CircumlunarSample out;
+  SampleStream rng(seed, i, kStreamTag);
+  Vector6d z1, z2;
+  for (int k = 0; k < 6; ++k) z1(k) = rng.Normal();
+  for (int k = 0; k < 6; ++k) z2(k) = rng.Normal();
+  Vector6d x = s.reference.tli_state + SamplingFactor(ic.W0) * z1;
+  Vector6d xh = x + SamplingFactor(ic.P0) * z2;
+  Matrix6d P = ic.P0;
+  double t = s.reference.tli_time;
+  try {
+    const std::vector<FlightEvent> events = CircumlunarEvents(s, plan);
+    for (const FlightEvent& e : events) {
+      x = prop.Propagate(t, x, e.t);
+      const transition::StateAndStm est = prop.PropagateWithStm(t, xh, e.t);
+      xh = est.x;
+      P = Symmetrize(est.phi * P * est.phi.transpose());
+      t = e.t;
+      if (e.sighting >= 0) {
+        const Sighting& g = plan[e.sighting];
+        const models::StarHorizonMeasurement truth = MeasureSighting(s, g, x);
+        const double z = truth.theta + rng.Normal() * truth.sigma;
+        const models::StarHorizonMeasurement m = MeasureSighting(s, g, xh);
+        const double var = m.sigma * m.sigma;
+        const Vector6d K = P * m.H.transpose() / (m.H.dot(P * m.H.transpose()) + var);
+        xh += K * (z - m.theta);
+        const Matrix6d I_KH = Matrix6d::Identity() - K * m.H;
+        P = Symmetrize(I_KH * P * I_KH.transpose() + var * K * K.transpose());
+      } else {
+        const int k = e.correction;
+        std::string law;
+        const Vector3d dv = CircumlunarCorrection(s, id, k, t, xh, &law);
+        out.dv_mph[k] = dv.norm() * kMphPerKms;
+        out.position_law[k] = law == "position";
+        const Vector3d eps = ErrorOf(dv, nav.correction_magnitude, nav.correction_angle_rad, rng);
+        const Vector3d nu = ErrorOf(dv, nav.measurement_magnitude, nav.measurement_angle_rad, rng);
+        x.tail<3>() += dv + eps;
+        xh.tail<3>() += dv + eps + nu;
+        P.bottomRightCorner<3, 3>() += CorrectionErrorCovariance(
+            dv * dv.transpose(), nav.measurement_magnitude, nav.measurement_angle_rad);
+      }
+    }
+    out.z_last << x - nominal.last_event_state, xh - x;
+    const auto t_ip = prop.FindEvent(t, xh, t + kIndicatedPerigeeWindowS, RadialRate);
+    if (!t_ip) throw std::runtime_error("no indicated perigee within 12 h of the last sighting");
+    out.terminal = TerminalConditions(s, *t_ip, prop.Propagate(t, x, *t_ip));
+  } catch (const std::exception& ex) {
+    out.ok = false;
+    out.impact = FindImpact(s, t, x);
+    out.failure = out.impact.empty()
+                      ? fmt::format("sample {}: {}", i, ex.what())
+                      : fmt::format("sample {}: the actual trajectory {}", i, out.impact);
+  }
+  return out;
+}
+
+CircumlunarMonteCarlo RunCircumlunarMonteCarlo(const CircumlunarScenario& s, const std::string& id,
+                                               const InitialCovariances& ic,
+                                               const std::vector<Sighting>& plan,
+                                               const CircumlunarLinear& nominal, int samples,
+                                               std::uint64_t seed, int threads, bool progress) {
+  if (samples < 2) {
+    throw NumericalError(fmt::format(
+        "circumlunar Monte Carlo: need at least 2 samples for an interval, got {}", samples));
+  }
+  std::vector<CircumlunarSample> runs(samples);
+  ProgressBar bar(fmt::format("circumlunar Monte Carlo, procedure {}", id), progress, samples);
+  ParallelFor(samples, threads, [&](int i) {
+    runs[i] = FlyCircumlunarSample(s, id, ic, plan, nominal, seed, static_cast<std::uint64_t>(i));
+    bar.Tick();
+  });
+  CircumlunarMonteCarlo out;
+  out.id = id;
+  out.samples = samples;
+  std::array<std::vector<double>, kCircumlunarPoints> dv;
+  std::array<std::vector<double>, kTerminalQuantities> term;
+  std::vector<double> total;
+  for (const CircumlunarSample& r : runs) {
+    if (!r.ok) {
+      if (out.failed++ == 0) out.first_failure = r.failure;
+      out.impacts += r.impact.empty() ? 0 : 1;
+      continue;
+    }
+    double sum = 0.0;
+    for (int k = 0; k < kCircumlunarPoints; ++k) {
+      dv[k].push_back(r.dv_mph[k]);
+      sum += r.dv_mph[k];
+    }
+    total.push_back(sum);
+    for (int q = 0; q < kTerminalQuantities; ++q) term[q].push_back(r.terminal(q));
+    out.point3_position += r.position_law[2] ? 1 : 0;
+  }
+  for (int k = 0; k < kCircumlunarPoints; ++k) {
+    out.dv_mph[k] = Statistic(dv[k]);
+    out.sum_of_rms_mph += out.dv_mph[k].rms;
+  }
+  out.total_mph = Statistic(total);
+  for (int q = 0; q < kTerminalQuantities; ++q) out.terminal[q] = Statistic(term[q]);
+  return out;
+}
+
+}  // namespace lincov

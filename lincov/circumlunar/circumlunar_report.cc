@@ -1,0 +1,624 @@
+#include "lincov/circumlunar/circumlunar_report.h"
+
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <Eigen/Eigenvalues>
+#include <cmath>
+#include <iostream>
+#include <utility>
+#include <variant>
+
+#include "lincov/circumlunar/circumlunar_seed_tables.h"
+#include "lincov/lunar_return/results_json.h"
+#include "lincov/sampling/sample_stream.h"
+#include "models/constants.h"
+#include "models/time_scales.h"
+#include "reports/atomic_file.h"
+
+namespace lincov {
+namespace {
+
+namespace c = lincov::constants;
+constexpr double kMphPerKms = c::kSecondsPerHour / c::kKmPerStatuteMile;
+// Draws for the linear P(position branch) of the point-3 rule: standard error of a probability
+// estimate <= 0.5 / sqrt(1e5) = 0.0016.
+constexpr int kRuleDraws = 100000;
+constexpr std::uint32_t kRuleStreamTag = 0x5e15e003u;
+
+// Report units: imperial (the seed's) or SI.
+struct Units {
+  double speed{1.0};  // report units per mph
+  double dist{1.0};   // report units per statute mile
+  const char* speed_unit{"mph"};
+  const char* dist_unit{"mi"};
+};
+Units UnitsOf(const std::string& name) {
+  if (name == "si") {
+    return {c::kKmPerStatuteMile * c::kMetersPerKm / c::kSecondsPerHour, c::kKmPerStatuteMile,
+            "m/s", "km"};
+  }
+  return {};
+}
+// Per terminal quantity: factor from the seed's unit and the unit shown.
+double TerminalFactor(const Units& u, int q) {
+  if (q == 1 || q == 4 || q == 8) return u.dist;
+  if (q == 2) return u.speed;
+  return 1.0;
+}
+std::string TerminalUnit(const Units& u, int q) {
+  if (q == 0) return "h";
+  if (q == 1 || q == 4 || q == 8) return u.dist_unit;
+  if (q == 2) return u.speed_unit;
+  return "deg";
+}
+
+int SeedIndex(const std::string& id) {
+  if (id == "1") return 0;
+  if (id == "2") return 1;
+  if (id == "3") return 2;
+  if (id == "4") return 3;
+  return -1;
+}
+
+double Rms5(const double* v) {
+  double s = 0.0;
+  for (int i = 0; i < seed000::kRuns; ++i) s += v[i] * v[i];
+  return std::sqrt(s / seed000::kRuns);
+}
+
+std::string Runs5(const double* v, double factor) {
+  std::string out;
+  for (int i = 0; i < seed000::kRuns; ++i) {
+    out += (i ? " " : "") + fmt::format("{:g}", v[i] * factor);
+  }
+  return out;
+}
+
+std::string ProcedureName(const std::string& id) {
+  if (id == "1") return "procedure 1 - original";
+  if (id == "2") return "procedure 2 - adjust time";
+  if (id == "3") return "procedure 3 - improved perigee";
+  if (id == "4") return "procedure 4 - at 3 aim for 4";
+  return "the sec. 8 rule at point 3";
+}
+
+double AngleAboutMotion(const Vector3d& a, const Vector3d& b, const Vector3d& n) {
+  double x = std::atan2(a.cross(b).dot(n.normalized()), a.dot(b));
+  if (x < 0.0) x += 2.0 * c::kPi;
+  return x;
+}
+
+reports::Cell Num(double v) { return reports::Cell(std::in_place_type<double>, v); }
+reports::Cell Text(std::string v) { return reports::Cell(std::in_place_type<std::string>, v); }
+
+}  // namespace
+
+CircumlunarResults RunCircumlunar(const CircumlunarScenario& s, bool progress) {
+  const auto& cfg = s.config;
+  CircumlunarResults r;
+  r.ic = CircumlunarInitialCovariances(s);
+  r.plan = PlanSightings(s, r.ic);
+  for (const Sighting& g : r.plan) r.moon_sightings += g.moon ? 1 : 0;
+  for (const std::string& id : cfg.guidance.procedures) {
+    CircumlunarProcedureResult p;
+    p.linear = AnalyseCircumlunarLinear(s, id, r.ic, r.plan);
+    if (cfg.monte_carlo.samples >= 2) {
+      p.mc = RunCircumlunarMonteCarlo(s, id, r.ic, r.plan, p.linear, cfg.monte_carlo.samples,
+                                      cfg.monte_carlo.seed, cfg.monte_carlo.threads, progress);
+    }
+    r.procedures.push_back(std::move(p));
+  }
+  for (const CircumlunarProcedureResult& p : r.procedures) {
+    if (p.linear.id != "rule") continue;
+    RuleSides sides;
+    sides.threshold_mph = cfg.guidance.rule_threshold_mph;
+    // Procedures 4 and 3 are the rule's two sides: reuse them if the config ran them.
+    auto side = [&](const char* id) {
+      for (const CircumlunarProcedureResult& q : r.procedures) {
+        if (q.linear.id == id) return q.linear;
+      }
+      return AnalyseCircumlunarLinear(s, id, r.ic, r.plan);
+    };
+    const CircumlunarLinear pos = side("4");
+    const CircumlunarLinear per = side("3");
+    // dv_3 under the position law: N(dv_nom, C_3).
+    const Vector3d mean = pos.nominal.dv[2];
+    // A square root of the PSD C_3 that a rank-deficient C_3 cannot break (negative rounding
+    // eigenvalues clamped to 0), unlike a Cholesky factor.
+    const Eigen::SelfAdjointEigenSolver<Matrix3d> eig(0.5 * (pos.C[2] + pos.C[2].transpose()));
+    const Matrix3d L =
+        eig.eigenvectors() * eig.eigenvalues().cwiseMax(0.0).cwiseSqrt().asDiagonal();
+    int below = 0;
+    double ms_below = 0.0;  // sum of |dv_3|^2 (mph^2) over the draws below the threshold
+    SampleStream rng(cfg.monte_carlo.seed, 0, kRuleStreamTag);  // one stream: serial loop
+    for (int i = 0; i < kRuleDraws; ++i) {
+      const double z1 = rng.Normal();  // named: argument order is unspecified
+      const double z2 = rng.Normal();
+      const double z3 = rng.Normal();
+      const Vector3d z(z1, z2, z3);
+      const double m = (mean + L * z).norm() * kMphPerKms;
+      if (m < sides.threshold_mph) {
+        ++below;
+        ms_below += m * m;
+      }
+    }
+    sides.p_position_linear = static_cast<double>(below) / kRuleDraws;
+    if (p.mc && p.mc->samples > p.mc->failed) {
+      sides.p_position_mc =
+          static_cast<double>(p.mc->point3_position) / (p.mc->samples - p.mc->failed);
+    }
+    for (int k = 0; k < kCircumlunarPoints; ++k) {
+      sides.rms_position_side[k] = pos.rms_mph[k];
+      sides.rms_perilune_side[k] = per.rms_mph[k];
+      const double q = sides.p_position_linear;
+      // Point 3 itself: the position side's mean square conditional on being below the
+      // threshold (exact for the Gaussian); later points: unconditional (the approximation).
+      const double ms_pos =
+          k == 2 ? (below > 0 ? ms_below / below : 0.0) : pos.rms_mph[k] * pos.rms_mph[k];
+      sides.rms_mixture[k] = std::sqrt(q * ms_pos + (1.0 - q) * per.rms_mph[k] * per.rms_mph[k]);
+    }
+    r.rule = sides;
+  }
+  r.time_coefficient = StudyTimeCoefficient(s);
+  const auto& ref = s.reference;
+  for (int i = 0; i < 3; ++i) {
+    const double t = s.point_times[3 + i];
+    const Vector6d x = s.dynamics.propagator->Propagate(ref.perilune_time, ref.perilune_state, t);
+    r.psi_rad[i] =
+        AngleAboutMotion(x.head<3>(), s.perigee_target.u_l0, x.head<3>().cross(x.tail<3>()));
+  }
+  return r;
+}
+
+nlohmann::json CircumlunarResultsJson(const CircumlunarScenario& s, const CircumlunarResults& r) {
+  const auto& ref = s.reference;
+  const auto& cfg = s.config;
+  nlohmann::json j;
+  j["scenario"] = "circumlunar";
+  j["name"] = cfg.name;
+  j["reference"] = {
+      {"tli_utc", models::TdbSecondsToIso(ref.tli_time)},
+      {"tli_speed_kms", ref.tli_speed},
+      {"perilune_altitude_km", ref.perilune_altitude_km},
+      {"perilune_h", (ref.perilune_time - ref.tli_time) / c::kSecondsPerHour},
+      {"soi_radius_km", ref.soi_radius_km},
+      {"soi_definition",
+       "Laplace: D (mu_Moon/mu_Earth)^(2/5), D = Earth-Moon distance at perilune"},
+      {"earth_moon_distance_km", ref.earth_moon_distance_km},
+      {"perigee_radius_km", ref.perigee_radius_km},
+      {"perigee_h", (ref.perigee_time - ref.tli_time) / c::kSecondsPerHour},
+      {"landing_h", (ref.landing_time - ref.tli_time) / c::kSecondsPerHour},
+      {"entry_range_angle_deg", ref.entry_range_angle * c::kRadToDeg},
+      {"alpha0_deg", s.perigee_target.alpha0 * c::kRadToDeg},
+      {"psi_points_4_5_6_deg",
+       {r.psi_rad[0] * c::kRadToDeg, r.psi_rad[1] * c::kRadToDeg, r.psi_rad[2] * c::kRadToDeg}},
+      {"ceres", ref.ceres_report}};
+  nlohmann::json points = nlohmann::json::array();
+  for (double t : s.point_times) points.push_back((t - ref.tli_time) / c::kSecondsPerHour);
+  j["correction_points_h"] = points;
+  j["sightings"] = {{"count", r.plan.size()},
+                    {"moon", r.moon_sightings},
+                    {"earth", static_cast<int>(r.plan.size()) - r.moon_sightings}};
+  j["procedures"] = nlohmann::json::array();
+  for (const CircumlunarProcedureResult& p : r.procedures) {
+    const CircumlunarLinear& lin = p.linear;
+    nlohmann::json pj;
+    pj["id"] = lin.id;
+    nlohmann::json laws = nlohmann::json::array();
+    for (const auto& l : lin.nominal.law) laws.push_back(l);
+    pj["laws"] = laws;
+    pj["perfect_corrections_mph"] = lin.perfect_mph;
+    pj["corrections_rms_mph"] = lin.rms_mph;
+    pj["total_rms_mph"] = lin.total_rms_mph;
+    nlohmann::json term, mean;
+    for (int q = 0; q < kTerminalQuantities; ++q) {
+      term[TerminalKeys()[q]] = lin.terminal_rms(q);
+      mean[TerminalKeys()[q]] = lin.terminal_mean(q);
+    }
+    if (p.mc) {
+      const CircumlunarMonteCarlo& mc = *p.mc;
+      nlohmann::json rms = nlohmann::json::array(), ci = nlohmann::json::array();
+      for (const SampleStatistic& d : mc.dv_mph) {
+        rms.push_back(d.rms);
+        ci.push_back({d.lo, d.hi});
+      }
+      pj["corrections_rms_mc_mph"] = rms;
+      pj["corrections_rms_mc_ci95_mph"] = ci;
+      pj["total_rms_mc_mph"] = mc.sum_of_rms_mph;
+      pj["total_mc_rms_of_sum_mph"] = mc.total_mph.rms;
+      pj["mc_samples"] = mc.samples;
+      pj["mc_failed"] = mc.failed;
+      pj["mc_impacts"] = mc.impacts;
+      pj["mc_point3_position_guidance"] = mc.point3_position;
+      for (int q = 0; q < kTerminalQuantities; ++q) {
+        const std::string key = std::string(TerminalKeys()[q]) + "_mc";
+        term[key] = mc.terminal[q].rms;
+        mean[key] = mc.terminal[q].mean;
+      }
+    }
+    pj["terminal"] = term;
+    pj["terminal_mean"] = mean;
+    j["procedures"].push_back(pj);
+  }
+  if (r.rule) {
+    j["rule"] = {{"threshold_mph", r.rule->threshold_mph},
+                 {"p_position_linear", r.rule->p_position_linear},
+                 {"rms_position_side_mph", r.rule->rms_position_side},
+                 {"rms_perilune_side_mph", r.rule->rms_perilune_side},
+                 {"rms_mixture_mph", r.rule->rms_mixture}};
+    if (r.rule->p_position_mc) j["rule"]["p_position_mc"] = *r.rule->p_position_mc;
+  }
+  nlohmann::json tj = nlohmann::json::array();
+  for (int i = 0; i < 3; ++i) {
+    tj.push_back({{"point", 4 + i},
+                  {"r0_km", r.time_coefficient.r0_km[i]},
+                  {"k_conic_s_per_km2", r.time_coefficient.k_conic_s_per_km2[i]},
+                  {"k_law_s_per_km2", r.time_coefficient.k_law_s_per_km2[i]}});
+  }
+  j["time_coefficient_study"] = tj;
+  j["time_coefficient_used_s_per_km2"] = s.perigee_target.time_coefficient;
+  return j;
+}
+
+std::vector<reports::Table> CircumlunarTables(const CircumlunarScenario& s,
+                                              const CircumlunarResults& r) {
+  const auto& cfg = s.config;
+  const auto& ref = s.reference;
+  const Units u = UnitsOf(cfg.report_units);
+  std::vector<reports::Table> out;
+
+  {  // The reference and the navigation plan.
+    reports::Table t;
+    t.id = "circumlunar_reference";
+    t.title = "Circumlunar reference, correction points and sightings";
+    t.stub_header = "Quantity";
+    t.columns = {{"Value", "", 3}};
+    auto h = [&](double tt) { return (tt - ref.tli_time) / c::kSecondsPerHour; };
+    t.AddRow("TLI (UTC)", {Text(models::TdbSecondsToIso(ref.tli_time))});
+    t.AddRow("TLI speed, km/s", {Num(ref.tli_speed)});
+    t.AddRow("perilune altitude, km", {Num(ref.perilune_altitude_km)});
+    t.AddRow("perilune, h after TLI", {Num(h(ref.perilune_time))});
+    t.AddRow("Moon's sphere of influence (Laplace), km", {Num(ref.soi_radius_km)});
+    t.AddRow("vacuum perigee, h after TLI", {Num(h(ref.perigee_time))});
+    t.AddRow("landing, h after TLI", {Num(h(ref.landing_time))});
+    t.AddRow("entry range angle phi, deg", {Num(ref.entry_range_angle * c::kRadToDeg)});
+    t.AddRow("perigee -> site angle alpha0, deg", {Num(s.perigee_target.alpha0 * c::kRadToDeg)});
+    for (int k = 0; k < kCircumlunarPoints; ++k) {
+      t.AddRow(fmt::format("point {}, h after TLI", k + 1), {Num(h(s.point_times[k]))});
+    }
+    for (int i = 0; i < 3; ++i) {
+      t.AddRow(fmt::format("angle r0 -> r_L0 at point {}, deg", 4 + i),
+               {Num(r.psi_rad[i] * c::kRadToDeg)});
+    }
+    t.AddRow(
+        "star-horizon sightings (Earth / Moon)",
+        {Text(fmt::format("{} ({} / {})", r.plan.size(),
+                          static_cast<int>(r.plan.size()) - r.moon_sightings, r.moon_sightings))});
+    t.notes.push_back(
+        "Perigee guidance puts the plane through r0 and the site r_L; near an angle of 180 deg "
+        "between them that plane is ill-determined (a change d of either direction across it "
+        "tilts the plane by ~d / sin(angle)), which is what makes corrections 4 and 5 large on "
+        "this reference, whose site lies only alpha0 beyond the vacuum perigee.");
+    out.push_back(t);
+  }
+
+  {  // Perfect corrections.
+    reports::Table t;
+    t.id = "perfect_corrections";
+    t.title = fmt::format("Velocity corrections under perfect injection and measurements ({})",
+                          u.speed_unit);
+    t.stub_header = "Procedure";
+    for (int k = 1; k <= kCircumlunarPoints; ++k)
+      t.columns.push_back({std::to_string(k), u.speed_unit, 3});
+    t.columns.push_back({"Total", u.speed_unit, 3});
+    for (const auto& p : r.procedures) {
+      std::vector<reports::Cell> cells;
+      double total = 0.0;
+      for (double m : p.linear.perfect_mph) {
+        cells.push_back(Num(m * u.speed));
+        total += m;
+      }
+      cells.push_back(Num(total * u.speed));
+      t.AddRow(p.linear.id, std::move(cells));
+    }
+    const char* seed_rows[3] = {"seed sec. 7: adjusted time", "seed sec. 7: improved perigee",
+                                "seed sec. 7: at 3 aim for 4"};
+    for (int i = 0; i < 3; ++i) {
+      std::vector<reports::Cell> cells;
+      double total = 0.0;
+      for (double m : seed000::kPerfectMph[i]) {
+        cells.push_back(Num(m * u.speed));
+        total += m;
+      }
+      cells.push_back(Num(total * u.speed));
+      t.AddRow(seed_rows[i], std::move(cells));
+    }
+    t.notes.push_back(
+        "Our reference is targeted on the full dynamics and the laws' targets are taken from it, "
+        "so position and perilune guidance command ~0 on it; what remains measures each law's "
+        "own approximations (the original perigee law's planar assumption at points 4-6). The "
+        "seed's nominal was not consistent with its laws to that degree (its 0.9 mph at point "
+        "2 under perilune guidance), so only the trend is comparable: improved perigee guidance "
+        "removes corrections 5 and 6.");
+    out.push_back(t);
+  }
+
+  for (const auto& p : r.procedures) {
+    const CircumlunarLinear& lin = p.linear;
+    const int si = SeedIndex(lin.id);
+    {
+      reports::Table t;
+      t.id = si >= 0 ? fmt::format("table{}", 2 + si) : "table_rule";
+      t.number = si >= 0 ? std::to_string(2 + si) : "";
+      t.title = fmt::format("Velocity corrections for guidance {} ({})", ProcedureName(lin.id),
+                            u.speed_unit);
+      t.stub_header = "Point";
+      t.columns = {{"Law", "", 0},
+                   {"Perfect", u.speed_unit, 3},
+                   {"Linear RMS", u.speed_unit, 2},
+                   {"MC RMS", u.speed_unit, 2},
+                   {"MC 95% lo", u.speed_unit, 2},
+                   {"MC 95% hi", u.speed_unit, 2},
+                   {"Seed runs 1-5", u.speed_unit, 0},
+                   {"Seed RMS of 5", u.speed_unit, 1},
+                   {"W position before", u.dist_unit, 1},
+                   {"W velocity before", u.speed_unit, 2}};
+      double perfect_total = 0.0;
+      for (int k = 0; k < kCircumlunarPoints; ++k) {
+        perfect_total += lin.perfect_mph[k];
+        std::vector<reports::Cell> cells = {Text(lin.nominal.law[k]),
+                                            Num(lin.perfect_mph[k] * u.speed),
+                                            Num(lin.rms_mph[k] * u.speed)};
+        if (p.mc) {
+          const SampleStatistic& d = p.mc->dv_mph[k];
+          cells.push_back(Num(d.rms * u.speed));
+          cells.push_back(Num(d.lo * u.speed));
+          cells.push_back(Num(d.hi * u.speed));
+        } else {
+          cells.insert(cells.end(), 3, reports::Cell{});
+        }
+        if (si >= 0) {
+          cells.push_back(Text(Runs5(seed000::kCorrectionsMph[si][k], u.speed)));
+          cells.push_back(Num(Rms5(seed000::kCorrectionsMph[si][k]) * u.speed));
+        } else {
+          cells.insert(cells.end(), 2, reports::Cell{});
+        }
+        cells.push_back(Num(lin.w_position_before_mi[k] * u.dist));
+        cells.push_back(Num(lin.w_velocity_before_mph[k] * u.speed));
+        t.AddRow(std::to_string(k + 1), std::move(cells));
+      }
+      // Two totals, each compared like with like: the sum of the per-point RMS (linear and
+      // Monte Carlo), and the RMS over runs of the per-run total sum_k |dv_k| (Monte Carlo and
+      // the seed's five TOTAL entries); the second is never larger (Minkowski).
+      std::vector<reports::Cell> total = {Text("sum of RMS"), Num(perfect_total * u.speed),
+                                          Num(lin.total_rms_mph * u.speed)};
+      total.push_back(p.mc ? Num(p.mc->sum_of_rms_mph * u.speed) : reports::Cell{});
+      total.insert(total.end(), 6, reports::Cell{});
+      t.AddRow("Total", std::move(total));
+      std::vector<reports::Cell> per_run = {Text("RMS of run totals"), reports::Cell{},
+                                            reports::Cell{}};
+      if (p.mc) {
+        per_run.push_back(Num(p.mc->total_mph.rms * u.speed));
+        per_run.push_back(Num(p.mc->total_mph.lo * u.speed));
+        per_run.push_back(Num(p.mc->total_mph.hi * u.speed));
+      } else {
+        per_run.insert(per_run.end(), 3, reports::Cell{});
+      }
+      if (si >= 0) {
+        per_run.push_back(Text(Runs5(seed000::kTotalMph[si], u.speed)));
+        per_run.push_back(Num(Rms5(seed000::kTotalMph[si]) * u.speed));
+      } else {
+        per_run.insert(per_run.end(), 2, reports::Cell{});
+      }
+      per_run.insert(per_run.end(), 2, reports::Cell{});
+      t.AddRow("Total per run", std::move(per_run));
+      if (lin.id == "rule") {
+        t.notes.push_back(
+            "Linear columns: the branch the nominal takes at point 3 (position guidance; its "
+            "nominal correction is far below the threshold, so G is that law's); the linear "
+            "answer for the rule itself is the mixture of table point3_rule.");
+      }
+      if (p.mc) {
+        t.notes.push_back(fmt::format(
+            "Monte Carlo: {} samples (seed {}), {} failed ({} by impact){}. Linear RMS = "
+            "sqrt(|dv_nominal|^2 + tr G Sigma G^T). W before: RSS dispersion of the actual "
+            "state just before the correction (linear).",
+            p.mc->samples, cfg.monte_carlo.seed, p.mc->failed, p.mc->impacts,
+            p.mc->failed ? " (first: " + p.mc->first_failure + ")" : ""));
+      }
+      out.push_back(t);
+    }
+    {
+      reports::Table t;
+      t.id = si >= 0 ? fmt::format("table{}", 6 + si) : "table_rule_terminal";
+      t.number = si >= 0 ? std::to_string(6 + si) : "";
+      t.title = "Terminal conditions at indicated perigee for guidance " + ProcedureName(lin.id);
+      t.stub_header = "Quantity";
+      t.columns = {{"Unit", "", 0},      {"Linear mean", "", 3},   {"Linear RMS", "", 3},
+                   {"MC mean", "", 3},   {"MC RMS", "", 3},        {"MC 95% lo", "", 3},
+                   {"MC 95% hi", "", 3}, {"Seed runs 1-5", "", 0}, {"Seed RMS of 5", "", 3}};
+      for (int q = 0; q < kTerminalQuantities; ++q) {
+        const double f = TerminalFactor(u, q);
+        std::vector<reports::Cell> cells = {Text(TerminalUnit(u, q)), Num(lin.terminal_mean(q) * f),
+                                            Num(lin.terminal_rms(q) * f)};
+        if (p.mc) {
+          const SampleStatistic& d = p.mc->terminal[q];
+          cells.push_back(Num(d.mean * f));
+          cells.push_back(Num(d.rms * f));
+          cells.push_back(Num(d.lo * f));
+          cells.push_back(Num(d.hi * f));
+        } else {
+          cells.insert(cells.end(), 4, reports::Cell{});
+        }
+        if (si >= 0 && q < kSeedTerminalQuantities) {
+          cells.push_back(Text(Runs5(seed000::kTerminal[si][q], f)));
+          cells.push_back(Num(Rms5(seed000::kTerminal[si][q]) * f));
+        } else {
+          cells.insert(cells.end(), 2, reports::Cell{});
+        }
+        t.AddRow(TerminalLabels()[q], std::move(cells));
+      }
+      t.notes.push_back(
+          "Changes are from the reference's perigee; the target is the site where the law's own "
+          "re-entry model (sec. 5, 16 x the Earth's rate) brings the vehicle; the heading error "
+          "is folded into [-90, 90) deg. Linear: mean = the nominal flight's value, RMS = "
+          "sqrt(mean^2 + J Sigma J^T), J of the map from [dx; e] at the last sighting to these "
+          "quantities at the estimate's perigee.");
+      out.push_back(t);
+    }
+  }
+
+  if (r.rule) {
+    reports::Table t;
+    t.id = "point3_rule";
+    t.title = fmt::format(
+        "The sec. 8 rule at point 3 (position guidance to point 4 if below {:g} mph): linear "
+        "theory on each side of the threshold ({})",
+        r.rule->threshold_mph, u.speed_unit);
+    t.stub_header = "Case";
+    for (int k = 3; k <= kCircumlunarPoints; ++k)
+      t.columns.push_back({std::to_string(k), u.speed_unit, 2});
+    t.columns.push_back({"P(position)", "", 3});
+    auto row = [&](const std::string& label, const std::array<double, kCircumlunarPoints>& v,
+                   std::optional<double> prob) {
+      std::vector<reports::Cell> cells;
+      for (int k = 2; k < kCircumlunarPoints; ++k) cells.push_back(Num(v[k] * u.speed));
+      cells.push_back(prob ? Num(*prob) : reports::Cell{});
+      t.AddRow(label, std::move(cells));
+    };
+    row("position side (= procedure 4, linear)", r.rule->rms_position_side, 1.0);
+    row("perilune side (= procedure 3, linear)", r.rule->rms_perilune_side, 0.0);
+    row("mixture by P(|dv3| < threshold), linear (approx.)", r.rule->rms_mixture,
+        r.rule->p_position_linear);
+    for (const auto& p : r.procedures) {
+      if (p.linear.id != "rule" || !p.mc) continue;
+      std::array<double, kCircumlunarPoints> v{};
+      for (int k = 0; k < kCircumlunarPoints; ++k) v[k] = p.mc->dv_mph[k].rms;
+      row("as flown (Monte Carlo)", v, r.rule->p_position_mc);
+    }
+    t.notes.push_back(
+        "The rule is not smooth at the threshold: linear theory applies on each side, and the "
+        "branch probability comes from the Gaussian N(dv_nominal, G Sigma G^T) of the position "
+        "law's correction at point 3.");
+    out.push_back(t);
+  }
+
+  {
+    reports::Table t;
+    t.id = "time_coefficient";
+    t.title = "Sec. 7's Delta t_p = k r_o (r_p - r'_p) against the conic's (d t_p / d r_p) / r_o";
+    t.stub_header = "Point";
+    t.columns = {{"r_o", "km", 0},
+                 {"k conic", "s/km^2", 8},
+                 {"k of the law's correction", "s/km^2", 8},
+                 {"k used", "s/km^2", 8}};
+    for (int i = 0; i < 3; ++i) {
+      t.AddRow(
+          std::to_string(4 + i),
+          {Num(r.time_coefficient.r0_km[i]), Num(r.time_coefficient.k_conic_s_per_km2[i]),
+           Num(r.time_coefficient.k_law_s_per_km2[i]), Num(s.perigee_target.time_coefficient)});
+    }
+    t.notes.push_back(fmt::format(
+        "k = {:g} {} as configured. k conic: d t_p / d r_p / r_o along the step-3 conics "
+        "(fixed central angle); k of the law's correction: the perigee-time change the original "
+        "law's dv actually makes per achieved km of r_p, over r_o (full dynamics, +-10 km "
+        "aims). The latter is the seed's \"change in perigee time due to the correction\", and "
+        "16e-10 matches it in hours and statute miles (2.22e-6 s/km^2); in h/km^2 it would be "
+        "5.8e-6, in s/ft^2 1.7e-2.",
+        cfg.guidance.time_coefficient, cfg.guidance.time_coefficient_units));
+    out.push_back(t);
+  }
+  return out;
+}
+
+std::vector<reports::Figure> CircumlunarFigures(const CircumlunarScenario& s,
+                                                const CircumlunarResults& r) {
+  const Units u = UnitsOf(s.config.report_units);
+  std::vector<reports::Figure> figs;
+  {
+    reports::Figure f;
+    f.name = "rms_corrections";
+    f.title = "RMS velocity corrections by point (lines: linear; points: Monte Carlo)";
+    f.x = {"Correction point", ""};
+    f.y = {"RMS correction", u.speed_unit, true};
+    for (const auto& p : r.procedures) {
+      std::vector<double> x, y, ymc;
+      for (int k = 0; k < kCircumlunarPoints; ++k) {
+        x.push_back(k + 1);
+        y.push_back(p.linear.rms_mph[k] * u.speed);
+        if (p.mc) ymc.push_back(p.mc->dv_mph[k].rms * u.speed);
+      }
+      f.series.push_back({"linear, " + p.linear.id, x, y, reports::SeriesStyle::kLines});
+      if (p.mc) f.series.push_back({"MC, " + p.linear.id, x, ymc, reports::SeriesStyle::kPoints});
+    }
+    figs.push_back(f);
+  }
+  if (!r.procedures.empty()) {
+    const CircumlunarLinear& lin = r.procedures.front().linear;
+    reports::Figure f;
+    f.name = "navigation_sigma";
+    f.title =
+        "RSS position sigma: dispersions (W) and the onboard estimate (P), procedure " + lin.id;
+    f.x = {"Time after TLI", "h"};
+    f.y = {"sigma", u.dist_unit, true};
+    const double to_dist = u.dist / c::kKmPerStatuteMile;  // km -> report distance unit
+    std::vector<double> w, p;
+    for (std::size_t i = 0; i < lin.history_t_h.size(); ++i) {
+      w.push_back(lin.history_sigma_w_km[i] * to_dist);
+      p.push_back(lin.history_sigma_p_km[i] * to_dist);
+    }
+    f.series.push_back({"dispersions (W)", lin.history_t_h, w, reports::SeriesStyle::kLines});
+    f.series.push_back({"estimate (P)", lin.history_t_h, p, reports::SeriesStyle::kLines});
+    for (int k = 0; k < kCircumlunarPoints; ++k) {
+      f.markers.push_back(
+          {(s.point_times[k] - s.reference.tli_time) / c::kSecondsPerHour, std::to_string(k + 1)});
+    }
+    figs.push_back(f);
+  }
+  return figs;
+}
+
+int RunCircumlunarCommand(const std::string& config_path, const std::vector<std::string>& overrides,
+                          const std::string& out_dir, const std::string& json_path) {
+  CircumlunarConfig cfg;
+  try {
+    cfg = LoadCircumlunarConfig(config_path, overrides);
+  } catch (const ConfigError& e) {
+    std::cerr << e.what() << "\n";
+    return 2;
+  }
+  try {
+    const CircumlunarScenario s = BuildCircumlunarScenario(cfg);
+    const CircumlunarResults res = RunCircumlunar(s, isatty(fileno(stderr)) == 1);
+    const nlohmann::json j = CircumlunarResultsJson(s, res);
+    const std::vector<reports::Table> tables = CircumlunarTables(s, res);
+    if (!out_dir.empty()) {
+      const std::vector<reports::Figure> figs = CircumlunarFigures(s, res);
+      const bool have_gnuplot = reports::GnuplotAvailable();
+      reports::WriteReportDirectory(out_dir, [&](reports::ReportDirectory& dir) {
+        dir.Write("tables.md", reports::ToMarkdown(tables));
+        dir.Write("tables.csv", reports::ToCsv(tables));
+        dir.Write("tables.tex", reports::ToLatexDocument(tables));
+        dir.Write("results.json", DumpJson(j));
+        if (have_gnuplot) {
+          for (const auto& f : figs) dir.Write("figures/" + f.name + ".svg", reports::RenderSvg(f));
+        }
+      });
+      if (!have_gnuplot) std::cerr << "lincov: gnuplot not found: figures not written\n";
+    }
+    if (json_path == "-") {
+      std::cout << DumpJson(j);
+    } else if (!json_path.empty()) {
+      reports::WriteFileAtomically(json_path, DumpJson(j));
+    } else if (out_dir.empty()) {
+      std::cout << reports::ToMarkdown(tables);
+    }
+    return 0;
+  } catch (const std::exception& e) {
+    std::cerr << "circumlunar: " << e.what() << "\n";
+    return 1;
+  }
+}
+
+}  // namespace lincov

@@ -1,0 +1,11 @@
+# The covariance engine of seed 001 App. C, scenario-independent.
+add_library(lincov_engine STATIC
+  covariance_events.cc
+  engine.cc
+  error_budget.cc
+  linear_monte_carlo.cc
+  schedule.cc
+)
+add_library(lincov::engine ALIAS lincov_engine)
+target_link_libraries(lincov_engine PUBLIC lincov::sampling lincov::transition fmt::fmt
+                                    PRIVATE lincov_warnings)

@@ -1,0 +1,123 @@
+#include "lincov/engine/covariance_events.h"
+
+#include <fmt/core.h>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <stdexcept>
+
+#include "lincov/sampling/psd_check.h"
+
+namespace lincov {
+namespace {
+
+template <typename T>
+void RequireNotNull(const T* p, const char* what) {
+  if (p == nullptr) throw std::invalid_argument(fmt::format("{} must not be null", what));
+}
+
+/// A square-root factor L with L L^T = m for a symmetric PSD m (N x N), from the
+/// eigen-decomposition m = V diag(lambda) V^T: L = V diag(sqrt(max(lambda, 0))). Eigenvalues
+/// below zero by at most kPsdRelativeTolerance x the largest are rounding and are set to zero;
+/// a more negative one means m is not a covariance.
+/// @throws NumericalError naming `what` if m is not finite or not PSD within that tolerance.
+template <int N>
+Eigen::Matrix<double, N, N> SquareRootFactor(const Eigen::Matrix<double, N, N>& m,
+                                             const char* what) {
+  if (!m.allFinite()) throw NumericalError(fmt::format("NaN or Inf in {}", what));
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, N, N>> eig(0.5 * (m + m.transpose()));
+  const auto& lambda = eig.eigenvalues();  // increasing
+  const double largest = std::max(lambda(N - 1), 0.0);
+  if (lambda(0) < -kPsdRelativeTolerance * largest) {
+    throw NumericalError(
+        fmt::format("{}: not positive semi-definite: smallest eigenvalue {:.6g}, largest {:.6g}",
+                    what, lambda(0), lambda(N - 1)));
+  }
+  return eig.eigenvectors() * lambda.cwiseMax(0.0).cwiseSqrt().asDiagonal();
+}
+
+/// Cholesky factor of the innovation covariance H P H^T + Q (3x3).
+Eigen::LLT<Matrix3d> InnovationFactor(const Matrix36d& H, const Matrix3d& Q, const Matrix6d& P) {
+  const Matrix3d innovation = H * P * H.transpose() + Q;
+  Eigen::LLT<Matrix3d> llt(0.5 * (innovation + innovation.transpose()));
+  if (llt.info() != Eigen::Success || !innovation.allFinite()) {
+    throw NumericalError(
+        "observation update: innovation covariance H P H^T + Q is not positive definite");
+  }
+  return llt;
+}
+
+}  // namespace
+
+void PropagateCovariance(const Matrix6d& phi, Matrix6d* m) {
+  RequireNotNull(m, "PropagateCovariance: m");
+  *m = Symmetrize(phi * (*m) * phi.transpose());
+}
+
+Matrix63d ObserveJoseph(const Matrix36d& H, const Matrix3d& Q, Matrix6d* P) {
+  RequireNotNull(P, "ObserveJoseph: P");
+  const Eigen::LLT<Matrix3d> llt = InnovationFactor(H, Q, *P);
+  // K^T = (H P H^T + Q)^-1 H P (P symmetric), by two triangular solves.
+  const Matrix63d K = llt.solve(H * (*P)).transpose();
+  const Matrix6d L_P = SquareRootFactor<6>(*P, "P before the observation update");
+  const Matrix3d L_Q = SquareRootFactor<3>(Q, "observation error covariance Q");
+  // (I - K H) P (I - K H)^T + K Q K^T = F F^T with F = [(I - K H) L_P, K L_Q] (6x9).
+  Eigen::Matrix<double, 6, 9> F;
+  F.leftCols<6>() = (Matrix6d::Identity() - K * H) * L_P;
+  F.rightCols<3>() = K * L_Q;
+  *P = Symmetrize(F * F.transpose());
+  return K;
+}
+
+void ObserveStandard(const Matrix36d& H, const Matrix3d& Q, Matrix6d* P) {
+  RequireNotNull(P, "ObserveStandard: P");
+  const Eigen::LLT<Matrix3d> llt = InnovationFactor(H, Q, *P);
+  const Matrix63d PHt = (*P) * H.transpose();
+  *P = *P - PHt * llt.solve(H * (*P));
+}
+
+Matrix6d EmbedVelocityCovariance(const Matrix3d& s) {
+  Matrix6d m = Matrix6d::Zero();
+  m.bottomRightCorner<3, 3>() = s;
+  return m;
+}
+
+Matrix6d PostCorrectionMap(const Matrix36d& G) {
+  Matrix6d a = Matrix6d::Identity();
+  a.bottomRows<3>() += G;  // [I 0; G1 (G2 + I)]
+  return a;
+}
+
+Matrix3d CorrectionCovariance(const Matrix6d& W, const Matrix6d& P, const Matrix36d& G,
+                              const Matrix3d& S) {
+  const Matrix3d c = G * (W - P) * G.transpose() + S;  // (C14)
+  return 0.5 * (c + c.transpose());
+}
+
+void ApplyCorrection(const CorrectionInputs& in, WUpdate w_update, Matrix6d* W, Matrix6d* P) {
+  RequireNotNull(W, "ApplyCorrection: W");
+  RequireNotNull(P, "ApplyCorrection: P");
+  const Matrix6d P_o = *P;
+  switch (w_update) {
+    case WUpdate::kC4: {
+      const Matrix6d A = PostCorrectionMap(in.G);
+      *W = Symmetrize(A * (*W - P_o) * A.transpose() + P_o + EmbedVelocityCovariance(in.S));
+      break;
+    }
+    case WUpdate::kC5:
+      *W = Symmetrize(P_o + EmbedVelocityCovariance(in.S));
+      break;
+  }
+  *P = Symmetrize(P_o + EmbedVelocityCovariance(in.S_M));  // (C3)
+}
+
+Matrix3d PreviousCorrectionTerm(const Matrix36d& G_n, const Matrix6d& phi_n_nm1,
+                                const Matrix3d& S_nm1) {
+  // G_n Phi B = G_n [Phi2; Phi4]: the response of correction n to a velocity error at n-1.
+  const Matrix3d response = G_n * phi_n_nm1.rightCols<3>();
+  const Matrix3d c = response * S_nm1 * response.transpose();
+  return 0.5 * (c + c.transpose());
+}
+
+}  // namespace lincov

@@ -1,0 +1,41 @@
+#pragma once
+// Error budget by linear superposition (issue 3, item 6). With the Kalman gains K_k, guidance
+// gains G_n and mechanization covariances S_n of a full run held fixed, every event is a linear
+// map of the joint vector z = [x; e] (x: deviation of the actual trajectory, e = x - x_hat: the
+// estimation error, both 6x1, km and km/s):
+//   propagation    z <- diag(Phi, Phi) z
+//   observation    e <- (I - K H) e - K nu,                   nu ~ (0, Q)
+//   correction     x <- x + B (G (x - e) + eta),  e <- e - B mu,  eta ~ (0, S_n), mu ~ (0, S_M)
+// (the filter is told of the measured correction, so eta moves x and x_hat alike). The joint
+// covariance Sigma (12x12) is then a sum over independent sources — injection, observation
+// noise, each S_n, S_M — of their own Sigma^(s), each propagated alone. The correction actually
+// made is dv = G (x - e) + eta, so C_n = sum_s G [I -I] Sigma^(s) [I -I]^T G^T + S_n (C14).
+// The sums reproduce the engine's C_n, W ((C4) recursion) and P exactly.
+#include <string>
+#include <vector>
+
+#include "lincov/engine/engine.h"
+
+namespace lincov {
+
+struct BudgetSource {
+  std::string name;                  ///< "injection", "observations", "S_1" ... "S_n", "S_M"
+  std::vector<Matrix3d> C;           ///< share in C_n, by correction, km^2/s^2
+  Matrix6d W_end{Matrix6d::Zero()};  ///< share in W at t_end
+  Matrix6d P_end{Matrix6d::Zero()};  ///< share in P at t_end
+};
+
+struct ErrorBudget {
+  std::vector<BudgetSource> sources;
+  /// All sources at once through the same joint propagation: the sum of the shares equals it to
+  /// rounding (linearity).
+  BudgetSource total;
+  /// Cross-covariance E[x e^T] at t_end summed over sources (equals P for the optimal filter:
+  /// the orthogonality of estimate and error, the seed's ref. 2).
+  Matrix6d cross_end{Matrix6d::Zero()};
+};
+
+/// Reruns setup's schedule with the gains of `run` fixed, one source at a time.
+ErrorBudget ComputeErrorBudget(const EngineSetup& setup, const EngineResult& run);
+
+}  // namespace lincov

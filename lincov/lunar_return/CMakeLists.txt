@@ -1,0 +1,17 @@
+# The lunar return of seed 001 (McLean & Cicolani): config schema, setup, cases, entry phase,
+# whole-flight validation, sweeps, tables/figures/JSON/OEM.
+add_library(lincov_lunar_return STATIC
+  config_loader.cc
+  lunar_return.cc
+  lunar_return_run.cc
+  entry_phase.cc
+  validation.cc
+  sweep.cc
+  oem_export.cc
+  results_json.cc
+  lunar_return_report.cc
+)
+add_library(lincov::lunar_return ALIAS lincov_lunar_return)
+target_link_libraries(lincov_lunar_return PUBLIC lincov::engine lincov::scenario lincov::config lincov::reports yaml-cpp fmt::fmt
+                                          nlohmann_json::nlohmann_json
+                                          PRIVATE lincov_warnings)

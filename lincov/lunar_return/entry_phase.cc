@@ -1,0 +1,279 @@
+#include "lincov/lunar_return/entry_phase.h"
+
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <atomic>
+#include <boost/math/distributions/normal.hpp>
+#include <boost/random/normal_distribution.hpp>
+#include <cmath>
+#include <cstdio>
+#include <mutex>
+#include <random>
+#include <stdexcept>
+#include <vector>
+
+#include "lincov/engine/central_difference.h"
+#include "lincov/sampling/parallel_for.h"
+#include "lincov/sampling/progress_bar.h"
+#include "lincov/sampling/psd_check.h"
+#include "models/kepler.h"
+
+namespace lincov {
+namespace c = lincov::constants;
+namespace {
+
+constexpr double kConfidence = 0.95;
+
+double Rss(double a, double b) { return std::sqrt(a * a + b * b); }
+
+std::uint32_t Lo(std::uint64_t v) { return static_cast<std::uint32_t>(v & 0xffffffffULL); }
+std::uint32_t Hi(std::uint64_t v) { return static_cast<std::uint32_t>(v >> 32); }
+
+/// Landing deviations of x against a precomputed reference (App. D steps 1, 2, 4).
+LandingDeviations DeviationAgainst(double t, const Vector6d& x, const EntryLanding& ref,
+                                   const models::EarthRotation& earth,
+                                   const models::LandingSite& site) {
+  return DeviationBetween(LandingFromState(t, x, earth, site), ref);
+}
+
+EntryLanding RequireReference(double t, const Vector6d& x_ref, const models::EarthRotation& earth,
+                              const models::LandingSite& site) {
+  EntryLanding ref = LandingFromState(t, x_ref, earth, site);
+  if (!ref.ok) {
+    throw NumericalError(
+        fmt::format("entry phase: the reference state at t = {:.3f} s TDB does not reach entry: {}",
+                    t, ref.failure));
+  }
+  return ref;
+}
+
+Matrix46d JacobianAgainst(double t, const Vector6d& x_ref, const EntryLanding& ref,
+                          const models::EarthRotation& earth, const models::LandingSite& site,
+                          double h_r, double h_v) {
+  const auto f = [&](const Vector6d& x) {
+    const LandingDeviations d = DeviationAgainst(t, x, ref, earth, site);
+    if (!d.ok) {
+      throw NumericalError(fmt::format(
+          "entry Jacobian: a perturbed state (steps {} km, {} km/s) does not reach entry: {}", h_r,
+          h_v, d.failure));
+    }
+    return d.AsVector();
+  };
+  const Matrix46d J = CentralDifference<4, 6>(f, x_ref, StateSteps<6>(h_r, h_v));
+  return J;
+}
+
+}  // namespace
+
+EntryLanding LandingFromState(double t, const Vector6d& x, const models::EarthRotation& earth,
+                              const models::LandingSite& site, double entry_radius_km) {
+  if (!std::isfinite(t) || !x.allFinite()) {
+    throw std::invalid_argument(fmt::format("LandingFromState: non-finite input at t = {}", t));
+  }
+  EntryLanding out;
+  const models::OsculatingConic conic = models::OsculatingConic::FromState(x, c::kGmEarth);
+  out.perigee_radius_km = conic.rp;
+  const double r = x.head<3>().norm();
+  const double r_dot_v = x.head<3>().dot(x.tail<3>());
+  if (r < entry_radius_km) {
+    out.failure = fmt::format("already inside the entry radius: r = {:.3f} km < {:.1f} km", r,
+                              entry_radius_km);
+    return out;
+  }
+  if (r_dot_v > 0.0) {
+    out.failure =
+        conic.e >= 1.0
+            ? fmt::format("escapes: open conic (e = {:.6f}) moving away from the Earth", conic.e)
+            : fmt::format(
+                  "moving away from the Earth (r.v > 0, e = {:.6f}): would enter only "
+                  "after apogee ({:.0f} km)",
+                  conic.e, conic.ra);
+    return out;
+  }
+  if (conic.rp > entry_radius_km) {
+    out.failure = fmt::format(
+        "skips out: vacuum perigee radius {:.3f} km (altitude {:.3f} km) above the entry "
+        "radius {:.1f} km",
+        conic.rp, conic.rp - c::kRadiusEarth, entry_radius_km);
+    return out;
+  }
+  const std::optional<double> dt = models::TimeToRadius(x, entry_radius_km, c::kGmEarth);
+  if (!dt) {
+    out.failure = fmt::format("the conic (e = {:.6f}, perigee {:.3f} km) never reaches {:.1f} km",
+                              conic.e, conic.rp, entry_radius_km);
+    return out;
+  }
+  out.time_to_entry_s = *dt;
+  try {
+    out.entry_state = models::PropagateKepler(x, *dt, c::kGmEarth);
+    out.landing = models::EvaluateLanding(t + *dt, out.entry_state, earth, site);
+  } catch (const std::runtime_error& e) {  // Kepler or landing iteration did not converge
+    out.failure = std::string("entry propagation or landing model: ") + e.what();
+    return out;
+  }
+  out.ok = true;
+  return out;
+}
+
+LandingDeviations DeviationBetween(const EntryLanding& sample, const EntryLanding& reference) {
+  LandingDeviations d;
+  if (!reference.ok) {
+    d.failure = "reference: " + reference.failure;
+    return d;
+  }
+  if (!sample.ok) {
+    d.failure = sample.failure;
+    return d;
+  }
+  d.perigee_altitude_km = sample.perigee_radius_km - reference.perigee_radius_km;
+  d.crossrange_km = sample.landing.crossrange_km - reference.landing.crossrange_km;
+  d.entry_range_km =
+      c::kRadiusEarth * (sample.landing.entry_range_angle - reference.landing.entry_range_angle);
+  d.landing_time_s = (sample.time_to_entry_s - reference.time_to_entry_s) +
+                     (sample.landing.flight_time - reference.landing.flight_time);
+  d.ok = true;
+  return d;
+}
+
+LandingDeviations LandingDeviationFromState(double t, const Vector6d& x_after_final_correction,
+                                            const Vector6d& x_ref_at_t,
+                                            const models::EarthRotation& earth,
+                                            const models::LandingSite& site) {
+  return DeviationBetween(LandingFromState(t, x_after_final_correction, earth, site),
+                          LandingFromState(t, x_ref_at_t, earth, site));
+}
+
+Matrix46d EntryJacobian(double t, const Vector6d& x_ref, const models::EarthRotation& earth,
+                        const models::LandingSite& site, double h_r, double h_v) {
+  const EntryLanding ref = RequireReference(t, x_ref, earth, site);
+  return JacobianAgainst(t, x_ref, ref, earth, site, h_r, h_v);
+}
+
+std::pair<double, double> MeanSquareInterval(double mean_square, double mean_square_se) {
+  const double z =
+      boost::math::quantile(boost::math::normal_distribution<double>(), 0.5 + 0.5 * kConfidence);
+  const double lo = std::max(0.0, mean_square - z * mean_square_se);
+  const double hi = mean_square + z * mean_square_se;
+  return {std::sqrt(lo), std::sqrt(hi)};
+}
+
+Matrix6d SamplingFactor(const Matrix6d& W) {
+  RequirePsd(W, "W for the entry-phase Monte Carlo");
+  Vector6d scale;
+  for (int i = 0; i < 6; ++i) scale(i) = W(i, i) > 0.0 ? std::sqrt(W(i, i)) : 1.0;
+  const Matrix6d unit = scale.cwiseInverse().asDiagonal() * W * scale.cwiseInverse().asDiagonal();
+  const Eigen::SelfAdjointEigenSolver<Matrix6d> eig(Symmetrize(unit));
+  const Vector6d root = eig.eigenvalues().cwiseMax(0.0).cwiseSqrt();
+  return scale.asDiagonal() * eig.eigenvectors() * root.asDiagonal();
+}
+
+Vector6d DrawSample(const Matrix6d& F, std::uint64_t seed, std::uint64_t i) {
+  std::seed_seq seq{Lo(seed), Hi(seed), Lo(i), Hi(i)};
+  std::mt19937_64 engine(seq);
+  boost::random::normal_distribution<double> normal(0.0, 1.0);
+  Vector6d z;
+  for (int k = 0; k < 6; ++k) z(k) = normal(engine);
+  return F * z;
+}
+
+EntryStatistics RunEntryMonteCarlo(const LunarReturnScenario& scenario, double t_final,
+                                   const Matrix6d& W, int samples, std::uint64_t seed, int threads,
+                                   bool progress) {
+  if (samples < 2) {
+    throw NumericalError(
+        fmt::format("entry Monte Carlo: need at least 2 samples for an interval, got {}", samples));
+  }
+  const models::EarthRotation& earth = *scenario.dynamics.earth;
+  const models::LandingSite& site = scenario.spec.site;
+  const Vector6d x_ref = scenario.table->State(t_final);
+  const EntryLanding ref = RequireReference(t_final, x_ref, earth, site);
+  const Matrix6d F = SamplingFactor(W);
+
+  // Per-sample result slots; each sample's stream depends only on (seed, i).
+  std::vector<LandingDeviations> results(samples);
+  ProgressBar bar("entry Monte Carlo", progress, samples);
+  ParallelFor(samples, std::max(threads, 1), [&](int i) {
+    const Vector6d x = x_ref + DrawSample(F, seed, static_cast<std::uint64_t>(i));
+    results[i] = DeviationAgainst(t_final, x, ref, earth, site);
+    bar.Tick();
+  });
+
+  // Reduction in index order (two passes: mean square, then the spread of the squares).
+  EntryStatistics out;
+  out.samples = samples;
+  Vector4d sum = Vector4d::Zero(), sum_sq = Vector4d::Zero();
+  int n = 0;
+  for (const LandingDeviations& d : results) {
+    if (!d.ok) {
+      if (out.failed == 0) out.first_failure = d.failure;
+      ++out.failed;
+      continue;
+    }
+    const Vector4d v = d.AsVector();
+    sum += v;
+    sum_sq += v.cwiseAbs2();
+    ++n;
+  }
+  out.J = JacobianAgainst(t_final, x_ref, ref, earth, site, kEntryJacobianStepKm,
+                          kEntryJacobianStepKms);
+  const Vector4d linear_var = (out.J * W * out.J.transpose()).diagonal();
+  EntryStatistic* stats[4] = {&out.perigee_altitude_km, &out.crossrange_km,
+                              &out.entry_range_deviation_km, &out.landing_time_deviation_s};
+  for (int k = 0; k < 4; ++k) stats[k]->linear = std::sqrt(std::max(linear_var(k), 0.0));
+  if (n < 2) return out;  // every sample failed: rms stays 0; out.failed says why
+  const Vector4d mean_square = sum_sq / n;
+  Vector4d spread = Vector4d::Zero();
+  for (const LandingDeviations& d : results) {
+    if (!d.ok) continue;
+    spread += (d.AsVector().cwiseAbs2() - mean_square).cwiseAbs2();
+  }
+  const Vector4d se = (spread / (n - 1)).cwiseSqrt() / std::sqrt(static_cast<double>(n));
+  for (int k = 0; k < 4; ++k) {
+    EntryStatistic& s = *stats[k];
+    s.rms = std::sqrt(mean_square(k));
+    s.mean = sum(k) / n;
+    s.mean_square_se = se(k);
+    const auto [lo, hi] = MeanSquareInterval(mean_square(k), se(k));
+    s.ci95_lo = lo;
+    s.ci95_hi = hi;
+  }
+  return out;
+}
+
+EntryTables MakeEntryTables(const EntryStatistics& s,
+                            std::optional<double> entry_range_adjustment_rms_km,
+                            std::optional<double> landing_time_adjustment_rms_s) {
+  EntryTables t;
+  t.statistics = s;
+  t.entry_samples = s.samples;
+  t.entry_samples_failed = s.failed;
+  t.entry_first_failure = s.first_failure;
+  t.perigee_altitude_rms_km = s.perigee_altitude_km.rms;
+  t.perigee_altitude_rms_km_linear = s.perigee_altitude_km.linear;
+  t.perigee_altitude_rms_km_ci95 = {s.perigee_altitude_km.ci95_lo, s.perigee_altitude_km.ci95_hi};
+  t.crossrange_rms_km = s.crossrange_km.rms;
+  t.crossrange_rms_km_linear = s.crossrange_km.linear;
+  t.crossrange_rms_km_ci95 = {s.crossrange_km.ci95_lo, s.crossrange_km.ci95_hi};
+  const EntryStatistic& er = s.entry_range_deviation_km;
+  t.entry_range_deviation_rms_km = er.rms;
+  t.entry_range_deviation_rms_km_linear = er.linear;
+  t.entry_range_deviation_rms_km_ci95 = {er.ci95_lo, er.ci95_hi};
+  const double ar = entry_range_adjustment_rms_km.value_or(0.0);
+  t.entry_range_total_rms_km = Rss(er.rms, ar);
+  t.entry_range_total_rms_km_linear = Rss(er.linear, ar);
+  t.entry_range_total_rms_km_ci95 = {Rss(er.ci95_lo, ar), Rss(er.ci95_hi, ar)};
+  const EntryStatistic& lt = s.landing_time_deviation_s;
+  t.landing_time_deviation_rms_s = lt.rms;
+  t.landing_time_deviation_rms_s_linear = lt.linear;
+  t.landing_time_deviation_rms_s_ci95 = {lt.ci95_lo, lt.ci95_hi};
+  const double at = landing_time_adjustment_rms_s.value_or(0.0);
+  t.landing_time_total_rms_s = Rss(lt.rms, at);
+  t.landing_time_total_rms_s_linear = Rss(lt.linear, at);
+  t.landing_time_total_rms_s_ci95 = {Rss(lt.ci95_lo, at), Rss(lt.ci95_hi, at)};
+  return t;
+}
+
+}  // namespace lincov

@@ -1,0 +1,744 @@
+#include "lincov/lunar_return/lunar_return_report.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <exception>
+#include <map>
+#include <sstream>
+#include <utility>
+
+#include "lincov/sampling/parallel_for.h"
+#include "lincov/lunar_return/results_json.h"
+#include "models/constants.h"
+#include "models/time_scales.h"
+#include "reports/atomic_file.h"
+
+namespace lincov {
+namespace c = lincov::constants;
+using reports::Cell;
+using reports::Column;
+using reports::Figure;
+using reports::Table;
+
+namespace {
+
+constexpr char kFta[] = "Fixed time of arrival";
+constexpr char kFls[] = "Fixed landing site";
+constexpr char kSeed001[] = "McLean & Cicolani (1965), seed 001";
+/// Time axes of the corrections figures end on a multiple of this, hours.
+constexpr double kAxisStepH = 5.0;
+
+// --- The seed's printed values (001, Tables II-VII; case ids as printed, "la" read as "1a") ---
+
+/// 001 Table II: FTA corrections 1, 2, 3, total; FLS the same; ratio of totals FLS / FTA, m/s.
+struct SeedTableIIRow {
+  const char* id;
+  double fta[4];
+  double fls[4];
+  double ratio;
+};
+constexpr SeedTableIIRow kSeedTableII[] = {
+    {"1a", {1.37, 1.08, 0.72, 3.17}, {0.94, 0.55, 0.14, 1.63}, 0.52},
+    {"2a", {4.58, 1.32, 0.75, 6.65}, {3.15, 0.66, 0.15, 3.96}, 0.59},
+    {"3a", {14.61, 1.64, 0.84, 17.09}, {10.04, 0.77, 0.15, 10.96}, 0.64},
+    {"1b", {1.37, 1.11, 0.83, 3.31}, {0.94, 0.58, 0.26, 1.78}, 0.54},
+    {"2b", {4.58, 1.36, 0.86, 6.80}, {3.15, 0.69, 0.27, 4.11}, 0.60},
+    {"3b", {14.61, 1.76, 0.94, 17.31}, {10.04, 0.83, 0.27, 11.14}, 0.64},
+    {"1c", {2.79, 1.47, 0.93, 5.19}, {2.68, 0.71, 0.27, 3.66}, 0.70},
+    {"3c", {28.62, 2.47, 0.99, 32.08}, {27.22, 1.15, 0.27, 28.64}, 0.89},
+};
+
+/// 001 Table III: second and third corrections due to errors in the previous one, m/s.
+struct SeedTableIIIRow {
+  const char* id;
+  double fta[2];
+  double fls[2];
+};
+constexpr SeedTableIIIRow kSeedTableIII[] = {
+    {"1b", {0.24, 0.40}, {0.16, 0.20}},
+    {"2b", {0.31, 0.40}, {0.18, 0.20}},
+    {"3b", {0.63, 0.41}, {0.30, 0.20}},
+};
+
+/// 001 Tables IV (perigee altitude, km) and V (crossrange, km): FTA, FLS.
+struct SeedPairRow {
+  const char* id;
+  double fta;
+  double fls;
+};
+constexpr SeedPairRow kSeedTableIV[] = {{"1a", 1.45, 1.44}, {"2a", 1.51, 1.49}, {"3a", 1.54, 1.51},
+                                        {"1b", 1.50, 2.11}, {"2b", 1.56, 2.17}, {"3b", 1.58, 2.20}};
+constexpr SeedPairRow kSeedTableV[] = {{"1a", 3.82, 0.59}, {"2a", 5.61, 0.61}, {"3a", 12.26, 0.62},
+                                       {"1b", 3.85, 0.92}, {"2b", 5.67, 0.93}, {"3b", 12.37, 0.93}};
+/// 001 Table VI (km) and VII (s): FTA total; FLS deviation, adjustment, total.
+struct SeedEntryRow {
+  const char* id;
+  double fta_total;
+  double fls_deviation;
+  double fls_adjustment;
+  double fls_total;
+};
+constexpr SeedEntryRow kSeedTableVI[] = {
+    {"1a", 12.8, 12.8, 23.2, 26.5},   {"2a", 13.3, 13.1, 72.2, 73.3},
+    {"3a", 13.7, 13.3, 227.8, 227.8}, {"1b", 13.3, 19.1, 23.2, 30.0},
+    {"2b", 13.9, 19.6, 72.2, 74.8},   {"3b", 14.3, 19.8, 227.8, 227.8}};
+constexpr SeedEntryRow kSeedTableVII[] = {
+    {"1a", 3.74, 3.72, 69, 70}, {"2a", 3.80, 3.79, 215, 215}, {"3a", 3.96, 3.94, 680, 680},
+    {"1b", 3.83, 3.73, 69, 70}, {"2b", 3.87, 3.82, 215, 215}, {"3b", 4.02, 3.96, 680, 680}};
+
+/// 001, Results, "Effect of changing observation and velocity correction schedule", case 1b FLS:
+/// standard -> revised schedule.
+constexpr double kSeedRevisedPerigeeStandardKm = 2.11;
+constexpr double kSeedRevisedPerigeeRevisedKm = 1.57;
+constexpr double kSeedRevisedFinalStandardMps = 0.26;
+constexpr double kSeedRevisedFinalRevisedMps = 0.53;
+
+template <typename Row, std::size_t N>
+const Row* FindSeedRow(const Row (&rows)[N], const std::string& id) {
+  for (const Row& r : rows) {
+    if (id == r.id) return &r;
+  }
+  return nullptr;
+}
+
+Cell Num(double v) { return Cell{v}; }
+Cell Missing() { return Cell{}; }
+Cell Opt(const std::optional<double>& v) { return v ? Cell{*v} : Cell{}; }
+
+std::size_t MaxCorrections(const LunarReturnResults& r) {
+  std::size_t n = 0;
+  for (const CaseResult& cr : r.cases) {
+    n = std::max({n, cr.fta.corrections_rms_mps.size(), cr.fls.corrections_rms_mps.size()});
+  }
+  return n;
+}
+
+std::string Ordinal(std::size_t n) {
+  switch (n) {
+    case 1:
+      return "1st";
+    case 2:
+      return "2nd";
+    case 3:
+      return "3rd";
+    default:
+      return fmt::format("{}th", n);
+  }
+}
+
+std::string Interval(const std::pair<double, double>& ci, int decimals) {
+  return fmt::format("{} – {}", reports::FormatNumber(ci.first, decimals),
+                     reports::FormatNumber(ci.second, decimals));
+}
+
+std::string MechanizationText(const CaseConfig& cs) {
+  return cs.mechanization_errors ? "Standard" : "None";
+}
+std::string InjectionText(const CaseConfig& cs) {
+  return cs.injection == InjectionKind::kStandard ? "Standard" : "Spherical";
+}
+
+/// A note on the entry-phase Monte Carlo of every case and law (sample counts and failures).
+std::string EntrySamplesNote(const LunarReturnResults& r) {
+  int samples = 0, failed = 0;
+  std::string first;
+  for (const CaseResult& cr : r.cases) {
+    for (const LawResult* law : {&cr.fta, &cr.fls}) {
+      samples = std::max(samples, law->entry.entry_samples);
+      failed += law->entry.entry_samples_failed;
+      if (first.empty() && law->entry.entry_samples_failed > 0) {
+        first = fmt::format(" (first: case {} {}: {})", cr.config.id, law->law,
+                            law->entry.entry_first_failure);
+      }
+    }
+  }
+  return fmt::format(
+      "Entry-phase Monte Carlo (001 App. D) from W just after the final correction: {} samples per "
+      "case and law; {} samples in all did not reach entry and are not in the statistics{}.",
+      samples, failed, first);
+}
+
+const CaseResult* FindCase(const LunarReturnResults& r, const std::string& id) {
+  for (const CaseResult& cr : r.cases) {
+    if (cr.config.id == id) return &cr;
+  }
+  return nullptr;
+}
+
+double PositionRms(const Matrix6d& m) {
+  return std::sqrt(std::max(m.topLeftCorner<3, 3>().trace(), 0.0));
+}
+double VelocityRms(const Matrix6d& m) {
+  return std::sqrt(std::max(m.bottomRightCorner<3, 3>().trace(), 0.0));
+}
+
+/// Times (h after TEI) and labels of the corrections of the first case.
+std::vector<reports::Marker> CorrectionMarkers(const LawResult& law) {
+  std::vector<reports::Marker> m;
+  for (const CorrectionRecord& cr : law.engine.corrections) {
+    m.push_back({cr.t_h, fmt::format("correction {}", cr.number)});
+  }
+  return m;
+}
+
+std::string FormatHours(double h) { return reports::FormatNumber(h, 2) + " h"; }
+
+std::string BodyText(ObservedBody b) {
+  switch (b) {
+    case ObservedBody::kEarth:
+      return "Earth";
+    case ObservedBody::kMoon:
+      return "Moon";
+    case ObservedBody::kLarger:
+      break;
+  }
+  return "the larger of Earth and Moon";
+}
+
+}  // namespace
+
+// --- Tables ---
+
+Table TableII(const LunarReturnResults& r) {
+  const std::size_t n = MaxCorrections(r);
+  Table t;
+  t.id = "table2";
+  t.number = "II";
+  t.title = "RMS velocity corrections";
+  t.stub_header = "Case";
+  t.columns = {{"kσ", "", 0}, {"Velocity correction errors", "", 0}, {"Injection errors", "", 0}};
+  for (const char* group : {kFta, kFls}) {
+    for (std::size_t k = 1; k <= n; ++k) t.columns.push_back({std::to_string(k), "m/s", 2, group});
+    t.columns.push_back({"Total", "m/s", 2, group});
+  }
+  t.columns.push_back({"Ratio of totals, FLS / FTA", "", 2});
+  for (const CaseResult& cr : r.cases) {
+    std::vector<Cell> cells = {Num(cr.config.k_sigma), MechanizationText(cr.config),
+                               InjectionText(cr.config)};
+    for (const LawResult* law : {&cr.fta, &cr.fls}) {
+      for (std::size_t k = 0; k < n; ++k) {
+        cells.push_back(k < law->corrections_rms_mps.size() ? Num(law->corrections_rms_mps[k])
+                                                            : Missing());
+      }
+      cells.push_back(Num(law->total_rms_mps));
+    }
+    cells.push_back(Num(cr.fls_to_fta_total_ratio));
+    t.AddRow(cr.config.id, std::move(cells));
+  }
+  t.notes.push_back(
+      "Correction n, m/s: sqrt(tr C_n), C_n = G_n (W - P) G_n^T + S_n (001 (C14)); Total is the "
+      "sum of the RMS values, as the seed adds them. kσ multiplies the injection covariance.");
+  return t;
+}
+
+Table TableIISeedComparison(const LunarReturnResults& r) {
+  const std::size_t n = MaxCorrections(r);
+  Table t;
+  t.id = "table2_seed";
+  t.title = "Seed vs lincov: RMS velocity corrections (001 Table II)";
+  t.stub_header = "Case, law";
+  for (std::size_t k = 1; k <= n + 1; ++k) {
+    const std::string group = k <= n ? fmt::format("Correction {}", k) : "Total";
+    t.columns.push_back({"seed", "m/s", 2, group});
+    t.columns.push_back({"lincov", "m/s", 2, group});
+  }
+  t.columns.push_back({"seed", "", 2, "Ratio FLS / FTA"});
+  t.columns.push_back({"lincov", "", 2, "Ratio FLS / FTA"});
+  for (const CaseResult& cr : r.cases) {
+    const SeedTableIIRow* seed = FindSeedRow(kSeedTableII, cr.config.id);
+    for (const LawResult* law : {&cr.fta, &cr.fls}) {
+      const bool fls = law == &cr.fls;
+      const double* seed_values = seed == nullptr ? nullptr : (fls ? seed->fls : seed->fta);
+      std::vector<Cell> cells;
+      for (std::size_t k = 0; k <= n; ++k) {
+        const bool total = k == n;
+        // The seed has corrections 1-3 and the total (its column 3).
+        cells.push_back(seed_values != nullptr && (total || k < 3) ? Num(seed_values[total ? 3 : k])
+                                                                   : Missing());
+        if (total) {
+          cells.push_back(Num(law->total_rms_mps));
+        } else {
+          cells.push_back(k < law->corrections_rms_mps.size() ? Num(law->corrections_rms_mps[k])
+                                                              : Missing());
+        }
+      }
+      cells.push_back(fls && seed != nullptr ? Num(seed->ratio) : Missing());
+      cells.push_back(fls ? Num(cr.fls_to_fta_total_ratio) : Missing());
+      t.AddRow(cr.config.id + (fls ? " FLS" : " FTA"), std::move(cells));
+    }
+  }
+  t.notes.push_back(
+      "Seed columns: 001 Table II, the cell of the same case (row), guidance law (column group "
+      "'Fixed-time-of-arrival' or 'Fixed-landing-site') and correction number. Our reference, "
+      "frame and Table I orientation are not the seed's (DESIGN.md, 'FLS vs FTA depends on "
+      "geometry'): expect the first correction to scale like the seed's with kσ and the FLS "
+      "saving to differ.");
+  return t;
+}
+
+Table TableIII(const LunarReturnResults& r) {
+  const std::size_t n = MaxCorrections(r);
+  Table t;
+  t.id = "table3";
+  t.number = "III";
+  t.title = "Corrections due to errors in previous correction";
+  t.stub_header = "Case";
+  for (const char* group : {kFta, kFls}) {
+    for (std::size_t k = 2; k <= n; ++k) {
+      t.columns.push_back({Ordinal(k) + ", (C16) term", "m/s", 2, group});
+      t.columns.push_back({Ordinal(k) + ", exact share", "m/s", 2, group});
+      if (k <= 3) t.columns.push_back({Ordinal(k) + ", seed", "m/s", 2, group});
+    }
+  }
+  for (const CaseResult& cr : r.cases) {
+    if (!cr.config.mechanization_errors) continue;
+    const SeedTableIIIRow* seed = FindSeedRow(kSeedTableIII, cr.config.id);
+    std::vector<Cell> cells;
+    for (const LawResult* law : {&cr.fta, &cr.fls}) {
+      const bool fls = law == &cr.fls;
+      for (std::size_t k = 2; k <= n; ++k) {
+        const std::size_t i = k - 1;
+        cells.push_back(i < law->previous_correction_error_rms_mps.size()
+                            ? Opt(law->previous_correction_error_rms_mps[i])
+                            : Missing());
+        cells.push_back(i < law->previous_correction_error_exact_rms_mps.size()
+                            ? Opt(law->previous_correction_error_exact_rms_mps[i])
+                            : Missing());
+        if (k <= 3) {
+          cells.push_back(seed != nullptr ? Num((fls ? seed->fls : seed->fta)[k - 2]) : Missing());
+        }
+      }
+    }
+    t.AddRow(cr.config.id, std::move(cells));
+  }
+  t.notes.push_back(
+      "(C16) term: sqrt(tr G_n Φ S_{n-1} Φ^T G_n^T), the seed's measure of the part of correction "
+      "n caused by the mechanization error S_{n-1} of the previous correction. Exact share: the "
+      "part of C_n due to S_{n-1} by linear superposition of the error sources (the (C16) term "
+      "ignores how the filter and later corrections respond to S_{n-1}). Seed: 001 Table III, "
+      "same case and column. Cases without mechanization errors have none (0) and are omitted.");
+  return t;
+}
+
+namespace {
+
+/// Tables IV and V: RMS (Monte Carlo), its 95 % interval, linear, seed; FTA and FLS.
+Table PairEntryTable(const LunarReturnResults& r, const std::string& id, const std::string& number,
+                     const std::string& title, const SeedPairRow* seed_rows, std::size_t n_seed,
+                     double EntryTables::*rms, double EntryTables::*linear,
+                     std::pair<double, double> EntryTables::*ci) {
+  Table t;
+  t.id = id;
+  t.number = number;
+  t.title = title;
+  t.stub_header = "Case";
+  for (const char* group : {kFta, kFls}) {
+    t.columns.push_back({"RMS", "km", 2, group});
+    t.columns.push_back({"95 % interval", "km", 2, group});
+    t.columns.push_back({"linear", "km", 2, group});
+    t.columns.push_back({"seed", "km", 2, group});
+  }
+  for (const CaseResult& cr : r.cases) {
+    const SeedPairRow* seed = nullptr;
+    for (std::size_t i = 0; i < n_seed; ++i) {
+      if (cr.config.id == seed_rows[i].id) seed = &seed_rows[i];
+    }
+    std::vector<Cell> cells;
+    for (const LawResult* law : {&cr.fta, &cr.fls}) {
+      cells.push_back(Num(law->entry.*rms));
+      cells.push_back(Interval(law->entry.*ci, 2));
+      cells.push_back(Num(law->entry.*linear));
+      cells.push_back(seed != nullptr ? Num(law == &cr.fta ? seed->fta : seed->fls) : Missing());
+    }
+    t.AddRow(cr.config.id, std::move(cells));
+  }
+  t.notes.push_back(
+      "RMS: Monte Carlo of the landing conditions (001 App. D) with its 95 % confidence interval; "
+      "linear: sqrt(J W J^T) from the Jacobian of the same landing model. Seed: 001 Table " +
+      number + ", same case and law.");
+  t.notes.push_back(EntrySamplesNote(r));
+  return t;
+}
+
+/// Tables VI and VII: FTA total; FLS deviation, adjustment, total; seed totals.
+Table DeviationAdjustmentTable(const LunarReturnResults& r, const std::string& id,
+                               const std::string& number, const std::string& title,
+                               const std::string& unit, int decimals, int adjustment_decimals,
+                               const SeedEntryRow* seed_rows, std::size_t n_seed,
+                               double EntryTables::*deviation, double EntryTables::*total,
+                               std::optional<double> LawResult::*adjustment,
+                               const std::string& quantity) {
+  Table t;
+  t.id = id;
+  t.number = number;
+  t.title = title;
+  t.stub_header = "Case";
+  t.columns = {{"Total deviation", unit, decimals, kFta},
+               {"Total deviation, seed", unit, decimals, kFta},
+               {quantity + " deviation", unit, decimals, kFls},
+               {quantity + " adjustment", unit, adjustment_decimals, kFls},
+               {"Total deviation", unit, adjustment_decimals, kFls},
+               {"Total deviation, seed", unit, adjustment_decimals, kFls}};
+  for (const CaseResult& cr : r.cases) {
+    const SeedEntryRow* seed = nullptr;
+    for (std::size_t i = 0; i < n_seed; ++i) {
+      if (cr.config.id == seed_rows[i].id) seed = &seed_rows[i];
+    }
+    t.AddRow(cr.config.id, {Num(cr.fta.entry.*total), seed ? Num(seed->fta_total) : Missing(),
+                            Num(cr.fls.entry.*deviation), Opt(cr.fls.*adjustment),
+                            Num(cr.fls.entry.*total), seed ? Num(seed->fls_total) : Missing()});
+  }
+  t.notes.push_back(
+      "Deviation: Monte Carlo RMS (001 App. D). FLS adjustment: the RMS change of the arrival "
+      "parameter the FLS law makes, from the (C13) ζ statistics summed over the corrections; "
+      "total: root sum square of deviation and adjustment (001, 'Downrange'). FTA makes no "
+      "adjustment, so its total is its deviation. Seed: 001 Table " +
+      number + ", same case and column.");
+  t.notes.push_back(EntrySamplesNote(r));
+  return t;
+}
+
+}  // namespace
+
+Table TableIV(const LunarReturnResults& r) {
+  return PairEntryTable(r, "table4", "IV", "RMS perigee altitude deviations", kSeedTableIV,
+                        std::size(kSeedTableIV), &EntryTables::perigee_altitude_rms_km,
+                        &EntryTables::perigee_altitude_rms_km_linear,
+                        &EntryTables::perigee_altitude_rms_km_ci95);
+}
+
+Table TableV(const LunarReturnResults& r) {
+  return PairEntryTable(r, "table5", "V", "RMS crossrange deviation", kSeedTableV,
+                        std::size(kSeedTableV), &EntryTables::crossrange_rms_km,
+                        &EntryTables::crossrange_rms_km_linear,
+                        &EntryTables::crossrange_rms_km_ci95);
+}
+
+Table TableVI(const LunarReturnResults& r) {
+  return DeviationAdjustmentTable(r, "table6", "VI", "RMS entry-range deviations", "km", 1, 1,
+                                  kSeedTableVI, std::size(kSeedTableVI),
+                                  &EntryTables::entry_range_deviation_rms_km,
+                                  &EntryTables::entry_range_total_rms_km,
+                                  &LawResult::entry_range_adjustment_rms_km, "Entry-range");
+}
+
+Table TableVII(const LunarReturnResults& r) {
+  Table t = DeviationAdjustmentTable(r, "table7", "VII", "RMS landing-time deviations", "s", 2, 1,
+                                     kSeedTableVII, std::size(kSeedTableVII),
+                                     &EntryTables::landing_time_deviation_rms_s,
+                                     &EntryTables::landing_time_total_rms_s,
+                                     &LawResult::landing_time_adjustment_rms_s, "Landing-time");
+  t.notes.push_back(
+      "The seed heads its fixed-time-of-arrival column 'km'; the values are seconds.");
+  return t;
+}
+
+Table ScheduleComparisonTable(const LunarReturnResults& base, const ScheduleComparison& cmp) {
+  Table t;
+  t.id = "schedule_comparison";
+  t.title = fmt::format("Schedule comparison: {} vs {}", cmp.base_label, cmp.compared_label);
+  t.stub_header = "Case, law";
+  const std::string a = cmp.base_label, b = cmp.compared_label;
+  t.columns = {{a, "m/s", 2, "Final correction"},    {b, "m/s", 2, "Final correction"},
+               {a, "km", 2, "RMS perigee altitude"}, {b, "km", 2, "RMS perigee altitude"},
+               {a, "m/s", 2, "Total correction"},    {b, "m/s", 2, "Total correction"},
+               {"Total / FTA total of " + a, "", 2}};
+  for (const CaseResult& ca : base.cases) {
+    const CaseResult* cb = cmp.results ? FindCase(*cmp.results, ca.config.id) : nullptr;
+    if (cb == nullptr) continue;
+    for (bool fls : {false, true}) {
+      const LawResult& la = fls ? ca.fls : ca.fta;
+      const LawResult& lb = fls ? cb->fls : cb->fta;
+      auto final_of = [](const LawResult& l) {
+        return l.corrections_rms_mps.empty() ? Missing() : Num(l.corrections_rms_mps.back());
+      };
+      t.AddRow(ca.config.id + (fls ? " FLS" : " FTA"),
+               {final_of(la), final_of(lb), Num(la.entry.perigee_altitude_rms_km),
+                Num(lb.entry.perigee_altitude_rms_km), Num(la.total_rms_mps), Num(lb.total_rms_mps),
+                Num(lb.total_rms_mps / ca.fta.total_rms_mps)});
+    }
+  }
+  t.AddRow("1b FLS (seed)", {Num(kSeedRevisedFinalStandardMps), Num(kSeedRevisedFinalRevisedMps),
+                             Num(kSeedRevisedPerigeeStandardKm), Num(kSeedRevisedPerigeeRevisedKm),
+                             Missing(), Missing(), Missing()});
+  t.notes.push_back(
+      "The seed's finding (001, Results, 'Effect of changing observation and velocity correction "
+      "schedule'): with eight Earth observations at half-hour intervals from 49.0 h and the "
+      "final correction delayed to 53.0 h (4.6 h before entry), the RMS perigee-altitude error "
+      "of fixed-landing-site guidance in case 1b fell from 2.11 to 1.57 km for a final correction "
+      "of 0.53 instead of 0.26 m/s; the FLS total was about 62 % (1b) to 66 % (3b) of the FTA "
+      "total of the standard schedule (last column).");
+  const CaseResult* a1b = FindCase(base, "1b");
+  const CaseResult* b1b = cmp.results ? FindCase(*cmp.results, "1b") : nullptr;
+  if (a1b != nullptr && b1b != nullptr && !a1b->fls.corrections_rms_mps.empty() &&
+      !b1b->fls.corrections_rms_mps.empty()) {
+    t.notes.push_back(fmt::format(
+        "lincov, case 1b FLS: perigee-altitude error {:.2f} -> {:.2f} km for a final correction "
+        "{:.2f} -> {:.2f} m/s (seed: 2.11 -> 1.57 km, 0.26 -> 0.53 m/s).",
+        a1b->fls.entry.perigee_altitude_rms_km, b1b->fls.entry.perigee_altitude_rms_km,
+        a1b->fls.corrections_rms_mps.back(), b1b->fls.corrections_rms_mps.back()));
+  }
+  return t;
+}
+
+std::vector<Table> LunarReturnTables(const LunarReturnResults& r,
+                                     const std::optional<ScheduleComparison>& comparison) {
+  std::vector<Table> tables = {
+      TableII(r), TableIISeedComparison(r), TableIII(r), TableIV(r), TableV(r), TableVI(r),
+      TableVII(r)};
+  if (comparison) tables.push_back(ScheduleComparisonTable(r, *comparison));
+  return tables;
+}
+
+// --- Figures ---
+
+std::optional<Figure> Figure1(const LunarReturnResults& r) {
+  if (r.figure1.empty()) return std::nullopt;
+  Figure f;
+  f.name = "figure1";
+  f.title = "Figure 1: RMS position estimation error, case 3a / case 1a";
+  f.x = {"Number of observations", ""};
+  f.y = {"Ratio of RMS position estimation errors, 3a / 1a", ""};
+  reports::Series s{"3a / 1a (FTA)", {}, {}, reports::SeriesStyle::kLinesPoints};
+  for (const Figure1Point& p : r.figure1) {
+    s.x.push_back(p.obs_index);
+    s.y.push_back(p.ratio_3a_over_1a);
+  }
+  f.series.push_back(std::move(s));
+  if (const CaseResult* c1a = FindCase(r, "1a")) {
+    // A correction follows observation obs_index: mark it half-way to the next observation.
+    for (const HistoryRecord& h : c1a->fta.engine.history) {
+      if (h.event != "correction") continue;
+      f.markers.push_back({h.obs_index + 0.5, fmt::format("correction at {:g} h", h.t_h)});
+    }
+  }
+  return f;
+}
+
+Figure HistoryFigure(const LunarReturnResults& r, const std::string& case_id, bool velocity) {
+  const CaseResult* cr = FindCase(r, case_id);
+  if (cr == nullptr) {
+    throw std::invalid_argument(fmt::format("history figure: no case '{}'", case_id));
+  }
+  const double scale = velocity ? c::kMetersPerKm : 1.0;
+  Figure f;
+  f.name = (velocity ? "velocity_" : "position_") + case_id;
+  f.title = fmt::format("Case {}: RMS {} estimation error and dispersion", case_id,
+                        velocity ? "velocity" : "position");
+  f.x = {"Time after TEI", "h"};
+  f.y = {velocity ? "RMS velocity" : "RMS position", velocity ? "m/s" : "km", true};
+  std::vector<reports::Series> est, disp;
+  for (const LawResult* law : {&cr->fta, &cr->fls}) {
+    const std::string name = law == &cr->fta ? "FTA" : "FLS";
+    reports::Series e{"estimation, " + name, {}, {}, reports::SeriesStyle::kLines};
+    reports::Series d{"dispersion, " + name, {}, {}, reports::SeriesStyle::kLines};
+    std::size_t k = 0;  // next correction record
+    for (const HistoryRecord& h : law->engine.history) {
+      if (h.event == "correction" && k < law->engine.corrections.size()) {
+        // Just before the correction: the sawtooth's top.
+        const CorrectionRecord& c_rec = law->engine.corrections[k++];
+        e.x.push_back(c_rec.t_h);
+        d.x.push_back(c_rec.t_h);
+        e.y.push_back(scale *
+                      (velocity ? VelocityRms(c_rec.P_before) : PositionRms(c_rec.P_before)));
+        d.y.push_back(scale *
+                      (velocity ? VelocityRms(c_rec.W_c4_before) : PositionRms(c_rec.W_c4_before)));
+      }
+      e.x.push_back(h.t_h);
+      d.x.push_back(h.t_h);
+      e.y.push_back(scale * (velocity ? h.est_vel_rms_kms : h.est_pos_rms_km));
+      d.y.push_back(scale * (velocity ? h.disp_vel_rms_kms : h.disp_pos_rms_km));
+    }
+    est.push_back(std::move(e));
+    disp.push_back(std::move(d));
+  }
+  // Without mechanization errors both laws have the same P: draw it once.
+  bool same = est[0].y.size() == est[1].y.size();
+  for (std::size_t i = 0; same && i < est[0].y.size(); ++i) {
+    same = std::abs(est[0].y[i] - est[1].y[i]) <= 1e-9 * std::abs(est[0].y[i]);
+  }
+  if (same) {
+    est[0].name = "estimation, FTA = FLS";
+    est.pop_back();
+  }
+  for (auto& s : est) f.series.push_back(std::move(s));
+  for (auto& s : disp) f.series.push_back(std::move(s));
+  f.markers = CorrectionMarkers(cr->fta);
+  return f;
+}
+
+Figure CorrectionsFigure(const CaseResult& cr) {
+  Figure f;
+  f.name = "corrections_" + cr.config.id;
+  f.title = fmt::format("Case {}: RMS velocity correction per correction", cr.config.id);
+  f.x = {"Time of correction after TEI", "h"};
+  f.y = {"RMS velocity correction", "m/s", true};
+  for (const LawResult* law : {&cr.fta, &cr.fls}) {
+    reports::Series s{law == &cr.fta ? "FTA" : "FLS", {}, {}, reports::SeriesStyle::kLinesPoints};
+    for (std::size_t k = 0; k < law->engine.corrections.size(); ++k) {
+      s.x.push_back(law->engine.corrections[k].t_h);
+      s.y.push_back(law->corrections_rms_mps[k]);
+    }
+    f.series.push_back(std::move(s));
+  }
+  f.markers = CorrectionMarkers(cr.fta);
+  // From TEI to a little after the last correction, so no marker sits on the frame.
+  if (!cr.fta.engine.corrections.empty()) {
+    f.x.min = 0.0;
+    f.x.max = std::ceil(cr.fta.engine.corrections.back().t_h / kAxisStepH + 1.0) * kAxisStepH;
+  }
+  return f;
+}
+
+std::vector<Figure> LunarReturnFigures(const LunarReturnResults& r) {
+  std::vector<Figure> figs;
+  if (auto f1 = Figure1(r)) figs.push_back(std::move(*f1));
+  std::vector<std::string> history_cases;
+  for (const char* id : {"1a", "1b"}) {
+    if (FindCase(r, id) != nullptr) history_cases.push_back(id);
+  }
+  if (history_cases.empty() && !r.cases.empty()) history_cases.push_back(r.cases.front().config.id);
+  for (const std::string& id : history_cases) {
+    figs.push_back(HistoryFigure(r, id, false));
+    figs.push_back(HistoryFigure(r, id, true));
+  }
+  for (const CaseResult& cr : r.cases) {
+    if (!cr.fta.engine.corrections.empty()) figs.push_back(CorrectionsFigure(cr));
+  }
+  return figs;
+}
+
+// --- Page and directory ---
+
+reports::KeyValueList ScenarioSummary(const LunarReturnScenario& s) {
+  const auto& ref = s.reference;
+  const ScenarioConfig& cfg = s.config;
+  reports::KeyValueList kv;
+  auto add = [&](std::string k, std::string v) {
+    kv.items.emplace_back(std::move(k), std::move(v));
+  };
+  add("Scenario", cfg.name);
+  add("Config file", cfg.source_path);
+  add("TEI epoch", models::TdbSecondsToIso(ref.tei_time, "UTC") + " UTC");
+  add("Lunar parking orbit", fmt::format("{:.1f} km altitude; TEI speed {:.4f} km/s relative to "
+                                         "the Moon",
+                                         ref.pericynthion_altitude_km, ref.tei_speed_mci));
+  add("Entry (radius 6500 km)", fmt::format("{:.3f} h after TEI, speed {:.4f} km/s",
+                                            (ref.entry_time - ref.tei_time) / c::kSecondsPerHour,
+                                            ref.entry_state.tail<3>().norm()));
+  add("Vacuum perigee",
+      fmt::format("{:.2f} km altitude, {:.3f} h after TEI, V_p {:.4f} km/s",
+                  ref.perigee_radius_km - c::kRadiusEarth,
+                  (ref.perigee_time - ref.tei_time) / c::kSecondsPerHour, ref.perigee_speed));
+  add("Landing site", fmt::format("{:.4f}° N, {:.4f}° E (geodetic)",
+                                  s.spec.site.geodetic_latitude_rad * c::kRadToDeg,
+                                  s.spec.site.east_longitude_rad * c::kRadToDeg));
+  add("Landing",
+      fmt::format("{} UTC; entry range angle φ {:.4f} rad, azimuth α {:.2f}°, flight "
+                  "time entry to landing {:.1f} s",
+                  models::TdbSecondsToIso(ref.landing_time, "UTC"), ref.entry_range_angle,
+                  ref.azimuth * c::kRadToDeg, ref.landing_time - ref.entry_time));
+  std::string obs;
+  for (const ObservationBlock& b : cfg.schedule.observations) {
+    if (!obs.empty()) obs += "; ";
+    const double last = b.start_h + (b.count - 1) * b.step_h;
+    obs += b.count == 1 ? fmt::format("1 at {:g} h", b.start_h)
+                        : fmt::format("{} at {:g} … {:g} h every {:g} h", b.count, b.start_h, last,
+                                      b.step_h);
+    obs += " (" + BodyText(b.body) + ")";
+  }
+  add("Observations (subtense angle, right ascension, declination of the body)", obs);
+  std::string corr;
+  for (std::size_t i = 0; i < cfg.schedule.corrections.size(); ++i) {
+    corr += fmt::format("{}{}: {}", i ? "; " : "", i + 1,
+                        FormatHours(cfg.schedule.corrections[i].time_h));
+  }
+  add("Velocity corrections (hours after TEI)", corr);
+  add("Observation error (001 App. B)",
+      fmt::format("σ = sqrt({:g}² + ({:g} γ)²) arc-seconds per angle, γ = half the subtended angle",
+                  cfg.errors.observation_base_sigma_arcsec, cfg.errors.observation_subtense_coeff));
+  add("Mechanization errors (001 App. B)",
+      fmt::format("cut-off {:g} m/s, proportional {:g} %, pointing {:g}°; measurement of the "
+                  "correction {:g} m/s per axis",
+                  cfg.errors.cutoff_sigma_mps, cfg.errors.proportional_sigma * 100.0,
+                  cfg.errors.pointing_sigma_deg, cfg.errors.measurement_sigma_mps));
+  const Matrix6d& std_cov = cfg.injection.standard;
+  add("Injection errors",
+      fmt::format("standard (001 Table I): RMS position {:.3f} km, velocity {:.3f} m/s; "
+                  "spherical: {:g} km and {:g} m/s per axis",
+                  PositionRms(std_cov), VelocityRms(std_cov) * c::kMetersPerKm,
+                  cfg.injection.spherical_position_sigma_km,
+                  cfg.injection.spherical_velocity_sigma_mps));
+  add("FLS W update after a correction",
+      cfg.guidance.fls_w_update == WUpdate::kC5 ? "(C5), as the seed" : "(C4)");
+  std::string third;
+  for (const std::string& b : cfg.dynamics.third_bodies) third += (third.empty() ? "" : ", ") + b;
+  add("Dynamics", fmt::format("Earth point mass{}{}; RKF7(8) tolerances {:g} rel., {:g} abs.",
+                              third.empty() ? "" : " with ", third, cfg.dynamics.rel_tol,
+                              cfg.dynamics.abs_tol));
+  add("Entry-phase Monte Carlo (001 App. D)",
+      fmt::format("{} samples per case and law, seed {}", cfg.entry.samples, cfg.entry.seed));
+  return kv;
+}
+
+reports::HtmlReport LunarReturnHtml(const LunarReturnScenario& scenario,
+                                    const std::vector<Table>& tables,
+                                    const std::vector<Figure>& figures,
+                                    const ReportFormats& formats) {
+  reports::HtmlReport page;
+  page.title = "lincov report: " + scenario.config.name;
+  reports::Section sc{"Scenario", {}};
+  sc.blocks.push_back(reports::Paragraph{
+      std::string("Linear covariance analysis of midcourse guidance for the return from the Moon, "
+                  "fixed time of arrival (FTA) vs fixed landing site (FLS), after ") +
+      kSeed001 + ". Times are hours after transearth injection (TEI)."});
+  sc.blocks.push_back(ScenarioSummary(scenario));
+  page.sections.push_back(std::move(sc));
+  reports::Section ts{"Tables", {}};
+  for (const Table& t : tables) ts.blocks.push_back(t);
+  page.sections.push_back(std::move(ts));
+  reports::Section fs{"Figures", {}};
+  for (const Figure& f : figures) fs.blocks.push_back(reports::SvgFigureRef(f.name, f.title));
+  page.sections.push_back(std::move(fs));
+  std::string files;
+  if (formats.md) files += "tables.md, ";
+  if (formats.csv) files += "tables.csv (one tidy long-format file), ";
+  if (formats.tex) files += "tables.tex (booktabs), ";
+  if (formats.json) files += "results.json, ";
+  files += "figures/*.svg.";
+  page.sections.push_back({"Files", {reports::Paragraph{"In this directory: " + files}}});
+  return page;
+}
+
+std::string ReportResultsJson(const LunarReturnScenario& scenario,
+                              const LunarReturnResults& results,
+                              const std::optional<ScheduleComparison>& comparison) {
+  nlohmann::json j = ResultsJson(scenario, results);
+  if (comparison && comparison->scenario != nullptr && comparison->results != nullptr) {
+    j["comparison"] = {{"label", comparison->compared_label},
+                       {"config", comparison->scenario->config.source_path},
+                       {"results", ResultsJson(*comparison->scenario, *comparison->results)}};
+  }
+  return DumpJson(j);
+}
+
+ScenarioReport LunarReturnReport(const LunarReturnScenario& scenario,
+                                 const LunarReturnResults& results, const ReportOptions& options) {
+  ScenarioReport r;
+  r.title = scenario.config.name;
+  r.tables = LunarReturnTables(results, options.comparison);
+  r.figures = LunarReturnFigures(results);
+  r.results_json = ReportResultsJson(scenario, results, options.comparison);
+  r.index_html =
+      reports::RenderHtml(LunarReturnHtml(scenario, r.tables, r.figures, options.formats));
+  return r;
+}
+
+void WriteLunarReturnReport(const std::filesystem::path& dir, const LunarReturnScenario& scenario,
+                            const LunarReturnResults& results, const ReportOptions& options) {
+  WriteScenarioReport(dir.string(), LunarReturnReport(scenario, results, options), options);
+}
+
+}  // namespace lincov

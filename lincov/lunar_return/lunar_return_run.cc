@@ -1,0 +1,155 @@
+#include "lincov/lunar_return/lunar_return_run.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "lincov/lunar_return/entry_phase.h"
+#include "lincov/engine/error_budget.h"
+#include "lincov/sampling/parallel_for.h"
+#include "models/constants.h"
+
+namespace lincov {
+namespace c = lincov::constants;
+namespace {
+
+constexpr double kKmsToMps = 1e3;
+
+LawResult Summarize(const LunarReturnScenario& sc, const GuidanceLaw& law, const EngineSetup& setup,
+                    EngineResult engine) {
+  LawResult r;
+  r.law = law.id();
+  r.engine = std::move(engine);
+  for (const CorrectionRecord& cr : r.engine.corrections) {
+    const double rms = cr.rms_kms * kKmsToMps;
+    r.corrections_rms_mps.push_back(rms);
+    r.total_rms_mps += rms;
+    if (cr.previous_term) {
+      r.previous_correction_error_rms_mps.push_back(std::sqrt(cr.previous_term->trace()) *
+                                                    kKmsToMps);
+    } else {
+      r.previous_correction_error_rms_mps.push_back(std::nullopt);
+    }
+  }
+  // Exact share of the previous correction's mechanization error (linear superposition).
+  const ErrorBudget budget = ComputeErrorBudget(setup, r.engine);
+  for (std::size_t n = 0; n < r.engine.corrections.size(); ++n) {
+    std::optional<double> exact;
+    if (n > 0 && setup.mechanization_errors) {
+      for (const BudgetSource& src : budget.sources) {
+        if (src.name == "S_" + std::to_string(r.engine.corrections[n - 1].number)) {
+          exact = std::sqrt(std::max(src.C[n].trace(), 0.0)) * kKmsToMps;
+        }
+      }
+    } else if (n > 0) {
+      exact = 0.0;
+    }
+    r.previous_correction_error_exact_rms_mps.push_back(exact);
+  }
+  if (law.id() == "fls" && !r.engine.corrections.empty()) {
+    const Matrix4d& z = r.engine.zeta_total;
+    r.entry_range_adjustment_rms_km = c::kRadiusEarth * std::sqrt(z(0, 0));
+    r.landing_time_adjustment_rms_s = std::sqrt(z(2, 2));
+    const Matrix4d& z1 = *r.engine.corrections.front().zeta_cov;
+    r.first_correction_entry_range_adjustment_rms_km = c::kRadiusEarth * std::sqrt(z1(0, 0));
+    r.first_correction_landing_time_adjustment_rms_s = std::sqrt(z1(2, 2));
+    // From the full (C4) W: the accepted part W1 = W_C4 - (P_o + S) after the final correction
+    // (seed (C4): W = W1 + W2) lies in the landing family psi zeta, so psi* maps it to the
+    // arrival parameters. psi* is taken at the final correction, not at reference perigee:
+    // there psi1 (position partials of phi, alpha, t_L) is nearly singular — no arrival
+    // parameter moves perigee radially and phi and t_L both move it along track — so psi_p*
+    // amplifies the round-off of W1 (measured: 11.8 km instead of 3.9 km in case 1b, against
+    // 4.0 km from the whole-flight Monte Carlo). In exact arithmetic the two are the same.
+    const CorrectionRecord& last = r.engine.corrections.back();
+    Matrix6d w2 = last.P_before;
+    w2.bottomRightCorner<3, 3>() += last.S;
+    const Matrix6d w1 = last.W_c4_after - w2;
+    const Matrix4d zw = (*last.psi_star) * w1 * last.psi_star->transpose();
+    r.entry_range_adjustment_from_w_rms_km = c::kRadiusEarth * std::sqrt(std::max(zw(0, 0), 0.0));
+    r.landing_time_adjustment_from_w_rms_s = std::sqrt(std::max(zw(2, 2), 0.0));
+    // The adjustment actually commanded at correction n is psi* x_hat, whose covariance is
+    // psi* (W - P) psi*^T: the seed's (C13) with W counts the estimation error at n again at
+    // n + 1 (the whole-flight Monte Carlo shows (C13) 20-24 % high; this sum within 4 %).
+    Matrix4d z_hat = Matrix4d::Zero();
+    for (const CorrectionRecord& cr : r.engine.corrections) {
+      z_hat += (*cr.psi_star) * (cr.W_before - cr.P_before) * cr.psi_star->transpose();
+    }
+    r.entry_range_adjustment_estimate_rms_km =
+        c::kRadiusEarth * std::sqrt(std::max(z_hat(0, 0), 0.0));
+    r.landing_time_adjustment_estimate_rms_s = std::sqrt(std::max(z_hat(2, 2), 0.0));
+  }
+  // Tables IV-VII: entry-phase Monte Carlo (App. D) from W just after the final correction. One
+  // thread each: the cases already run in parallel, and the result does not depend on it.
+  if (!r.engine.corrections.empty()) {
+    const CorrectionRecord& last = r.engine.corrections.back();
+    const EntryConfig& ec = sc.config.entry;
+    r.entry =
+        MakeEntryTables(RunEntryMonteCarlo(sc, last.t, last.W_after, ec.samples, ec.seed, 1, false),
+                        r.entry_range_adjustment_rms_km, r.landing_time_adjustment_rms_s);
+    if (law.id() == "fls") {
+      // The full (C4) W contains the accepted part W1 that the adjustments describe, so its
+      // deviations are already totals: no adjustment is added (it would be counted twice).
+      r.entry_c4 = MakeEntryTables(
+          RunEntryMonteCarlo(sc, last.t, last.W_c4_after, ec.samples, ec.seed, 1, false),
+          std::nullopt, std::nullopt);
+    }
+  }
+  return r;
+}
+
+}  // namespace
+
+EngineSetup MakeEngineSetup(const LunarReturnScenario& sc, const CaseConfig& cs, WUpdate w_update) {
+  EngineSetup s;
+  s.table = sc.table.get();
+  s.events = sc.events;
+  s.measurements = sc.measurements;
+  s.t_start = sc.t_tei();
+  s.t_end = sc.reference.entry_time;
+  s.W0 = sc.InjectionCovariance(cs);
+  s.P0 = s.W0;
+  s.mechanization_errors = cs.mechanization_errors;
+  s.mechanization = sc.mechanization;
+  s.S_M = sc.S_M;
+  s.w_update = w_update;
+  s.label = "case " + cs.id;
+  return s;
+}
+
+LunarReturnResults RunLunarReturn(const LunarReturnScenario& sc, int threads) {
+  LunarReturnResults out;
+  out.cases.resize(sc.config.cases.size());
+  const FixedTimeOfArrival fta(*sc.table, sc.t_perigee());
+  const FixedLandingSite fls(*sc.table, sc.t_perigee(), sc.psi_p);
+  auto run_case = [&](int i) {
+    const CaseConfig& cs = sc.config.cases[i];
+    CaseResult& cr = out.cases[i];
+    cr.config = cs;
+    const EngineSetup fta_setup = MakeEngineSetup(sc, cs, WUpdate::kC4);
+    cr.fta = Summarize(sc, fta, fta_setup, RunLinearCovariance(fta_setup, fta));
+    const EngineSetup fls_setup = MakeEngineSetup(sc, cs, sc.config.guidance.fls_w_update);
+    cr.fls = Summarize(sc, fls, fls_setup, RunLinearCovariance(fls_setup, fls));
+    cr.fls_to_fta_total_ratio = cr.fls.total_rms_mps / cr.fta.total_rms_mps;
+  };
+  // Static partition of cases over threads: each case writes only its own slot, so the result
+  // is the same for any thread count.
+  ParallelFor(static_cast<int>(out.cases.size()), std::max(threads, 1), run_case);
+
+  // Figure 1: RMS position estimation error, case 3a over 1a, after each observation.
+  const CaseResult* c1a = nullptr;
+  const CaseResult* c3a = nullptr;
+  for (const CaseResult& cr : out.cases) {
+    if (cr.config.id == "1a") c1a = &cr;
+    if (cr.config.id == "3a") c3a = &cr;
+  }
+  if (c1a != nullptr && c3a != nullptr) {
+    const auto& h1 = c1a->fta.engine.history;
+    const auto& h3 = c3a->fta.engine.history;
+    for (std::size_t k = 0; k < h1.size() && k < h3.size(); ++k) {
+      if (h1[k].event != "observation") continue;
+      out.figure1.push_back({h1[k].obs_index, h3[k].est_pos_rms_km / h1[k].est_pos_rms_km});
+    }
+  }
+  return out;
+}
+
+}  // namespace lincov

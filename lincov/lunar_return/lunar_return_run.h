@@ -1,0 +1,69 @@
+#pragma once
+// The lunar-return analysis of seed 001: every case of the config with both guidance laws
+// (FTA, FLS) on the scenario's one STM table, and the derived figures of Tables II-III and
+// Figure 1. Results are plain values; lincov/results_json.h serialises them.
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "lincov/engine/engine.h"
+#include "lincov/lunar_return/entry_phase.h"
+#include "lincov/lunar_return/lunar_return.h"
+
+namespace lincov {
+
+struct LawResult {
+  std::string law;  ///< "fta" | "fls"
+  EngineResult engine;
+  std::vector<double> corrections_rms_mps;
+  double total_rms_mps{0.0};  ///< sum of the RMS values (as Table II adds them)
+  /// Seed's (C16) term sqrt(tr G_n Phi S_{n-1} Phi^T G_n^T), m/s; nullopt for the first.
+  std::vector<std::optional<double>> previous_correction_error_rms_mps;
+  /// Exact share of S_{n-1} in C_n by linear superposition (lincov/error_budget.h), m/s.
+  std::vector<std::optional<double>> previous_correction_error_exact_rms_mps;
+  // FLS only: (C13) statistics summed over corrections, and the same from the (C4) W.
+  std::optional<double> entry_range_adjustment_rms_km;
+  std::optional<double> landing_time_adjustment_rms_s;
+  std::optional<double> entry_range_adjustment_from_w_rms_km;
+  std::optional<double> landing_time_adjustment_from_w_rms_s;
+  /// Sum over corrections of psi* (W - P) psi*^T: the adjustments commanded from the estimate.
+  std::optional<double> entry_range_adjustment_estimate_rms_km;
+  std::optional<double> landing_time_adjustment_estimate_rms_s;
+  /// Share of the first correction in the adjustments (linear in k_sigma x injection).
+  std::optional<double> first_correction_entry_range_adjustment_rms_km;
+  std::optional<double> first_correction_landing_time_adjustment_rms_s;
+  /// Tables IV-VII (lincov/entry_phase.h): App. D Monte Carlo and linearized values from the law's
+  /// W just after the final correction (FTA: (C4); FLS: (C5) when fls_w_update is c5, as the seed
+  /// used). FLS totals are root sum squares with the (C13) adjustments above.
+  EntryTables entry;
+  /// FLS only: the same from the full (C4) W (W_c4_after); JSON keys with the suffix _c4. That W
+  /// includes the accepted part W1 (the adjusted arrival parameters), so its deviations are
+  /// already totals: *_total equals *_deviation (no adjustment added a second time).
+  std::optional<EntryTables> entry_c4;
+};
+
+struct CaseResult {
+  CaseConfig config;
+  LawResult fta;
+  LawResult fls;
+  double fls_to_fta_total_ratio{0.0};
+};
+
+struct Figure1Point {
+  int obs_index{0};
+  double ratio_3a_over_1a{0.0};
+};
+
+struct LunarReturnResults {
+  std::vector<CaseResult> cases;
+  std::vector<Figure1Point> figure1;  ///< empty unless the config has cases 1a and 3a
+};
+
+/// Runs every case x law. `threads` > 1 runs cases in parallel; results do not depend on it.
+LunarReturnResults RunLunarReturn(const LunarReturnScenario& scenario, int threads = 1);
+
+/// The engine setup of one case (W0 = P0 = k_sigma x injection, seed 001 App. C).
+EngineSetup MakeEngineSetup(const LunarReturnScenario& scenario, const CaseConfig& c,
+                            WUpdate w_update);
+
+}  // namespace lincov

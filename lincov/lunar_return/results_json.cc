@@ -1,0 +1,151 @@
+#include "lincov/lunar_return/results_json.h"
+
+#include <cmath>
+#include <string>
+#include <utility>
+
+#include "models/constants.h"
+#include "models/time_scales.h"
+
+namespace lincov {
+namespace c = lincov::constants;
+namespace {
+
+double Jd(double t_tdb) { return c::kJ2000Jd + t_tdb / c::kSecondsPerDay; }
+
+nlohmann::json Optional(const std::optional<double>& v) {
+  return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
+}
+
+/// Tables IV-VII keys of one EntryTables (issue 4 item 5), each with `suffix` ("" or "_c4").
+void EntryJson(const EntryTables& e, const std::string& suffix, nlohmann::json* j) {
+  auto put = [&](const std::string& key, double rms, double linear,
+                 const std::pair<double, double>& ci) {
+    (*j)[key + suffix] = rms;
+    (*j)[key + "_linear" + suffix] = linear;
+    (*j)[key + "_ci95" + suffix] = {ci.first, ci.second};
+  };
+  put("perigee_altitude_rms_km", e.perigee_altitude_rms_km, e.perigee_altitude_rms_km_linear,
+      e.perigee_altitude_rms_km_ci95);
+  put("crossrange_rms_km", e.crossrange_rms_km, e.crossrange_rms_km_linear,
+      e.crossrange_rms_km_ci95);
+  put("entry_range_deviation_rms_km", e.entry_range_deviation_rms_km,
+      e.entry_range_deviation_rms_km_linear, e.entry_range_deviation_rms_km_ci95);
+  put("entry_range_total_rms_km", e.entry_range_total_rms_km, e.entry_range_total_rms_km_linear,
+      e.entry_range_total_rms_km_ci95);
+  put("landing_time_deviation_rms_s", e.landing_time_deviation_rms_s,
+      e.landing_time_deviation_rms_s_linear, e.landing_time_deviation_rms_s_ci95);
+  put("landing_time_total_rms_s", e.landing_time_total_rms_s, e.landing_time_total_rms_s_linear,
+      e.landing_time_total_rms_s_ci95);
+  (*j)["entry_samples" + suffix] = e.entry_samples;
+  (*j)["entry_samples_failed" + suffix] = e.entry_samples_failed;
+  (*j)["entry_first_failure" + suffix] =
+      e.entry_samples_failed > 0 ? nlohmann::json(e.entry_first_failure) : nlohmann::json(nullptr);
+}
+
+nlohmann::json LawJson(const LawResult& r) {
+  nlohmann::json j;
+  j["corrections_rms_mps"] = r.corrections_rms_mps;
+  j["total_rms_mps"] = r.total_rms_mps;
+  nlohmann::json prev = nlohmann::json::array(), exact = nlohmann::json::array();
+  for (const auto& v : r.previous_correction_error_rms_mps) prev.push_back(Optional(v));
+  for (const auto& v : r.previous_correction_error_exact_rms_mps) exact.push_back(Optional(v));
+  j["previous_correction_error_rms_mps"] = prev;
+  j["previous_correction_error_exact_rms_mps"] = exact;
+  if (r.law == "fls") {
+    j["entry_range_adjustment_rms_km"] = Optional(r.entry_range_adjustment_rms_km);
+    j["landing_time_adjustment_rms_s"] = Optional(r.landing_time_adjustment_rms_s);
+    j["entry_range_adjustment_from_w_rms_km"] = Optional(r.entry_range_adjustment_from_w_rms_km);
+    j["landing_time_adjustment_from_w_rms_s"] = Optional(r.landing_time_adjustment_from_w_rms_s);
+    j["entry_range_adjustment_estimate_rms_km"] =
+        Optional(r.entry_range_adjustment_estimate_rms_km);
+    j["landing_time_adjustment_estimate_rms_s"] =
+        Optional(r.landing_time_adjustment_estimate_rms_s);
+    j["first_correction_entry_range_adjustment_rms_km"] =
+        Optional(r.first_correction_entry_range_adjustment_rms_km);
+    j["first_correction_landing_time_adjustment_rms_s"] =
+        Optional(r.first_correction_landing_time_adjustment_rms_s);
+  }
+  EntryJson(r.entry, "", &j);
+  if (r.entry_c4) EntryJson(*r.entry_c4, "_c4", &j);
+  nlohmann::json history = nlohmann::json::array();
+  for (const HistoryRecord& h : r.engine.history) {
+    history.push_back({{"t_h", h.t_h},
+                       {"event", h.event},
+                       {"obs_index", h.obs_index},
+                       {"est_pos_rms_km", h.est_pos_rms_km},
+                       {"est_vel_rms_mps", h.est_vel_rms_kms * 1e3},
+                       {"disp_pos_rms_km", h.disp_pos_rms_km},
+                       {"disp_vel_rms_mps", h.disp_vel_rms_kms * 1e3}});
+  }
+  j["history"] = history;
+  j["psd_warnings"] = r.engine.psd_warnings;
+  return j;
+}
+
+}  // namespace
+
+nlohmann::json TrajectoryJson(const LunarReturnScenario& s) {
+  const transition::LunarReturnReference& r = s.reference;
+  nlohmann::json j;
+  j["tei_epoch_tdb_jd"] = Jd(r.tei_time);
+  j["tei_epoch_utc"] = models::TdbSecondsToIso(r.tei_time, "UTC");
+  j["pericynthion_altitude_km"] = r.pericynthion_altitude_km;
+  j["tof_tei_to_entry_h"] = (r.entry_time - r.tei_time) / c::kSecondsPerHour;
+  j["tof_tei_to_perigee_h"] = (r.perigee_time - r.tei_time) / c::kSecondsPerHour;
+  j["vacuum_perigee_altitude_km"] = r.perigee_radius_km - c::kRadiusEarth;
+  j["vacuum_perigee_radius_km"] = r.perigee_radius_km;
+  j["perigee_speed_kms"] = r.perigee_speed;
+  j["entry_radius_km"] = r.entry_state.head<3>().norm();
+  j["entry_speed_kms"] = r.entry_state.tail<3>().norm();
+  j["landing_lat_deg"] = s.spec.site.geodetic_latitude_rad * c::kRadToDeg;
+  j["landing_lon_deg"] = s.spec.site.east_longitude_rad * c::kRadToDeg;
+  j["entry_range_angle_rad"] = r.entry_range_angle;
+  j["azimuth_deg"] = r.azimuth * c::kRadToDeg;
+  j["ceres_iterations"] = r.ceres_iterations;
+  j["ceres_final_cost_km2"] = r.ceres_final_cost;
+  j["ceres_report"] = r.ceres_report;
+  j["tei_state_gcrs"] = std::vector<double>(r.tei_state.data(), r.tei_state.data() + 6);
+  j["tei_speed_relative_to_moon_kms"] = r.tei_speed_mci;
+  j["tei_position_angle_rad"] = r.tei_position_angle;
+  j["entry_time_tdb_jd"] = Jd(r.entry_time);
+  j["entry_state_gcrs"] = std::vector<double>(r.entry_state.data(), r.entry_state.data() + 6);
+  j["perigee_time_tdb_jd"] = Jd(r.perigee_time);
+  j["perigee_state_gcrs"] = std::vector<double>(r.perigee_state.data(), r.perigee_state.data() + 6);
+  j["landing_time_tdb_jd"] = Jd(r.landing_time);
+  j["landing_time_utc"] = models::TdbSecondsToIso(r.landing_time, "UTC");
+  j["landing_declination_deg"] = r.landing_declination * c::kRadToDeg;
+  j["landing_site_unit_gcrs"] =
+      std::vector<double>(r.landing_site_unit_gcrs.data(), r.landing_site_unit_gcrs.data() + 3);
+  j["entry_to_landing_flight_time_s"] = r.landing_time - r.entry_time;
+  return j;
+}
+
+nlohmann::json ResultsJson(const LunarReturnScenario& s, const LunarReturnResults& res) {
+  nlohmann::json j;
+  j["scenario"] = s.config.name;
+  j["reference"] = TrajectoryJson(s);
+  nlohmann::json cases = nlohmann::json::array();
+  for (const CaseResult& cr : res.cases) {
+    nlohmann::json cj;
+    cj["id"] = cr.config.id;
+    cj["k_sigma"] = cr.config.k_sigma;
+    cj["mechanization_errors"] = cr.config.mechanization_errors;
+    cj["injection"] = cr.config.injection == InjectionKind::kStandard ? "standard" : "spherical";
+    cj["fta"] = LawJson(cr.fta);
+    cj["fls"] = LawJson(cr.fls);
+    cj["fls_to_fta_total_ratio"] = cr.fls_to_fta_total_ratio;
+    cases.push_back(cj);
+  }
+  j["cases"] = cases;
+  nlohmann::json fig = nlohmann::json::array();
+  for (const Figure1Point& p : res.figure1) {
+    fig.push_back({{"obs_index", p.obs_index}, {"ratio_3a_over_1a", p.ratio_3a_over_1a}});
+  }
+  j["figure1"] = fig;
+  return j;
+}
+
+std::string DumpJson(const nlohmann::json& j) { return j.dump(2) + "\n"; }
+
+}  // namespace lincov

@@ -1,0 +1,87 @@
+#pragma once
+// The lunar-return scenario as plain structs with in-class defaults (seed 001). Every field is
+// documented with its unit; LoadScenarioConfig() (config_loader.h) fills and validates them from
+// YAML. Units are in the names; conversion to km, km/s, s, rad happens in the code that uses them.
+#include <string>
+#include <vector>
+
+#include "lincov/engine/covariance_events.h"  // WUpdate
+#include "lincov/engine/schedule.h"           // ScheduleConfig, ObservationBlock
+#include "models/types.h"
+
+namespace lincov {
+
+/// How the reference trajectory is defined and targeted (seed 001 Analysis, App. A).
+struct ReferenceConfig {
+  std::string epoch_utc{"1969-07-22T05:00:00"};  ///< guess of TEI epoch, ISO 8601 UTC
+  double parking_orbit_altitude_km{110.0};       ///< circular lunar parking orbit altitude
+  double tei_to_entry_h{57.6};                   ///< TEI to entry (radius 6500 km), hours
+  double vacuum_perigee_altitude_km{38.0};       ///< reference vacuum perigee altitude
+  double landing_latitude_deg{13.3};             ///< geodetic latitude of the site, WGS84
+  double landing_longitude_deg{-169.15};         ///< east longitude of the site
+  double entry_range_angle_guess_rad{0.4};       ///< starting value of phi for the solver
+};
+
+/// Dynamics of the reference and of every propagation.
+struct DynamicsConfig {
+  std::vector<std::string> third_bodies{"moon", "sun"};  ///< subset of {moon, sun}
+  double rel_tol{1e-12};                                 ///< integrator relative error tolerance
+  double abs_tol{1e-12};  ///< integrator absolute error tolerance (km, km/s)
+};
+
+/// Injection covariances (seed 001 Table I and the "spherical" distribution).
+struct InjectionConfig {
+  /// 6x6 symmetric PSD, [r; v] GCRS, km^2, km^2/s, km^2/s^2 (Table I); read from the YAML key
+  /// standard_upper, the upper triangle row by row from the diagonal (6-5-4-3-2-1 numbers).
+  Matrix6d standard{Matrix6d::Zero()};
+  double spherical_position_sigma_km{1.0};   ///< per axis
+  double spherical_velocity_sigma_mps{1.0};  ///< per axis
+};
+
+/// Error models of seed 001 App. B.
+struct ErrorConfig {
+  double observation_base_sigma_arcsec{10.0};  ///< sigma = sqrt(base^2 + (coeff*gamma)^2)
+  double observation_subtense_coeff{0.001};    ///< dimensionless
+  double cutoff_sigma_mps{0.1};                ///< engine cut-off error
+  double proportional_sigma{0.01};             ///< thrust-level error, fraction of |v_d|
+  double pointing_sigma_deg{1.0};              ///< pointing error epsilon
+  double measurement_sigma_mps{0.01};          ///< S_M = sigma^2 I per axis
+};
+
+struct GuidanceConfig {
+  WUpdate fls_w_update{WUpdate::kC5};
+};
+
+/// Which injection distribution a case scales.
+enum class InjectionKind { kStandard, kSpherical };
+
+/// One row of the seed's case table.
+struct CaseConfig {
+  std::string id;                    ///< e.g. "1a"
+  double k_sigma{1.0};               ///< multiplies the injection covariance (> 0)
+  bool mechanization_errors{false};  ///< App. B errors in making corrections on/off
+  InjectionKind injection{InjectionKind::kStandard};
+};
+
+/// Entry-phase Monte Carlo (seed 001 App. D).
+struct EntryConfig {
+  int samples{1000};
+  unsigned long long seed{1965};
+};
+
+/// The whole scenario file.
+struct ScenarioConfig {
+  std::string scenario{"lunar_return"};
+  std::string name;
+  ReferenceConfig reference;
+  DynamicsConfig dynamics;
+  InjectionConfig injection;
+  ErrorConfig errors;
+  ScheduleConfig schedule;
+  GuidanceConfig guidance;
+  std::vector<CaseConfig> cases;
+  EntryConfig entry;
+  std::string source_path;  ///< file it was read from (for messages)
+};
+
+}  // namespace lincov

@@ -1,0 +1,464 @@
+#include "lincov/lunar_return/sweep.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <exception>
+#include <map>
+#include <nlohmann/json.hpp>
+
+#include "lincov/lunar_return/config_loader.h"
+#include "lincov/lunar_return/lunar_return.h"
+#include "lincov/lunar_return/lunar_return_run.h"
+#include "lincov/sampling/parallel_for.h"
+#include "lincov/lunar_return/results_json.h"
+#include "reports/atomic_file.h"
+#include "reports/html_report.h"
+
+namespace lincov {
+namespace {
+
+/// A range's last value may miss STOP by rounding: accept it within this fraction of STEP.
+constexpr double kRangeStopSlack = 1e-9;
+/// Range values are printed with this many significant digits, so 0.1 steps print as 0.3, not
+/// 0.30000000000000004.
+constexpr int kRangeDigits = 12;
+
+std::optional<double> ParseNumber(const std::string& text) {
+  if (text.empty()) return std::nullopt;
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  if (end != text.c_str() + text.size() || !std::isfinite(v)) return std::nullopt;
+  return v;
+}
+
+std::vector<std::string> Split(const std::string& text, char sep) {
+  std::vector<std::string> out;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t pos = text.find(sep, start);
+    out.push_back(text.substr(start, pos == std::string::npos ? std::string::npos : pos - start));
+    if (pos == std::string::npos) break;
+    start = pos + 1;
+  }
+  return out;
+}
+
+std::string Trim(const std::string& s) {
+  const auto b = s.find_first_not_of(" \t");
+  if (b == std::string::npos) return "";
+  const auto e = s.find_last_not_of(" \t");
+  return s.substr(b, e - b + 1);
+}
+
+/// A ConfigError from a point's override re-addressed to the --vary that produced it.
+[[noreturn]] void RethrowForVary(const ConfigError& e, const SweepPoint& p) {
+  for (const std::string& o : p.overrides) {
+    const std::string key = o.substr(0, o.find('='));
+    if (e.location() == "--set " + key) {
+      const std::string prefix =
+          e.location() + ": " + (e.key_path().empty() ? "" : e.key_path() + ": ");
+      const std::string what = e.what();
+      const std::string detail = what.size() >= prefix.size() ? what.substr(prefix.size()) : what;
+      throw ConfigError("--vary " + o, e.key_path(), detail);
+    }
+  }
+  throw e;
+}
+
+SweepCaseSummary Summarize(const CaseResult& cr) {
+  SweepCaseSummary s;
+  s.id = cr.config.id;
+  s.fta_total_rms_mps = cr.fta.total_rms_mps;
+  s.fls_total_rms_mps = cr.fls.total_rms_mps;
+  s.fta_final_rms_mps =
+      cr.fta.corrections_rms_mps.empty() ? 0.0 : cr.fta.corrections_rms_mps.back();
+  s.fls_final_rms_mps =
+      cr.fls.corrections_rms_mps.empty() ? 0.0 : cr.fls.corrections_rms_mps.back();
+  s.fta_perigee_altitude_rms_km = cr.fta.entry.perigee_altitude_rms_km;
+  s.fls_perigee_altitude_rms_km = cr.fls.entry.perigee_altitude_rms_km;
+  return s;
+}
+
+const SweepCaseSummary* FindSummary(const SweepPointResult& p, const std::string& id) {
+  for (const SweepCaseSummary& s : p.cases) {
+    if (s.id == id) return &s;
+  }
+  return nullptr;
+}
+
+std::vector<reports::Column> VariedColumns(const SweepResults& r) {
+  std::vector<reports::Column> cols;
+  for (const VarySpec& v : r.vary) cols.push_back({v.key, "", 0, "Varied"});
+  return cols;
+}
+
+std::vector<reports::Cell> VariedCells(const SweepPointResult& p) {
+  std::vector<reports::Cell> cells;
+  for (const std::string& v : p.point.values) cells.emplace_back(v);
+  return cells;
+}
+
+}  // namespace
+
+int SweepResults::failed_points() const {
+  int n = 0;
+  for (const SweepPointResult& p : points) n += p.error.empty() ? 0 : 1;
+  return n;
+}
+
+VarySpec ParseVary(const std::string& text) {
+  const std::string loc = "--vary " + text;
+  const std::size_t eq = text.find('=');
+  if (eq == std::string::npos || eq == 0) {
+    throw ConfigError(loc, "", "expected KEY=V1,V2,... or KEY=START:STOP:STEP, found no KEY=");
+  }
+  VarySpec spec;
+  spec.key = Trim(text.substr(0, eq));
+  std::string why;
+  if (!IsValidConfigPath(spec.key, &why)) {
+    throw ConfigError(loc, "",
+                      "expected a YAML path such as schedule.corrections[2].time_h, found '" +
+                          spec.key + "' (" + why + ")");
+  }
+  const std::string rhs = text.substr(eq + 1);
+  if (Trim(rhs).empty()) {
+    throw ConfigError(loc, spec.key, "expected V1,V2,... or START:STOP:STEP, found nothing");
+  }
+  // START:STOP:STEP if there is no comma and three ':'-separated numbers; otherwise a list (so
+  // a value such as an ISO epoch "1969-07-22T05:00:00" is one list item).
+  const std::vector<std::string> parts = Split(rhs, ':');
+  std::optional<double> n[3];
+  bool range = rhs.find(',') == std::string::npos && parts.size() == 3;
+  for (int i = 0; range && i < 3; ++i) {
+    n[i] = ParseNumber(Trim(parts[i]));
+    range = n[i].has_value();
+  }
+  if (range) {
+    const double start = *n[0], stop = *n[1], step = *n[2];
+    if (!(step > 0.0)) {
+      throw ConfigError(loc, spec.key, fmt::format("expected STEP > 0, found {}", parts[2]));
+    }
+    if (stop < start) {
+      throw ConfigError(loc, spec.key,
+                        fmt::format("expected START <= STOP, found {} > {}", parts[0], parts[1]));
+    }
+    const double count = std::floor((stop - start) / step + kRangeStopSlack) + 1.0;
+    if (count > static_cast<double>(kMaxSweepPoints)) {
+      throw ConfigError(
+          loc, spec.key,
+          fmt::format("expected at most {} values, found {:.0f}", kMaxSweepPoints, count));
+    }
+    for (int i = 0; i < static_cast<int>(count); ++i) {
+      spec.values.push_back(fmt::format("{:.{}g}", start + i * step, kRangeDigits));
+    }
+    spec.numeric = true;
+    return spec;
+  }
+  spec.numeric = true;
+  for (const std::string& raw : Split(rhs, ',')) {
+    const std::string v = Trim(raw);
+    if (v.empty()) throw ConfigError(loc, spec.key, "expected a value between commas, found none");
+    spec.values.push_back(v);
+    spec.numeric = spec.numeric && ParseNumber(v).has_value();
+  }
+  return spec;
+}
+
+std::vector<SweepPoint> SweepGrid(const std::vector<VarySpec>& specs) {
+  std::vector<SweepPoint> grid(1);
+  for (const VarySpec& s : specs) {
+    if (grid.size() * s.values.size() > kMaxSweepPoints) {
+      throw ConfigError(
+          "--vary", "",
+          fmt::format("expected at most {} grid points, found more", kMaxSweepPoints));
+    }
+    std::vector<SweepPoint> next;
+    for (const SweepPoint& p : grid) {
+      for (const std::string& v : s.values) {
+        SweepPoint q = p;
+        q.overrides.push_back(s.key + "=" + v);
+        q.values.push_back(v);
+        next.push_back(std::move(q));
+      }
+    }
+    grid = std::move(next);
+  }
+  return grid;
+}
+
+SweepResults RunSweep(const std::string& config_path,
+                      const std::vector<std::string>& base_overrides,
+                      const std::vector<VarySpec>& vary, const SweepOptions& options) {
+  if (vary.empty()) throw ConfigError("--vary", "", "expected at least one --vary, found none");
+  SweepResults out;
+  out.config_path = config_path;
+  out.base_overrides = base_overrides;
+  out.vary = vary;
+  const std::vector<SweepPoint> grid = SweepGrid(vary);
+  // Validate every point before running any: bad input fails fast and writes nothing.
+  std::vector<ScenarioConfig> configs;
+  configs.reserve(grid.size());
+  for (const SweepPoint& p : grid) {
+    std::vector<std::string> ov = base_overrides;
+    ov.insert(ov.end(), p.overrides.begin(), p.overrides.end());
+    try {
+      configs.push_back(LoadScenarioConfig(config_path, ov));
+    } catch (const ConfigError& e) {
+      RethrowForVary(e, p);
+    }
+  }
+  out.scenario_name = configs.front().name;
+  out.case_id = options.case_id;
+  if (out.case_id.empty()) {
+    out.case_id = configs.front().cases.front().id;
+    for (const CaseConfig& cs : configs.front().cases) {
+      if (cs.id == "1b") out.case_id = "1b";
+    }
+  }
+  for (std::size_t i = 0; i < configs.size(); ++i) {
+    bool found = false;
+    for (const CaseConfig& cs : configs[i].cases) found = found || cs.id == out.case_id;
+    if (!found) {
+      throw ConfigError("--case " + out.case_id, "",
+                        fmt::format("expected a case id of the config, found none at grid point "
+                                    "{}",
+                                    i + 1));
+    }
+  }
+
+  out.points.resize(grid.size());
+  std::vector<std::exception_ptr> bad_input(grid.size());
+  auto run_point = [&](std::size_t i) {
+    SweepPointResult& slot = out.points[i];
+    slot.point = grid[i];
+    try {
+      const LunarReturnScenario sc = BuildLunarReturn(configs[i]);
+      const LunarReturnResults res = RunLunarReturn(sc, 1);
+      for (const CaseResult& cr : res.cases) slot.cases.push_back(Summarize(cr));
+    } catch (const std::invalid_argument&) {
+      bad_input[i] = std::current_exception();
+    } catch (const std::exception& e) {
+      slot.error = e.what();
+    }
+  };
+  auto cancelled = [&] { return options.cancel != nullptr && options.cancel->load(); };
+  // Static partition (ParallelFor), each point its own slot; a cancelled sweep skips the rest.
+  ParallelFor(static_cast<int>(grid.size()), std::max(options.threads, 1), [&](int i) {
+    if (!cancelled()) run_point(static_cast<std::size_t>(i));
+  });
+  if (cancelled()) throw Interrupted();
+  for (const auto& e : bad_input) {
+    if (e) std::rethrow_exception(e);
+  }
+  return out;
+}
+
+reports::Table SweepDetailTable(const SweepResults& r) {
+  reports::Table t;
+  t.id = "sweep";
+  t.title =
+      fmt::format("Sweep, case {}: RMS velocity corrections and perigee-altitude error", r.case_id);
+  t.stub_header = "Point";
+  t.columns = VariedColumns(r);
+  for (const char* g : {"Fixed time of arrival", "Fixed landing site"}) {
+    t.columns.push_back({"Total correction", "m/s", 2, g});
+    t.columns.push_back({"Final correction", "m/s", 2, g});
+    t.columns.push_back({"RMS perigee altitude", "km", 2, g});
+  }
+  t.columns.push_back({"Ratio of totals, FLS / FTA", "", 2});
+  t.columns.push_back({"Failure", "", 0});
+  for (std::size_t i = 0; i < r.points.size(); ++i) {
+    const SweepPointResult& p = r.points[i];
+    std::vector<reports::Cell> cells = VariedCells(p);
+    const SweepCaseSummary* s = FindSummary(p, r.case_id);
+    if (s != nullptr) {
+      for (double v : {s->fta_total_rms_mps, s->fta_final_rms_mps, s->fta_perigee_altitude_rms_km,
+                       s->fls_total_rms_mps, s->fls_final_rms_mps, s->fls_perigee_altitude_rms_km,
+                       s->fls_total_rms_mps / s->fta_total_rms_mps}) {
+        cells.emplace_back(v);
+      }
+    } else {
+      cells.resize(cells.size() + 7);
+    }
+    cells.emplace_back(p.error);
+    t.AddRow(std::to_string(i + 1), std::move(cells));
+  }
+  t.notes.push_back(fmt::format(
+      "Config {}{}; one row per grid point (first --vary slowest). Perigee altitude: entry-phase "
+      "Monte Carlo RMS (001 App. D, Table IV).",
+      r.config_path,
+      r.base_overrides.empty()
+          ? ""
+          : " with --set " + fmt::format("{}", fmt::join(r.base_overrides, " "))));
+  return t;
+}
+
+reports::Table SweepTotalsTable(const SweepResults& r) {
+  reports::Table t;
+  t.id = "sweep_totals";
+  t.title = "Sweep: total RMS velocity correction of every case";
+  t.stub_header = "Point";
+  t.columns = VariedColumns(r);
+  std::vector<std::string> ids;
+  for (const SweepPointResult& p : r.points) {
+    if (!p.cases.empty()) {
+      for (const SweepCaseSummary& s : p.cases) ids.push_back(s.id);
+      break;
+    }
+  }
+  for (const std::string& id : ids) {
+    t.columns.push_back({"FTA", "m/s", 2, "Case " + id});
+    t.columns.push_back({"FLS", "m/s", 2, "Case " + id});
+  }
+  for (std::size_t i = 0; i < r.points.size(); ++i) {
+    const SweepPointResult& p = r.points[i];
+    std::vector<reports::Cell> cells = VariedCells(p);
+    for (const std::string& id : ids) {
+      const SweepCaseSummary* s = FindSummary(p, id);
+      cells.push_back(s ? reports::Cell{s->fta_total_rms_mps} : reports::Cell{});
+      cells.push_back(s ? reports::Cell{s->fls_total_rms_mps} : reports::Cell{});
+    }
+    t.AddRow(std::to_string(i + 1), std::move(cells));
+  }
+  return t;
+}
+
+std::vector<reports::Figure> SweepFigures(const SweepResults& r) {
+  std::vector<reports::Figure> figs;
+  if (r.vary.empty() || !r.vary.front().numeric) return figs;
+  const VarySpec& x_spec = r.vary.front();
+  // One series per law and combination of the other keys' values (in first-seen order).
+  std::vector<std::string> combos;
+  std::map<std::string, std::vector<std::size_t>> points_of;
+  for (std::size_t i = 0; i < r.points.size(); ++i) {
+    const SweepPoint& p = r.points[i].point;
+    std::string label;
+    for (std::size_t k = 1; k < p.overrides.size(); ++k)
+      label += (k > 1 ? ", " : "") + p.overrides[k];
+    if (points_of.find(label) == points_of.end()) combos.push_back(label);
+    points_of[label].push_back(i);
+  }
+  struct Quantity {
+    const char* name;
+    const char* title;
+    const char* label;
+    const char* unit;
+    double SweepCaseSummary::*fta;
+    double SweepCaseSummary::*fls;
+  };
+  const Quantity quantities[] = {
+      {"sweep_total", "total RMS velocity correction", "Total RMS velocity correction", "m/s",
+       &SweepCaseSummary::fta_total_rms_mps, &SweepCaseSummary::fls_total_rms_mps},
+      {"sweep_final", "final RMS velocity correction", "RMS final velocity correction", "m/s",
+       &SweepCaseSummary::fta_final_rms_mps, &SweepCaseSummary::fls_final_rms_mps},
+      {"sweep_perigee", "RMS perigee-altitude error", "RMS perigee-altitude error", "km",
+       &SweepCaseSummary::fta_perigee_altitude_rms_km,
+       &SweepCaseSummary::fls_perigee_altitude_rms_km}};
+  for (const Quantity& q : quantities) {
+    reports::Figure f;
+    f.name = q.name;
+    f.title = fmt::format("Case {}: {} vs {}", r.case_id, q.title, x_spec.key);
+    f.x = {x_spec.key, ""};
+    f.y = {q.label, q.unit};
+    for (const std::string& combo : combos) {
+      for (bool fls : {false, true}) {
+        reports::Series s{std::string(fls ? "FLS" : "FTA") + (combo.empty() ? "" : ", " + combo),
+                          {},
+                          {},
+                          reports::SeriesStyle::kLinesPoints};
+        for (std::size_t i : points_of[combo]) {
+          const SweepCaseSummary* c = FindSummary(r.points[i], r.case_id);
+          if (c == nullptr) continue;
+          s.x.push_back(*ParseNumber(r.points[i].point.values.front()));
+          s.y.push_back(c->*(fls ? q.fls : q.fta));
+        }
+        if (!s.x.empty()) f.series.push_back(std::move(s));
+      }
+    }
+    if (!f.series.empty()) figs.push_back(std::move(f));
+  }
+  return figs;
+}
+
+std::string SweepJson(const SweepResults& r) {
+  nlohmann::json j;
+  j["config"] = r.config_path;
+  j["scenario"] = r.scenario_name;
+  j["set"] = r.base_overrides;
+  nlohmann::json vary = nlohmann::json::array();
+  for (const VarySpec& v : r.vary) vary.push_back({{"key", v.key}, {"values", v.values}});
+  j["vary"] = vary;
+  j["case"] = r.case_id;
+  nlohmann::json points = nlohmann::json::array();
+  for (const SweepPointResult& p : r.points) {
+    nlohmann::json pj;
+    pj["set"] = p.point.overrides;
+    pj["error"] = p.error.empty() ? nlohmann::json(nullptr) : nlohmann::json(p.error);
+    nlohmann::json cases = nlohmann::json::array();
+    for (const SweepCaseSummary& s : p.cases) {
+      cases.push_back({{"id", s.id},
+                       {"fta_total_rms_mps", s.fta_total_rms_mps},
+                       {"fls_total_rms_mps", s.fls_total_rms_mps},
+                       {"fta_final_rms_mps", s.fta_final_rms_mps},
+                       {"fls_final_rms_mps", s.fls_final_rms_mps},
+                       {"fta_perigee_altitude_rms_km", s.fta_perigee_altitude_rms_km},
+                       {"fls_perigee_altitude_rms_km", s.fls_perigee_altitude_rms_km}});
+    }
+    pj["cases"] = cases;
+    points.push_back(pj);
+  }
+  j["points"] = points;
+  return DumpJson(j);
+}
+
+void WriteSweepReport(const std::filesystem::path& dir, const SweepResults& r,
+                      const ReportOptions& options) {
+  auto check = [&] {
+    if (options.cancel != nullptr && options.cancel->load()) throw Interrupted();
+  };
+  const std::vector<reports::Table> tables = {SweepDetailTable(r), SweepTotalsTable(r)};
+  const std::vector<reports::Figure> figures = SweepFigures(r);
+  std::vector<std::pair<std::string, std::string>> files;
+  const std::vector<std::string> svgs = RenderSvgs(figures, options);
+  for (std::size_t i = 0; i < figures.size(); ++i) {
+    files.emplace_back("figures/" + figures[i].name + ".svg", svgs[i]);
+  }
+  if (options.formats.md) files.emplace_back("sweep.md", reports::ToMarkdown(tables));
+  if (options.formats.csv) files.emplace_back("sweep.csv", reports::ToCsv(tables));
+  if (options.formats.tex) files.emplace_back("sweep.tex", reports::ToLatexDocument(tables));
+  if (options.formats.json) files.emplace_back("sweep.json", SweepJson(r));
+  reports::HtmlReport page;
+  page.title = "lincov sweep: " + r.scenario_name;
+  reports::KeyValueList kv;
+  kv.items.emplace_back("Config file", r.config_path);
+  for (const std::string& s : r.base_overrides) kv.items.emplace_back("--set", s);
+  for (const VarySpec& v : r.vary) {
+    kv.items.emplace_back("--vary " + v.key, fmt::format("{}", fmt::join(v.values, ", ")));
+  }
+  kv.items.emplace_back("Case in detail", r.case_id);
+  kv.items.emplace_back("Grid points",
+                        fmt::format("{} ({} failed)", r.points.size(), r.failed_points()));
+  page.sections.push_back({"Sweep", {kv}});
+  reports::Section ts{"Tables", {}};
+  for (const reports::Table& t : tables) ts.blocks.push_back(t);
+  page.sections.push_back(std::move(ts));
+  if (!figures.empty()) {
+    reports::Section fs{"Figures", {}};
+    for (const reports::Figure& f : figures)
+      fs.blocks.push_back(reports::SvgFigureRef(f.name, f.title));
+    page.sections.push_back(std::move(fs));
+  }
+  files.emplace_back("index.html", reports::RenderHtml(page));
+  reports::ReportDirectory out(dir);
+  for (const auto& [name, contents] : files) {
+    check();
+    out.Write(name, contents);
+  }
+  check();
+  out.Commit();
+}
+
+}  // namespace lincov

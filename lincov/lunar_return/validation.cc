@@ -1,0 +1,589 @@
+#include "lincov/lunar_return/validation.h"
+
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <boost/math/distributions/chi_squared.hpp>
+#include <boost/math/distributions/normal.hpp>
+#include <boost/random/normal_distribution.hpp>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <exception>
+#include <filesystem>
+#include <iostream>
+#include <limits>
+#include <mutex>
+#include <optional>
+#include <random>
+#include <sstream>
+#include <stdexcept>
+
+#include "lincov/lunar_return/config_loader.h"
+#include "lincov/engine/guidance_law.h"
+#include "lincov/sampling/parallel_for.h"
+#include "lincov/sampling/progress_bar.h"
+#include "lincov/sampling/psd_check.h"
+#include "models/constants.h"
+#include "models/ephemeris.h"
+#include "models/mechanization.h"
+#include "models/observation.h"
+#include "reports/atomic_file.h"
+
+namespace lincov {
+namespace c = lincov::constants;
+namespace {
+
+constexpr double kKmsToMps = 1e3;
+/// Distinguishes this Monte Carlo's streams from other Monte Carlos run with the same seed
+/// (ASCII "VALI").
+constexpr std::uint32_t kStreamTag = 0x56414c49u;
+/// Exit statuses of RunValidateCommand (lincov/main.cc's convention; 130 = 128 + SIGINT).
+constexpr int kExitOk = 0;
+constexpr int kExitNumerical = 1;
+constexpr int kExitBadInput = 2;
+constexpr int kExitCancelled = 130;
+/// Relative round-off allowed below zero in the eigenvalues of P0 / S_M before they count as
+/// not PSD (the eigen-solver's resolution is ~1e-15 of the largest; 1e-12 leaves margin).
+constexpr double kPsdTolerance = 1e-12;
+
+std::uint32_t Lo(std::uint64_t v) { return static_cast<std::uint32_t>(v & 0xffffffffULL); }
+std::uint32_t Hi(std::uint64_t v) { return static_cast<std::uint32_t>(v >> 32); }
+
+/// F with F F^T = M for a symmetric PSD M (n x n): eigen-decomposition of M scaled to unit
+/// diagonal (km and km/s blocks commensurate), rounding eigenvalues clamped at 0.
+template <int N>
+Eigen::Matrix<double, N, N> PsdFactor(const Eigen::Matrix<double, N, N>& m, const char* what) {
+  using Mat = Eigen::Matrix<double, N, N>;
+  using Vec = Eigen::Matrix<double, N, 1>;
+  if (!m.allFinite()) throw NumericalError(fmt::format("validation: {} is not finite", what));
+  Vec scale;
+  for (int i = 0; i < N; ++i) scale(i) = m(i, i) > 0.0 ? std::sqrt(m(i, i)) : 1.0;
+  const Mat unit = scale.cwiseInverse().asDiagonal() * m * scale.cwiseInverse().asDiagonal();
+  const Eigen::SelfAdjointEigenSolver<Mat> eig(0.5 * (unit + unit.transpose()));
+  const double top = std::max(eig.eigenvalues().cwiseAbs().maxCoeff(), 1e-300);
+  if (eig.eigenvalues().minCoeff() < -kPsdTolerance * top) {
+    throw NumericalError(
+        fmt::format("validation: {} is not positive semi-definite (min "
+                    "eigenvalue {:.3e} of the unit-diagonal form)",
+                    what, eig.eigenvalues().minCoeff()));
+  }
+  const Vec root = eig.eigenvalues().cwiseMax(0.0).cwiseSqrt();
+  return scale.asDiagonal() * eig.eigenvectors() * root.asDiagonal();
+}
+
+Vector3d Normal3(std::mt19937_64& rng) {
+  boost::random::normal_distribution<double> normal(0.0, 1.0);
+  return Vector3d(normal(rng), normal(rng), normal(rng));
+}
+
+/// One flight of one law (steps 2-5 of the header), from the true initial state x0.
+ValidationLawSample Fly(const LunarReturnScenario& sc, const ValidationSetup& setup,
+                        const std::vector<Matrix36d>& gains, bool fls, Vector6d x,
+                        std::mt19937_64 rng) {
+  ValidationLawSample out;
+  const transition::Propagator& prop = *sc.dynamics.propagator;
+  double t = sc.t_tei();
+  Vector6d xhat = Vector6d::Zero();
+  Vector6d x_sat = Vector6d::Zero();  // FLS: the trajectory the final correction aimed at
+  try {
+    for (int k = 0; k <= setup.final_event; ++k) {
+      const Event& e = sc.events[k];
+      x = prop.Propagate(t, x, e.t);
+      t = e.t;
+      xhat = setup.phi_from_previous[k] * xhat;
+      if (e.kind == EventKind::kObservation) {
+        const int j = e.number - 1;
+        const models::AngleMeasurement& ref = sc.measurements[j];
+        const Vector3d moon = sc.dynamics.ephemeris->Position(models::Body::kMoon, t);
+        const models::AngleMeasurement truth = models::ObserveChosenBody(
+            sc.observed_bodies[j], x.head<3>(), moon, sc.observation_noise);
+        // Q_true = sigma^2 I (App. B): the same sigma on the three angles.
+        const Vector3d z = truth.z + std::sqrt(truth.Q(0, 0)) * Normal3(rng);
+        const Vector3d innovation = models::MeasurementResidual(z, ref.z) - ref.H * xhat;
+        xhat += setup.kalman_gain[k] * innovation;
+      } else {
+        const Matrix36d& G = gains[e.number - 1];
+        const Vector3d v_d = G * xhat;
+        const Vector3d v_a = setup.case_config.mechanization_errors
+                                 ? models::ExecutedCorrection(v_d, sc.mechanization, rng)
+                                 : v_d;
+        out.correction_kms.push_back(v_a.norm());
+        if (k == setup.final_event) {
+          x_sat = sc.table->State(t) + xhat;
+          x_sat.tail<3>() += v_d;
+        }
+        x.tail<3>() += v_a;
+        xhat.tail<3>() += v_a + setup.S_M_factor * Normal3(rng);
+      }
+    }
+  } catch (const std::exception& ex) {
+    out.failure =
+        fmt::format("flight at t = {:.3f} h after TEI: {}", sc.HoursAfterTei(t), ex.what());
+    return out;
+  }
+  const models::EarthRotation& earth = *sc.dynamics.earth;
+  const models::LandingSite& site = sc.spec.site;
+  const EntryLanding ref = LandingFromState(t, sc.table->State(t), earth, site);
+  const EntryLanding truth = LandingFromState(t, x, earth, site);
+  out.total = DeviationBetween(truth, ref);
+  if (fls) {
+    const EntryLanding sat = LandingFromState(t, x_sat, earth, site);
+    out.deviation = DeviationBetween(truth, sat);
+    out.adjustment = DeviationBetween(sat, ref);
+    if (!sat.ok) out.deviation.failure = out.adjustment.failure = "satisfactory: " + sat.failure;
+  } else {
+    out.deviation = out.total;
+    out.adjustment.ok = true;  // zero: FTA adjusts no arrival parameter
+  }
+  out.ok = out.total.ok && out.deviation.ok && out.adjustment.ok;
+  if (!out.ok) {
+    out.failure = "entry: " + (!out.total.ok ? out.total.failure
+                                             : (!out.deviation.ok ? out.deviation.failure
+                                                                  : out.adjustment.failure));
+  }
+  return out;
+}
+
+/// Statistics of one RMS figure from its per-sample values.
+struct RmsStatistic {
+  int n{0};
+  double mean{0.0};
+  double mean_square{0.0};
+  double var_square{0.0};  ///< sample variance of the d_i^2
+  double nu{0.0};
+};
+
+RmsStatistic Statistic(const std::vector<double>& d) {
+  RmsStatistic s;
+  s.n = static_cast<int>(d.size());
+  if (s.n < 2) return s;
+  double sum = 0.0, sum_sq = 0.0;
+  for (double v : d) {
+    sum += v;
+    sum_sq += v * v;
+  }
+  s.mean = sum / s.n;
+  s.mean_square = sum_sq / s.n;
+  double spread = 0.0;
+  for (double v : d) spread += (v * v - s.mean_square) * (v * v - s.mean_square);
+  s.var_square = spread / (s.n - 1);
+  // nu_1 = 2 ms^2 / var(d^2); a constant |d| (var 0) has no sampling error: a huge nu.
+  const double nu1 = s.var_square > 0.0 ? 2.0 * s.mean_square * s.mean_square / s.var_square : 1e12;
+  s.nu = s.n * nu1;
+  return s;
+}
+
+ValidationFigure MakeFigure(const std::string& name, const std::string& law,
+                            const std::string& unit, double linear, double app_d,
+                            const std::vector<double>& values, double confidence) {
+  ValidationFigure f;
+  f.name = name;
+  f.law = law;
+  f.unit = unit;
+  f.linear = linear;
+  f.app_d = app_d;
+  const RmsStatistic s = Statistic(values);
+  f.n = s.n;
+  f.mean = s.mean;
+  f.mean_square = s.mean_square;
+  f.dof = s.nu;
+  f.monte_carlo = std::sqrt(s.mean_square);
+  if (s.n >= 2 && s.mean_square > 0.0) {
+    std::tie(f.ci_lo, f.ci_hi) = RmsChiSquareInterval(s.mean_square, s.nu, confidence);
+  } else {
+    f.ci_lo = f.ci_hi = f.monte_carlo;
+  }
+  return f;
+}
+
+void Judge(ValidationFigure* f) {
+  f->rel_diff = f->linear != 0.0 ? (f->monte_carlo - f->linear) / f->linear
+                                 : (f->monte_carlo == 0.0 ? 0.0 : 1.0);
+  f->within = (f->linear >= f->ci_lo && f->linear <= f->ci_hi) ||
+              std::abs(f->rel_diff) <= kValidationModelAllowance;
+}
+
+/// The figures of one law from the samples that succeeded with it.
+void LawFigures(const LawResult& lin, const std::vector<const ValidationLawSample*>& ok,
+                double confidence, std::vector<ValidationFigure>* out) {
+  const std::string& law = lin.law;
+  const bool fls = law == "fls";
+  const std::size_t ncorr = lin.corrections_rms_mps.size();
+  // Table II: RMS |v_a| per correction, and the total (sum of RMS).
+  std::vector<std::vector<double>> dv(ncorr);
+  for (const ValidationLawSample* s : ok) {
+    for (std::size_t n = 0; n < ncorr; ++n) dv[n].push_back(s->correction_kms[n] * kKmsToMps);
+  }
+  double total_mc = 0.0;
+  for (std::size_t n = 0; n < ncorr; ++n) {
+    ValidationFigure f =
+        MakeFigure(fmt::format("corrections_rms_mps[{}]", n), law, "m/s",
+                   lin.corrections_rms_mps[n], lin.corrections_rms_mps[n], dv[n], confidence);
+    f.mean = 0.0;  // |v_a| >= 0: its mean is not a bias
+    total_mc += f.monte_carlo;
+    Judge(&f);
+    out->push_back(f);
+  }
+  {
+    // Delta method: Var(sum_n sqrt(ms_n)) = sum_jk Cov(d_j^2, d_k^2) / (4 N rms_j rms_k).
+    ValidationFigure f;
+    f.name = "total_rms_mps";
+    f.law = law;
+    f.unit = "m/s";
+    f.linear = f.app_d = lin.total_rms_mps;
+    f.monte_carlo = total_mc;
+    f.n = static_cast<int>(ok.size());
+    f.mean_square = total_mc * total_mc;
+    std::vector<double> ms(ncorr, 0.0);
+    for (std::size_t j = 0; j < ncorr; ++j) {
+      for (double v : dv[j]) ms[j] += v * v / f.n;
+    }
+    double var = 0.0;
+    for (std::size_t j = 0; j < ncorr && f.n >= 2; ++j) {
+      for (std::size_t k = 0; k < ncorr; ++k) {
+        double cov = 0.0;
+        for (int i = 0; i < f.n; ++i) {
+          cov += (dv[j][i] * dv[j][i] - ms[j]) * (dv[k][i] * dv[k][i] - ms[k]);
+        }
+        cov /= (f.n - 1);
+        var += cov / (4.0 * f.n * std::sqrt(ms[j] * ms[k]));
+      }
+    }
+    const double z =
+        boost::math::quantile(boost::math::normal_distribution<double>(), 0.5 + 0.5 * confidence);
+    f.ci_lo = std::max(0.0, total_mc - z * std::sqrt(var));
+    f.ci_hi = total_mc + z * std::sqrt(var);
+    Judge(&f);
+    out->push_back(f);
+  }
+
+  // Tables IV-VII.
+  const EntryTables& e = lin.entry;
+  std::vector<double> perigee, cross, range_dev, time_dev, range_tot, time_tot, range_adj, time_adj;
+  for (const ValidationLawSample* s : ok) {
+    perigee.push_back(s->deviation.perigee_altitude_km);
+    cross.push_back(s->deviation.crossrange_km);
+    range_dev.push_back(s->deviation.entry_range_km);
+    time_dev.push_back(s->deviation.landing_time_s);
+    range_tot.push_back(s->total.entry_range_km);
+    time_tot.push_back(s->total.landing_time_s);
+    range_adj.push_back(s->adjustment.entry_range_km);
+    time_adj.push_back(s->adjustment.landing_time_s);
+  }
+  auto add = [&](const std::string& name, const std::string& unit, double linear, double app_d,
+                 const std::vector<double>& v) {
+    ValidationFigure f = MakeFigure(name, law, unit, linear, app_d, v, confidence);
+    Judge(&f);
+    out->push_back(f);
+  };
+  add("perigee_altitude_rms_km", "km", e.perigee_altitude_rms_km_linear, e.perigee_altitude_rms_km,
+      perigee);
+  add("crossrange_rms_km", "km", e.crossrange_rms_km_linear, e.crossrange_rms_km, cross);
+  add("entry_range_deviation_rms_km", "km", e.entry_range_deviation_rms_km_linear,
+      e.entry_range_deviation_rms_km, range_dev);
+  add("landing_time_deviation_rms_s", "s", e.landing_time_deviation_rms_s_linear,
+      e.landing_time_deviation_rms_s, time_dev);
+  if (fls) {
+    const double ar = lin.entry_range_adjustment_rms_km.value_or(0.0);
+    const double at = lin.landing_time_adjustment_rms_s.value_or(0.0);
+    add("entry_range_adjustment_rms_km", "km", ar, ar, range_adj);
+    add("landing_time_adjustment_rms_s", "s", at, at, time_adj);
+    if (lin.entry_range_adjustment_from_w_rms_km && lin.landing_time_adjustment_from_w_rms_s) {
+      // The accepted part W1 of the full (C4) W after the final correction, mapped by psi_p*.
+      const double aw = *lin.entry_range_adjustment_from_w_rms_km;
+      const double tw = *lin.landing_time_adjustment_from_w_rms_s;
+      add("entry_range_adjustment_from_w_rms_km", "km", aw, aw, range_adj);
+      add("landing_time_adjustment_from_w_rms_s", "s", tw, tw, time_adj);
+    }
+    if (!lin.engine.corrections.empty()) {
+      // Diagnostic: the accepted part W1 = W_C4 - (P_o + B S B^T) just after the final
+      // correction (seed (C4)) through the App. D Jacobian J at that time: the linear value of
+      // the same quantity the Monte Carlo measures (satisfactory vs reference).
+      const CorrectionRecord& last = lin.engine.corrections.back();
+      Matrix6d w2 = last.P_before;
+      w2.bottomRightCorner<3, 3>() += last.S;
+      const Matrix46d& J = e.statistics.J;
+      const Vector4d var = (J * (last.W_c4_after - w2) * J.transpose()).diagonal();
+      const double aj = std::sqrt(std::max(var(2), 0.0));
+      const double tj = std::sqrt(std::max(var(3), 0.0));
+      add("entry_range_adjustment_w1_jacobian_rms_km", "km", aj, aj, range_adj);
+      add("landing_time_adjustment_w1_jacobian_rms_s", "s", tj, tj, time_adj);
+      // Diagnostic: (C13) with the covariance of the estimate, W - P ((C4) recursion), instead of
+      // W: the adjustment a correction actually makes is psi* xhat, not psi* x.
+      Matrix4d z = Matrix4d::Zero();
+      for (const CorrectionRecord& cr : lin.engine.corrections) {
+        if (!cr.psi_star) continue;
+        z += *cr.psi_star * (cr.W_c4_before - cr.P_before) * cr.psi_star->transpose();
+      }
+      const double az = c::kRadiusEarth * std::sqrt(std::max(z(0, 0), 0.0));
+      const double tz = std::sqrt(std::max(z(2, 2), 0.0));
+      add("entry_range_adjustment_c13_w_minus_p_rms_km", "km", az, az, range_adj);
+      add("landing_time_adjustment_c13_w_minus_p_rms_s", "s", tz, tz, time_adj);
+    }
+    add("entry_range_total_rms_km", "km", e.entry_range_total_rms_km_linear,
+        e.entry_range_total_rms_km, range_tot);
+    add("landing_time_total_rms_s", "s", e.landing_time_total_rms_s_linear,
+        e.landing_time_total_rms_s, time_tot);
+    if (lin.entry_c4) {
+      // The full (C4) W after the final correction: true dispersion, no adjustment split.
+      const EntryTables& e4 = *lin.entry_c4;
+      add("entry_range_deviation_rms_km_c4", "km", e4.entry_range_deviation_rms_km_linear,
+          e4.entry_range_deviation_rms_km, range_tot);
+      add("landing_time_deviation_rms_s_c4", "s", e4.landing_time_deviation_rms_s_linear,
+          e4.landing_time_deviation_rms_s, time_tot);
+    }
+  }
+}
+
+}  // namespace
+
+std::pair<double, double> RmsChiSquareInterval(double mean_square, double nu, double confidence) {
+  if (!(nu > 0.0) || !(confidence > 0.0 && confidence < 1.0) || mean_square < 0.0) {
+    throw std::invalid_argument(fmt::format(
+        "RmsChiSquareInterval: need nu > 0, 0 < confidence < 1, mean square >= 0; got nu = {}, "
+        "confidence = {}, mean square = {}",
+        nu, confidence, mean_square));
+  }
+  const boost::math::chi_squared_distribution<double> chi2(nu);
+  const double alpha = 1.0 - confidence;
+  const double q_hi = boost::math::quantile(chi2, 1.0 - 0.5 * alpha);
+  const double q_lo = boost::math::quantile(chi2, 0.5 * alpha);
+  return {std::sqrt(nu * mean_square / q_hi), std::sqrt(nu * mean_square / q_lo)};
+}
+
+ValidationSetup BuildValidationSetup(const LunarReturnScenario& sc, const std::string& case_id) {
+  ValidationSetup s;
+  const auto it = std::find_if(sc.config.cases.begin(), sc.config.cases.end(),
+                               [&](const CaseConfig& cs) { return cs.id == case_id; });
+  if (it == sc.config.cases.end()) {
+    std::string known;
+    for (const CaseConfig& cs : sc.config.cases) known += (known.empty() ? "" : ", ") + cs.id;
+    throw std::invalid_argument(
+        fmt::format("validation: unknown case '{}' (the config has: {})", case_id, known));
+  }
+  s.case_config = *it;
+  s.P0 = sc.InjectionCovariance(s.case_config);
+  s.P0_factor = PsdFactor<6>(s.P0, "the injection covariance");
+  s.S_M_factor = PsdFactor<3>(sc.S_M, "S_M");
+  for (int k = 0; k < static_cast<int>(sc.events.size()); ++k) {
+    if (sc.events[k].kind == EventKind::kCorrection) s.final_event = k;
+  }
+  if (s.final_event < 0) {
+    throw std::invalid_argument("validation: the schedule has no velocity correction");
+  }
+
+  const FixedTimeOfArrival fta(*sc.table, sc.t_perigee());
+  const FixedLandingSite fls(*sc.table, sc.t_perigee(), sc.psi_p);
+  // The onboard filter's covariance (independent of the data, so computed once): Pf <- Phi Pf
+  // Phi^T between events; Joseph update at an observation; Pf_vv += S_M at a correction.
+  Matrix6d Pf = s.P0;
+  double t = sc.t_tei();
+  for (const Event& e : sc.events) {
+    const Matrix6d phi = sc.table->Phi(e.t, t);
+    s.phi_from_previous.push_back(phi);
+    t = e.t;
+    Pf = phi * Pf * phi.transpose();
+    Matrix63d K = Matrix63d::Zero();
+    if (e.kind == EventKind::kObservation) {
+      const models::AngleMeasurement& m = sc.measurements[e.number - 1];
+      const Matrix3d innovation_cov = m.H * Pf * m.H.transpose() + m.Q;
+      K = innovation_cov.ldlt().solve(m.H * Pf).transpose();  // Pf H^T (H Pf H^T + Q)^-1
+      const Matrix6d I_KH = Matrix6d::Identity() - K * m.H;
+      Pf = I_KH * Pf * I_KH.transpose() + K * m.Q * K.transpose();
+    } else {
+      Pf.bottomRightCorner<3, 3>() += sc.S_M;
+      s.gain_fta.push_back(fta.Gain(e.t));
+      s.gain_fls.push_back(fls.Gain(e.t));
+    }
+    Pf = 0.5 * (Pf + Pf.transpose());
+    s.kalman_gain.push_back(K);
+  }
+  return s;
+}
+
+ValidationSample RunValidationSample(const LunarReturnScenario& sc, const ValidationSetup& setup,
+                                     std::uint64_t seed, std::uint64_t i) {
+  std::seed_seq seq{Lo(seed), Hi(seed), Lo(i), Hi(i), kStreamTag};
+  std::mt19937_64 rng(seq);
+  boost::random::normal_distribution<double> normal(0.0, 1.0);
+  Vector6d z;
+  for (int k = 0; k < 6; ++k) z(k) = normal(rng);
+  const Vector6d x0 = sc.reference.tei_state + setup.P0_factor * z;
+  ValidationSample out;
+  out.fta = Fly(sc, setup, setup.gain_fta, false, x0, rng);
+  out.fls = Fly(sc, setup, setup.gain_fls, true, x0, rng);
+  return out;
+}
+
+ValidationReport RunValidation(const LunarReturnScenario& sc, const ValidationOptions& opt,
+                               const LunarReturnResults* linear) {
+  const auto start = std::chrono::steady_clock::now();
+  if (opt.samples < 2) {
+    throw std::invalid_argument(
+        fmt::format("validation: need at least 2 samples, got {}", opt.samples));
+  }
+  if (opt.threads < 1) {
+    throw std::invalid_argument(
+        fmt::format("validation: need at least 1 thread, got {}", opt.threads));
+  }
+  if (!(opt.confidence > 0.0 && opt.confidence < 1.0)) {
+    throw std::invalid_argument(
+        fmt::format("validation: confidence must be in (0, 1), got {}", opt.confidence));
+  }
+  const ValidationSetup setup = BuildValidationSetup(sc, opt.case_id);
+
+  // The linear results to compare with.
+  std::optional<LunarReturnResults> own;
+  if (linear == nullptr) {
+    own = RunLunarReturn(sc, opt.threads);
+    linear = &*own;
+  }
+  const CaseResult* lin = nullptr;
+  for (const CaseResult& cr : linear->cases) {
+    if (cr.config.id == opt.case_id) lin = &cr;
+  }
+  if (lin == nullptr) {
+    throw std::invalid_argument(
+        fmt::format("validation: the linear results have no case '{}'", opt.case_id));
+  }
+
+  // Samples: static partition, one slot per sample.
+  const int n = opt.samples;
+  std::vector<ValidationSample> slots(n);
+  std::vector<char> done(n, 0);
+  ProgressBar bar("validation Monte Carlo", opt.progress, n);
+  ParallelFor(n, std::max(opt.threads, 1), [&](int i) {
+    if (opt.cancel != nullptr && opt.cancel->load()) return;  // cancelled: the slot stays undone
+    slots[i] = RunValidationSample(sc, setup, opt.seed, static_cast<std::uint64_t>(i));
+    done[i] = 1;
+    bar.Tick();
+  });
+  bar.Finish();
+
+  // Reduction in index order.
+  ValidationReport rep;
+  rep.case_id = opt.case_id;
+  rep.seed = opt.seed;
+  rep.threads = opt.threads;
+  rep.confidence = opt.confidence;
+  std::vector<const ValidationLawSample*> ok_fta, ok_fls;
+  for (int i = 0; i < n; ++i) {
+    if (!done[i]) {
+      rep.cancelled = true;
+      continue;
+    }
+    ++rep.samples;
+    const ValidationSample& s = slots[i];
+    if (!s.ok()) {
+      if (rep.failed_samples == 0) {
+        rep.first_failure = fmt::format("sample {} ({}): {}", i, s.fta.ok ? "fls" : "fta",
+                                        s.fta.ok ? s.fls.failure : s.fta.failure);
+      }
+      ++rep.failed_samples;
+    }
+    if (s.fta.ok) ok_fta.push_back(&s.fta);
+    if (s.fls.ok) ok_fls.push_back(&s.fls);
+  }
+  LawFigures(lin->fta, ok_fta, opt.confidence, &rep.figures);
+  LawFigures(lin->fls, ok_fls, opt.confidence, &rep.figures);
+  rep.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return rep;
+}
+
+nlohmann::json ValidationJson(const ValidationReport& r) {
+  nlohmann::json figures = nlohmann::json::array();
+  for (const ValidationFigure& f : r.figures) {
+    figures.push_back({{"name", f.name},
+                       {"law", f.law},
+                       {"unit", f.unit},
+                       {"linear", f.linear},
+                       {"app_d", f.app_d},
+                       {"monte_carlo", f.monte_carlo},
+                       {"ci95", {f.ci_lo, f.ci_hi}},
+                       {"rel_diff", f.rel_diff},
+                       {"within", f.within},
+                       {"n", f.n},
+                       {"mean", f.mean}});
+  }
+  nlohmann::json j;
+  j["figures"] = figures;
+  j["case"] = r.case_id;
+  j["samples"] = r.samples;
+  j["seed"] = r.seed;
+  j["threads"] = r.threads;
+  j["failed_samples"] = r.failed_samples;
+  j["first_failure"] = r.first_failure;
+  j["confidence"] = r.confidence;
+  j["cancelled"] = r.cancelled;
+  j["wall_s"] = r.wall_s;
+  return j;
+}
+
+std::string ValidationTable(const ValidationReport& r) {
+  std::ostringstream o;
+  o << fmt::format(
+      "Whole-flight Monte Carlo vs linear covariance: case {}, {} samples, seed {}, {} "
+      "thread(s), {:.1f} s wall{}\n",
+      r.case_id, r.samples, r.seed, r.threads, r.wall_s,
+      r.cancelled ? " (CANCELLED: partial)" : "");
+  o << fmt::format("Failed samples (not reaching entry): {}{}\n", r.failed_samples,
+                   r.failed_samples > 0 ? " - first: " + r.first_failure : "");
+  o << fmt::format(
+      "Verdict ok: linear inside the {:g} % interval or within {:g} % of the Monte Carlo RMS.\n\n",
+      100.0 * r.confidence, 100.0 * kValidationModelAllowance);
+  o << fmt::format("| {:<4} | {:<33} | {:>10} | {:>10} | {:>10} | {:>23} | {:>8} | {:<7} |\n",
+                   "law", "figure", "linear", "App. D", "MC", "interval", "rel diff", "verdict");
+  o << "|------|-----------------------------------|-----------:|-----------:|-----------:|"
+       "------------------------:|---------:|---------|\n";
+  for (const ValidationFigure& f : r.figures) {
+    o << fmt::format(
+        "| {:<4} | {:<33} | {:>10.4f} | {:>10.4f} | {:>10.4f} | [{:>10.4f}, {:>10.4f}] | "
+        "{:>+7.2f}% | {:<7} |\n",
+        f.law, f.name + " (" + f.unit + ")", f.linear, f.app_d, f.monte_carlo, f.ci_lo, f.ci_hi,
+        100.0 * f.rel_diff, f.within ? "ok" : "DIFFERS");
+  }
+  return o.str();
+}
+
+int RunValidateCommand(const std::string& config, const std::vector<std::string>& overrides,
+                       const ValidationOptions& options, const std::string& json_path) {
+  try {
+    ScenarioConfig cfg = LoadScenarioConfig(config, overrides);
+    // Only the requested case: the linear run then costs one case, not the whole table.
+    std::vector<CaseConfig> keep;
+    for (const CaseConfig& cs : cfg.cases) {
+      if (cs.id == options.case_id) keep.push_back(cs);
+    }
+    if (keep.empty()) {
+      std::string known;
+      for (const CaseConfig& cs : cfg.cases) known += (known.empty() ? "" : ", ") + cs.id;
+      std::fprintf(stderr, "lincov: %s: unknown case '%s' (the config has: %s)\n", config.c_str(),
+                   options.case_id.c_str(), known.c_str());
+      return kExitBadInput;
+    }
+    cfg.cases = keep;
+    const LunarReturnScenario scenario = BuildLunarReturn(cfg);
+    const ValidationReport rep = RunValidation(scenario, options);
+    std::cout << ValidationTable(rep) << std::flush;
+    if (!json_path.empty()) {
+      reports::WriteFileAtomically(std::filesystem::path(json_path),
+                                   ValidationJson(rep).dump(2) + "\n");
+    }
+    return rep.cancelled ? kExitCancelled : kExitOk;
+  } catch (const ConfigError& e) {
+    std::fprintf(stderr, "lincov: %s\n", e.what());
+    return kExitBadInput;
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "lincov: %s: %s\n", config.c_str(), e.what());
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "lincov: numerical failure: %s\n", e.what());
+    return kExitNumerical;
+  }
+}
+
+}  // namespace lincov

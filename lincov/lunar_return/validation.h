@@ -1,0 +1,215 @@
+#pragma once
+// Whole-flight nonlinear Monte Carlo that validates the linear covariance engine (issue 6 item 1;
+// DESIGN.md "What the tool does": "a Monte Carlo of the whole flight that must agree with the
+// linear results"). It shares no covariance code with the engine (lincov/engine.h,
+// lincov/covariance_events.h): it simulates flights and compares their sample statistics with
+// RunLunarReturn's results.
+//
+// One sample of one case with one guidance law (FTA or FLS, lincov/guidance_law.h):
+//  1. True initial state x(t_TEI) = reference TEI state + F z, z ~ N(0, I6), F F^T = P0 =
+//     k_sigma x injection covariance (seed 001 App. C: W0 = P0).
+//  2. The true trajectory is integrated with the full nonlinear Earth-Moon-Sun dynamics
+//     (scenario.dynamics.propagator) from event to event.
+//  3. The onboard filter is a Kalman filter linearized about the reference (seed 001 ref. 4): the
+//     deviation estimate xhat (6x1, [km; km/s], GCRS) starts at 0 with covariance Pf = P0 and is
+//     carried by the reference STMs, xhat <- Phi xhat. At observation k the vehicle measures
+//     z = h(x_true) + n, n ~ N(0, Q_true): the subtense, RA and Dec of the schedule's body seen
+//     from the TRUE state (models::ObserveChosenBody, Moon from the ephemeris at t), with
+//     App. B's sigma(gamma) of the TRUE geometry. The filter predicts z_ref + H xhat (reference
+//     geometry), forms the innovation with models::MeasurementResidual (RA wrapped) and updates
+//     xhat <- xhat + K (innovation), K = Pf H^T (H Pf H^T + Q_ref)^-1, Pf in Joseph form.
+//     Pf does not depend on the data, so it (and K) is computed once per case (BuildSetup).
+//  4. At correction n: v_d = G_n xhat (law.Gain(t_n)); the correction actually made is
+//     v_a = models::ExecutedCorrection(v_d, App. B errors, rng) if the case has mechanization
+//     errors, else v_a = v_d; the true velocity gets v_a; the filter is told the measured
+//     correction v_a + m, m ~ N(0, S_M): xhat_v += v_a + m, Pf_vv += S_M.
+//  5. After the final correction, App. D from the true state (lincov/entry_phase.h
+//     LandingDeviationFromState: two-body Kepler to the 6500 km entry radius, EvaluateLanding),
+//     against the reference state at the same time computed the same way.
+//
+// Recorded per sample and law: |v_a| at each correction (their RMS over samples is the Monte
+// Carlo RMS correction of Table II) and the landing deviations of Tables IV-VII:
+//   total       true trajectory vs the reference (what a flight actually misses by);
+//   deviation   FTA: = total. FLS: true trajectory vs the "satisfactory" trajectory the final
+//               correction aimed at, x_ref + xhat^- + B v_d (seed (C5): covariance P_o + S);
+//   adjustment  FLS: satisfactory trajectory vs the reference, the accumulated changes of entry
+//               range and landing time the law accepted (seed (C13) summed over corrections).
+// The seed's "total" entry-range and landing-time figures of FLS (Tables VI-VII) compare with the
+// Monte Carlo total.
+//
+// Figures (ValidationFigure::name; results keys of lincov/results_json.h where one exists), per
+// law:
+//   corrections_rms_mps[n] (n 0-based), total_rms_mps                          Table II
+//   perigee_altitude_rms_km, crossrange_rms_km, entry_range_deviation_rms_km,
+//   landing_time_deviation_rms_s                                                Tables IV-VII
+// and for FLS the adjustments and totals against the Monte Carlo adjustment / total:
+//   entry_range_adjustment_rms_km, landing_time_adjustment_rms_s        (C13), as the seed
+//   entry_range_adjustment_from_w_rms_km, landing_time_adjustment_from_w_rms_s   psi_p* W1
+//   entry_range_adjustment_w1_jacobian_rms_km, landing_time_adjustment_w1_jacobian_rms_s
+//       diagnostic: J W1 J^T, W1 = W_C4 - (P_o + S) after the final correction, J = App. D
+//       Jacobian there (the exact linear counterpart of the Monte Carlo adjustment)
+//   entry_range_adjustment_c13_w_minus_p_rms_km, landing_time_adjustment_c13_w_minus_p_rms_s
+//       diagnostic: (C13) summed with W - P ((C4) recursion) instead of W
+//   entry_range_total_rms_km, landing_time_total_rms_s                  RSS of deviation, (C13)
+//   entry_range_deviation_rms_km_c4, landing_time_deviation_rms_s_c4    J W_C4 J^T
+//
+// Randomness: sample i of a run with seed s draws from std::mt19937_64 seeded by
+// std::seed_seq{s_lo, s_hi, i_lo, i_hi, tag}; the initial state comes first, then the engine is
+// copied for each law, so FTA and FLS fly from the same initial state with the same measurement
+// noise until their corrections differ (common random numbers). Results do not depend on the
+// number of threads (static partition over samples, one result slot per sample, reduction in
+// index order).
+//
+// Intervals: for an RMS from N values d_i, the Monte Carlo mean square ms = mean(d_i^2) and
+// sigma^2 = E[d^2]. The interval is chi-square on the mean square, nu ms / sigma^2 ~ chi2(nu),
+// with nu = N nu_1, nu_1 = 2 ms^2 / var(d_i^2) the effective degrees of freedom per sample
+// (Satterthwaite): nu_1 = 1 for a zero-mean Gaussian scalar (the exact chi-square interval),
+// 3 for |v| with v ~ N(0, sigma^2 I3) (|v|^2 ~ sigma^2 chi2(3), exact again), and below 1 for
+// heavy tails (a wider interval, where a plain chi2(N) would be too narrow). Quantiles from
+// boost::math::chi_squared. The Table II total (a sum of RMS) gets a normal interval by the
+// delta method with the sample covariance of the squares across corrections.
+//
+// Example:
+//   ValidationOptions opt;
+//   opt.case_id = "1b";
+//   opt.samples = 2000;
+//   opt.threads = 2;
+//   const ValidationReport rep = RunValidation(scenario, opt);
+//   std::cout << ValidationTable(rep);
+#include <atomic>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "lincov/lunar_return/entry_phase.h"
+#include "lincov/lunar_return/lunar_return.h"
+#include "lincov/lunar_return/lunar_return_run.h"
+#include "models/types.h"
+
+namespace lincov {
+
+struct ValidationOptions {
+  std::string case_id{"1b"};  ///< a case id of the scenario's config
+  int samples{2000};          ///< Monte Carlo flights (>= 2)
+  std::uint64_t seed{1};
+  int threads{1};           ///< >= 1; results do not depend on it
+  bool progress{false};     ///< progress bar on stderr (only if stderr is a terminal)
+  double confidence{0.95};  ///< level of ci_lo, ci_hi, in (0, 1)
+  /// Checked before each sample; when it becomes true the run stops and the report covers the
+  /// samples completed so far (cancelled = true).
+  const std::atomic<bool>* cancel{nullptr};
+};
+
+/// One figure of Tables II, IV-VII for one law.
+struct ValidationFigure {
+  std::string name;  ///< results key, e.g. "corrections_rms_mps[0]" (0-based: correction 1)
+  std::string law;   ///< "fta" | "fls"
+  std::string unit;  ///< "m/s", "km", "s"
+  /// Linear theory: sqrt of the engine's C (Table II), sqrt(J W J^T) (Tables IV-VII), the (C13)
+  /// adjustments, or root sums of squares of those (FLS totals), from RunLunarReturn.
+  double linear{0.0};
+  /// For Tables IV-VII: the tool's App. D value (its W sampled through the nonlinear entry
+  /// model, lincov/entry_phase.h); equals linear where there is none.
+  double app_d{0.0};
+  double monte_carlo{0.0};        ///< RMS over the samples
+  double ci_lo{0.0}, ci_hi{0.0};  ///< interval of the RMS at ValidationOptions::confidence
+  double rel_diff{0.0};           ///< (monte_carlo - linear) / linear
+  /// linear inside [ci_lo, ci_hi] or |rel_diff| <= kValidationModelAllowance (the issue's
+  /// "within its 95 % interval or within 5 %, whichever is wider").
+  bool within{false};
+  int n{0};                 ///< samples in the statistic
+  double mean{0.0};         ///< sample mean of the signed values (terminal figures; a bias)
+  double mean_square{0.0};  ///< monte_carlo^2, unit^2
+  double dof{0.0};          ///< nu = N nu_1 of the interval (0 for the delta-method total)
+};
+
+struct ValidationReport {
+  std::vector<ValidationFigure> figures;
+  std::string case_id;
+  int samples{0};             ///< flights simulated (completed, if cancelled)
+  int failed_samples{0};      ///< samples (either law) that did not reach entry or threw
+  std::string first_failure;  ///< reason of the lowest-index failure ("" if none)
+  std::uint64_t seed{0};
+  int threads{1};
+  double confidence{0.95};
+  bool cancelled{false};
+  double wall_s{0.0};
+};
+
+/// Relative difference within which a figure counts as agreeing regardless of the interval.
+inline constexpr double kValidationModelAllowance = 0.05;
+
+/// What a flight of one law produced.
+struct ValidationLawSample {
+  bool ok{false};       ///< all corrections made and the true trajectory reached entry
+  std::string failure;  ///< why not (empty if ok)
+  std::vector<double> correction_kms;  ///< |v_a| at each correction, km/s
+  LandingDeviations total;             ///< true vs reference (App. D)
+  LandingDeviations deviation;         ///< FTA: = total; FLS: true vs satisfactory
+  LandingDeviations adjustment;        ///< FLS: satisfactory vs reference; FTA: zero
+};
+
+struct ValidationSample {
+  ValidationLawSample fta;
+  ValidationLawSample fls;
+  bool ok() const { return fta.ok && fls.ok; }
+};
+
+/// Per-case quantities shared by every sample: the laws' gains, the reference STMs between
+/// events, the filter's Kalman gains, and the factors of P0 and S_M.
+struct ValidationSetup {
+  CaseConfig case_config;
+  Matrix6d P0{Matrix6d::Zero()};          ///< k_sigma x injection covariance, 6x6, km^2 .. km^2/s^2
+  Matrix6d P0_factor{Matrix6d::Zero()};   ///< F, F F^T = P0
+  Matrix3d S_M_factor{Matrix3d::Zero()};  ///< L, L L^T = S_M, km/s
+  /// Phi(t_event_k, t_previous) of the reference, previous = TEI for k = 0; 6x6.
+  std::vector<Matrix6d> phi_from_previous;
+  /// Kalman gain of each observation event (indexed as scenario.events; zero for corrections),
+  /// 6x3, [km; km/s] per rad; the same for both laws (Pf does not depend on the law).
+  std::vector<Matrix63d> kalman_gain;
+  /// G_n of each law at each correction, 3x6 (indexed by correction number - 1).
+  std::vector<Matrix36d> gain_fta, gain_fls;
+  int final_event{-1};  ///< index into scenario.events of the final correction
+};
+
+/// The setup of case `case_id`. @throws std::invalid_argument if the case is unknown or the
+/// schedule has no correction; NumericalError if P0 or S_M is not PSD.
+ValidationSetup BuildValidationSetup(const LunarReturnScenario& scenario,
+                                     const std::string& case_id);
+
+/// Simulates sample i (both laws). Never throws for a numerical failure of the flight (the
+/// failure is recorded in the sample).
+ValidationSample RunValidationSample(const LunarReturnScenario& scenario,
+                                     const ValidationSetup& setup, std::uint64_t seed,
+                                     std::uint64_t i);
+
+/// Interval [lo, hi] of an RMS whose mean square ms has nu degrees of freedom (see the file
+/// comment), at `confidence`. nu must be > 0.
+std::pair<double, double> RmsChiSquareInterval(double mean_square, double nu, double confidence);
+
+/// The Monte Carlo of case options.case_id against `linear` (RunLunarReturn of the same scenario;
+/// if null, RunLunarReturn(scenario) is run here). @throws std::invalid_argument on bad options.
+ValidationReport RunValidation(const LunarReturnScenario& scenario,
+                               const ValidationOptions& options,
+                               const LunarReturnResults* linear = nullptr);
+
+/// {figures: [{name, law, unit, linear, app_d, monte_carlo, ci95: [lo, hi], rel_diff, within, n,
+///  mean}], case, samples, seed, threads, failed_samples, first_failure, confidence, cancelled,
+///  wall_s}. ci95 holds the interval at the report's confidence (0.95 unless changed).
+nlohmann::json ValidationJson(const ValidationReport& report);
+
+/// Markdown table: law, figure, linear, App. D, Monte Carlo, interval, relative difference,
+/// verdict ("ok" or "DIFFERS"), with a header line (case, samples, seed, failures, wall time).
+std::string ValidationTable(const ValidationReport& report);
+
+/// `lincov validate CONFIG [--case ID] [--samples N] [--seed S] [--threads N] [--json FILE]`:
+/// loads CONFIG with the --set overrides, keeps only the requested case, runs the validation,
+/// prints ValidationTable on stdout and writes ValidationJson to json_path (if not empty).
+/// Returns the exit status: 0 ok (also when figures differ: the table says so), 1 numerical
+/// failure, 2 bad input (config, unknown case), 130 cancelled (after printing the partial table).
+int RunValidateCommand(const std::string& config, const std::vector<std::string>& overrides,
+                       const ValidationOptions& options, const std::string& json_path);
+
+}  // namespace lincov

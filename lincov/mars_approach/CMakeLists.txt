@@ -1,0 +1,10 @@
+# Mars approach guidance of seed 003 (Hamer & Johnson): config, nominal, error budget, figures.
+add_library(lincov_mars_approach STATIC
+  mars_approach_config.cc
+  mars_approach.cc
+)
+add_library(lincov::mars_approach ALIAS lincov_mars_approach)
+target_link_libraries(lincov_mars_approach PUBLIC lincov::engine lincov::scenario lincov::reports
+                                           lincov::lunar_return yaml-cpp fmt::fmt
+                                           nlohmann_json::nlohmann_json
+                                           PRIVATE lincov_warnings)

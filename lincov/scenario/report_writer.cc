@@ -1,0 +1,98 @@
+#include "lincov/scenario/report_writer.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <exception>
+#include <sstream>
+#include <utility>
+
+#include "lincov/sampling/parallel_for.h"
+#include "reports/atomic_file.h"
+
+namespace lincov {
+
+ReportFormats ParseReportFormats(const std::string& comma_list) {
+  ReportFormats f{false, false, false, false};
+  std::stringstream ss(comma_list);
+  std::string item;
+  bool any = false;
+  while (std::getline(ss, item, ',')) {
+    if (item == "md") {
+      f.md = true;
+    } else if (item == "csv") {
+      f.csv = true;
+    } else if (item == "tex") {
+      f.tex = true;
+    } else if (item == "json") {
+      f.json = true;
+    } else {
+      throw std::invalid_argument(
+          fmt::format("--format: expected a comma list of md, csv, tex, json, found '{}'", item));
+    }
+    any = true;
+  }
+  if (!any) throw std::invalid_argument("--format: expected at least one of md, csv, tex, json");
+  return f;
+}
+
+void CheckCancel(const std::atomic<bool>* cancel) {
+  if (cancel != nullptr && cancel->load()) throw Interrupted();
+}
+
+std::vector<std::string> RenderSvgs(const std::vector<reports::Figure>& figures,
+                                    const ReportWriteOptions& options) {
+  std::vector<std::string> svgs(figures.size());
+  // Errors are kept per figure (not rethrown by ParallelFor) so that a cancellation wins over
+  // them, and the first failing figure in figure order is the one reported.
+  std::vector<std::exception_ptr> errors(figures.size());
+  ParallelFor(static_cast<int>(figures.size()), std::max(options.threads, 1), [&](int i) {
+    try {
+      CheckCancel(options.cancel);
+      svgs[i] = reports::RenderSvg(figures[i], options.gnuplot);
+    } catch (...) {
+      errors[i] = std::current_exception();
+    }
+  });
+  CheckCancel(options.cancel);
+  for (const auto& e : errors) {
+    if (e) std::rethrow_exception(e);
+  }
+  return svgs;
+}
+
+void WriteScenarioReport(const std::string& dir, const ScenarioReport& report,
+                         const ReportWriteOptions& options) {
+  // Everything is rendered in memory first; the directory is staged and committed at the end.
+  std::vector<std::pair<std::string, std::string>> files;
+  const bool draw = !report.figures_optional || reports::GnuplotAvailable(options.gnuplot);
+  if (draw) {
+    const std::vector<std::string> svgs = RenderSvgs(report.figures, options);
+    for (std::size_t i = 0; i < report.figures.size(); ++i) {
+      files.emplace_back("figures/" + report.figures[i].name + ".svg", svgs[i]);
+    }
+  }
+  CheckCancel(options.cancel);
+  const ReportFormats& f = options.formats;
+  if (f.md) {
+    const std::string md = reports::ToMarkdown(report.tables);
+    files.emplace_back("tables.md", report.title.empty() ? md : "# " + report.title + "\n\n" + md);
+  }
+  if (f.csv) files.emplace_back("tables.csv", reports::ToCsv(report.tables));
+  if (f.tex) files.emplace_back("tables.tex", reports::ToLatexDocument(report.tables));
+  if (f.json) files.emplace_back("results.json", report.results_json);
+  if (report.index_html) files.emplace_back("index.html", *report.index_html);
+  reports::ReportDirectory out(dir);
+  for (const auto& [name, contents] : files) {
+    CheckCancel(options.cancel);
+    out.Write(name, contents);
+  }
+  CheckCancel(options.cancel);
+  out.Commit();
+  if (!draw && !report.figures.empty()) {
+    std::fputs("lincov: gnuplot not found: figures not written\n", stderr);
+  }
+}
+
+}  // namespace lincov

@@ -1,0 +1,72 @@
+#pragma once
+// The report directory every scenario writes, by one writer:
+//   tables.md    every table, GitHub Markdown (after "# TITLE" when the report has a title)
+//   tables.csv   every table in one tidy long-format file: table,row,group,column,unit,value
+//   tables.tex   booktabs, one `table` environment per table (a standalone document)
+//   results.json the scenario's results document (with "kind" and "name")
+//   figures/*.svg gnuplot SVGs, drawn `threads` at a time
+//   index.html   when the scenario provides one
+// staged and committed by reports::ReportDirectory, so a failure (or Ctrl-C) never leaves a half
+// report and the previous report stays until the new one is complete.
+#include <atomic>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "reports/figure.h"
+#include "reports/table.h"
+
+namespace lincov {
+
+/// Which table files of the report are written (figures and index.html always are).
+struct ReportFormats {
+  bool md{true};
+  bool csv{true};
+  bool tex{true};
+  bool json{true};
+};
+
+/// Parses "md,csv,tex,json" (any non-empty subset, any order, repeats allowed).
+/// @throws std::invalid_argument naming the unknown format.
+ReportFormats ParseReportFormats(const std::string& comma_list);
+
+/// The run was interrupted (the cancel flag was set); nothing was committed.
+class Interrupted : public std::runtime_error {
+ public:
+  Interrupted() : std::runtime_error("interrupted") {}
+};
+
+/// Throws Interrupted when `cancel` is set (a null flag never is).
+void CheckCancel(const std::atomic<bool>* cancel);
+
+/// Everything of a report directory, in memory.
+struct ScenarioReport {
+  std::string title;  ///< when non-empty, tables.md starts with "# title" and a blank line
+  std::vector<reports::Table> tables;
+  std::vector<reports::Figure> figures;  ///< written as figures/NAME.svg
+  std::string results_json;              ///< text of results.json (written when formats.json)
+  std::optional<std::string> index_html;  ///< rendered index.html, if the scenario has one
+  /// When true, a machine without gnuplot gets the report without figures and a warning on
+  /// stderr; when false, it is an error (reports::GnuplotError).
+  bool figures_optional{false};
+};
+
+struct ReportWriteOptions {
+  ReportFormats formats;
+  const std::atomic<bool>* cancel{nullptr};  ///< checked between files and figures
+  int threads{1};                            ///< gnuplot processes at a time
+  reports::GnuplotOptions gnuplot;
+};
+
+/// The SVG of each figure (reports::RenderSvg), `threads` at a time, in figure order. Checks
+/// `cancel` before each figure. @throws Interrupted, reports::GnuplotError (the lowest-index one).
+std::vector<std::string> RenderSvgs(const std::vector<reports::Figure>& figures,
+                                    const ReportWriteOptions& options);
+
+/// Writes `report` to the directory `dir`, replacing a previous report atomically.
+/// @throws Interrupted (nothing committed), reports::GnuplotError, filesystem errors.
+void WriteScenarioReport(const std::string& dir, const ScenarioReport& report,
+                         const ReportWriteOptions& options);
+
+}  // namespace lincov

@@ -1,0 +1,214 @@
+#include "lincov/circumlunar/circumlunar_analysis.h"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+
+#include "lincov/circumlunar/circumlunar_monte_carlo.h"
+#include "models/constants.h"
+#include "tests/test_util.h"
+
+namespace lincov {
+namespace {
+
+namespace c = lincov::constants;
+using lincov::testing::CompareMatrices;
+using lincov::testing::Tolerance;
+
+const CircumlunarScenario& Scenario() {
+  static const CircumlunarScenario s =
+      BuildCircumlunarScenario(LoadCircumlunarConfig("configs/levine1963.yaml"));
+  return s;
+}
+
+const std::vector<Sighting>& Plan() {
+  static const std::vector<Sighting> p =
+      PlanSightings(Scenario(), CircumlunarInitialCovariances(Scenario()));
+  return p;
+}
+
+TEST(CircumlunarAnalysis, InitialCovariancesAreTable1InTheLocalFrame) {
+  const auto& s = Scenario();
+  const InitialCovariances ic = CircumlunarInitialCovariances(s);
+  const Vector6d& x = s.reference.tli_state;
+  const Vector3d u_r = x.head<3>().normalized();
+  const Vector3d u_t = x.head<3>().cross(x.tail<3>()).normalized();
+  Matrix3d R;
+  R << u_r, u_t.cross(u_r), u_t;
+  const Matrix3d wp = R.transpose() * ic.W0.topLeftCorner<3, 3>() * R;
+  const Matrix3d pv = R.transpose() * ic.P0.bottomRightCorner<3, 3>() * R;
+  const double mi = c::kKmPerStatuteMile, mph = c::kKmPerStatuteMile / c::kSecondsPerHour;
+  // Table 1: position deviations 11.92, 2.88, .74 mi; velocity uncertainties 7.81, 4.44, 5.1 mph.
+  const Vector3d wp_expected(11.92 * mi, 2.88 * mi, 0.74 * mi);
+  const Vector3d pv_expected(7.81 * mph, 4.44 * mph, 5.1 * mph);
+  EXPECT_TRUE(CompareMatrices(wp, Matrix3d(wp_expected.cwiseAbs2().asDiagonal()), 1e-12,
+                              Tolerance::kRelative));
+  EXPECT_TRUE(CompareMatrices(pv, Matrix3d(pv_expected.cwiseAbs2().asDiagonal()), 1e-12,
+                              Tolerance::kRelative));
+  EXPECT_EQ((ic.W0.topRightCorner<3, 3>().norm()), 0.0);
+}
+
+TEST(CircumlunarAnalysis, CorrectionErrorCovarianceAlongAxes) {
+  // dv along x, |dv| = 2: magnitude error along x, pointing error across it (theta x dv).
+  const Vector3d dv(2.0, 0.0, 0.0);
+  const Matrix3d S = CorrectionErrorCovariance(dv * dv.transpose(), 1e-3, 2e-3);
+  const Matrix3d expected = Vector3d(4e-6, 16e-6, 16e-6).asDiagonal();
+  EXPECT_TRUE(CompareMatrices(S, expected, 1e-18));
+}
+
+TEST(CircumlunarAnalysis, ReferenceHasZeroTerminalChanges) {
+  const auto& s = Scenario();
+  const TerminalVector t =
+      TerminalConditions(s, s.reference.perigee_time, s.reference.perigee_state);
+  // At the reference perigee every "change" is zero by construction and r.v = 0 there (the
+  // event finder's 1e-9 s gives |v_r| < 1e-8 km/s); the heading error is the reference's own
+  // plane error at the site (crossrange < 1e-3 km at 200 km range: < 1e-3 deg).
+  for (int q : {0, 1, 4, 5, 6, 7}) EXPECT_EQ(t(q), 0.0) << TerminalKeys()[q];
+  EXPECT_LT(std::abs(t(2)), 1e-4);
+  EXPECT_LT(std::abs(t(3)), 1e-2);
+  EXPECT_LT(std::abs(t(8)), 1e-3);  // crossrange, mi: the site is in the reference's plane
+}
+
+TEST(CircumlunarAnalysis, SightingPlanFollowsTheSchedule) {
+  const auto& s = Scenario();
+  const auto& nav = s.config.navigation;
+  ASSERT_GT(Plan().size(), 100u);
+  for (const Sighting& g : Plan()) {
+    for (double tc : s.point_times) {
+      EXPECT_FALSE(g.t >= tc && g.t < tc + nav.quiet_after_correction_h * c::kSecondsPerHour);
+    }
+    EXPECT_LE(g.t,
+              s.reference.perigee_time - nav.last_sighting_before_perigee_h * c::kSecondsPerHour);
+  }
+  // The horizon is the nearer body's, on the reference (which the plan is made on).
+  int moon = 0;
+  for (const Sighting& g : Plan()) {
+    const Vector6d x =
+        s.dynamics.propagator->Propagate(s.reference.tli_time, s.reference.tli_state, g.t);
+    const Vector3d r_moon = s.dynamics.ephemeris->State(models::Body::kMoon, g.t).r;
+    EXPECT_EQ(g.moon, (x.head<3>() - r_moon).norm() < x.head<3>().norm());
+    moon += g.moon ? 1 : 0;
+  }
+  EXPECT_GT(moon, 0);
+  EXPECT_LT(moon, static_cast<int>(Plan().size()));
+}
+
+TEST(CircumlunarAnalysis, GuidanceMatrixIsStableInTheStep) {
+  // Central differences with steps h and h/4 agree to 2e-3 of the largest entry of each block.
+  // Measured: <= 3.4e-4 (points 4-6, where the laws integrate ~3 days to perigee): the
+  // integrator's step-sequence jitter (~1e-7 km in an integrated position, propagator test)
+  // divided by 2h/4. A law with a branch or a kink inside the step (e.g. a plane flipping sign)
+  // differs by O(1) and fails.
+  constexpr double kTol = 2e-3;
+  const auto& s = Scenario();
+  const PerfectRun run = RunPerfect(s, "3");
+  double t = s.reference.tli_time;
+  Vector6d x = s.reference.tli_state;
+  for (int k = 0; k < kCircumlunarPoints; ++k) {
+    x = s.dynamics.propagator->Propagate(t, x, s.point_times[k]);
+    t = s.point_times[k];
+    const Matrix36d a =
+        CircumlunarGuidanceMatrix(s, "3", k, t, x, kGuidanceStepKm, kGuidanceStepKms);
+    const Matrix36d b =
+        CircumlunarGuidanceMatrix(s, "3", k, t, x, kGuidanceStepKm / 4, kGuidanceStepKms / 4);
+    // Columns in their own units: compare position and velocity blocks separately.
+    EXPECT_TRUE(CompareMatrices(a.leftCols<3>(), b.leftCols<3>(), kTol, Tolerance::kRelative))
+        << "point " << k + 1;
+    EXPECT_TRUE(CompareMatrices(a.rightCols<3>(), b.rightCols<3>(), kTol, Tolerance::kRelative))
+        << "point " << k + 1;
+    x = run.state_after[k];
+  }
+}
+
+TEST(CircumlunarAnalysis, FilterCovarianceIsTheJointEstimateBlock) {
+  const auto& s = Scenario();
+  const CircumlunarLinear lin =
+      AnalyseCircumlunarLinear(s, "1", CircumlunarInitialCovariances(s), Plan());
+  // The filter's model is the truth's, so its P equals the joint Sigma's ee block (1e-9: the two
+  // are updated by algebraically identical but differently rounded products).
+  EXPECT_TRUE(CompareMatrices(lin.filter_P_last, lin.sigma_last.bottomRightCorner<6, 6>(), 1e-9,
+                              Tolerance::kRelative));
+}
+
+// Linear theory against the Monte Carlo of the nonlinear laws and the extended Kalman filter in
+// the linear regime: every error source of Table 1 scaled by 0.03 (initial errors, sextant and
+// horizon errors). Every RMS correction and terminal quantity must lie within the Monte Carlo's
+// 95 % interval widened by 5 % of the linear value (the "95 % interval or 5 %").
+// At the seed's full errors they differ, and shrink together as the errors shrink (measured,
+// procedure 1 point 6: MC/linear 2.4 at 0.1 of the initial errors, 1.09 at 0.03; the filter's
+// estimation error 1.4x its linear sigma at the seed's sextant errors, 1.0x at 1/100): the
+// nonlinearity the closing note and the report describe.
+TEST(CircumlunarAnalysis, LinearMatchesMonteCarloInTheLinearRegime) {
+  const CircumlunarScenario s = BuildCircumlunarScenario(LoadCircumlunarConfig(
+      "configs/levine1963.yaml",
+      {"initial_errors.scale=0.03", "navigation.sextant_arcsec=0.3",
+       "navigation.earth_horizon_mi=0.03", "navigation.moon_horizon_mi=0.015"}));
+  const InitialCovariances ic = CircumlunarInitialCovariances(s);
+  const std::vector<Sighting> plan = PlanSightings(s, ic);
+  constexpr int kSamples = 400;
+  for (const char* id : {"1", "2", "3", "4"}) {
+    const CircumlunarLinear lin = AnalyseCircumlunarLinear(s, id, ic, plan);
+    const CircumlunarMonteCarlo mc =
+        RunCircumlunarMonteCarlo(s, id, ic, plan, lin, kSamples, 1963, 2, false);
+    EXPECT_EQ(mc.failed, 0) << mc.first_failure;
+    for (int k = 0; k < kCircumlunarPoints; ++k) {
+      std::printf("procedure %s point %d: linear %.3f, MC %.3f [%.3f, %.3f] mph\n", id, k + 1,
+                  lin.rms_mph[k], mc.dv_mph[k].rms, mc.dv_mph[k].lo, mc.dv_mph[k].hi);
+      const double slack = 0.05 * lin.rms_mph[k];
+      EXPECT_GE(lin.rms_mph[k], mc.dv_mph[k].lo - slack) << id << " point " << k + 1;
+      EXPECT_LE(lin.rms_mph[k], mc.dv_mph[k].hi + slack) << id << " point " << k + 1;
+    }
+    for (int q = 0; q < kTerminalQuantities; ++q) {
+      std::printf("procedure %s %s: linear %.4g, MC %.4g [%.4g, %.4g]\n", id, TerminalKeys()[q],
+                  lin.terminal_rms(q), mc.terminal[q].rms, mc.terminal[q].lo, mc.terminal[q].hi);
+      const double slack = 0.05 * lin.terminal_rms(q);
+      EXPECT_GE(lin.terminal_rms(q), mc.terminal[q].lo - slack) << id << " " << TerminalKeys()[q];
+      EXPECT_LE(lin.terminal_rms(q), mc.terminal[q].hi + slack) << id << " " << TerminalKeys()[q];
+    }
+  }
+}
+
+// With ten times Table 1's errors some flights fail (measured: 27 % of procedure 1's; the
+// perilune law's conic undefined at point 2, or an impact). Each failure must say why in the
+// guidance's or the flight's terms, not as the integrator's "non-finite state".
+TEST(CircumlunarAnalysis, FailuresAreNamed) {
+  const CircumlunarScenario s = BuildCircumlunarScenario(
+      LoadCircumlunarConfig("configs/levine1963.yaml", {"initial_errors.scale=10"}));
+  const InitialCovariances ic = CircumlunarInitialCovariances(s);
+  const std::vector<Sighting> plan = PlanSightings(s, ic);
+  const CircumlunarLinear lin = AnalyseCircumlunarLinear(s, "1", ic, plan);
+  int failed = 0;
+  constexpr int kSamples = 24;
+  for (int i = 0; i < kSamples; ++i) {
+    const CircumlunarSample r = FlyCircumlunarSample(s, "1", ic, plan, lin, 1963, i);
+    if (r.ok) continue;
+    ++failed;
+    EXPECT_EQ(r.failure.find("non-finite state"), std::string::npos) << r.failure;
+  }
+  EXPECT_GT(failed, 0);
+  EXPECT_LT(failed, kSamples);
+}
+
+TEST(CircumlunarAnalysis, MonteCarloIsIndependentOfThreads) {
+  const auto& s = Scenario();
+  const InitialCovariances ic = CircumlunarInitialCovariances(s);
+  const CircumlunarLinear lin = AnalyseCircumlunarLinear(s, "rule", ic, Plan());
+  const CircumlunarMonteCarlo a =
+      RunCircumlunarMonteCarlo(s, "rule", ic, Plan(), lin, 8, 7, 1, false);
+  const CircumlunarMonteCarlo b =
+      RunCircumlunarMonteCarlo(s, "rule", ic, Plan(), lin, 8, 7, 2, false);
+  for (int k = 0; k < kCircumlunarPoints; ++k) EXPECT_EQ(a.dv_mph[k].rms, b.dv_mph[k].rms);
+  for (int q = 0; q < kTerminalQuantities; ++q) EXPECT_EQ(a.terminal[q].rms, b.terminal[q].rms);
+  // Common random numbers: sample 0 of two procedures sees the same injection errors, so their
+  // first correction (position guidance in both) is identical.
+  const CircumlunarLinear lin1 = AnalyseCircumlunarLinear(s, "1", ic, Plan());
+  EXPECT_EQ(FlyCircumlunarSample(s, "1", ic, Plan(), lin1, 7, 0).dv_mph[0],
+            FlyCircumlunarSample(s, "rule", ic, Plan(), lin, 7, 0).dv_mph[0]);
+}
+
+}  // namespace
+}  // namespace lincov

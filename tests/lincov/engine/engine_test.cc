@@ -1,0 +1,87 @@
+#include "lincov/engine/engine.h"
+
+#include <gtest/gtest.h>
+
+#include "lincov/lunar_return/lunar_return_run.h"
+#include "lincov/sampling/psd_check.h"
+#include "tests/lincov/lunar_return/scenario_fixture.h"
+#include "tests/test_util.h"
+
+namespace lincov {
+namespace {
+
+using lincov::testing::CompareMatrices;
+using lincov::testing::ShippedScenario;
+using lincov::testing::Tolerance;
+
+// Seed 001 after (C16): "the first term ... should be zero": the accepted family W1 needs no
+// correction later, so (C4) and (C5) give the same C_n, for both laws. Oracle: the two
+// recursions differ only by W1 = A (W - P) A^T, which G_n Phi must annihilate; agreement to
+// 1e-9 relative (the rounding of G_n Phi applied to W1 ~ 1e3 km^2 vs C ~ 1e-6 km^2/s^2).
+TEST(Engine, C4AndC5GiveTheSameCorrections) {
+  const LunarReturnScenario& s = ShippedScenario();
+  const FixedTimeOfArrival fta(*s.table, s.t_perigee());
+  const FixedLandingSite fls(*s.table, s.t_perigee(), s.psi_p);
+  for (const CaseConfig& cs : s.config.cases) {
+    for (const GuidanceLaw* law :
+         {static_cast<const GuidanceLaw*>(&fta), static_cast<const GuidanceLaw*>(&fls)}) {
+      const EngineResult c4 = RunLinearCovariance(MakeEngineSetup(s, cs, WUpdate::kC4), *law);
+      const EngineResult c5 = RunLinearCovariance(MakeEngineSetup(s, cs, WUpdate::kC5), *law);
+      for (std::size_t n = 0; n < c4.corrections.size(); ++n) {
+        EXPECT_TRUE(
+            CompareMatrices(c4.corrections[n].C, c5.corrections[n].C, 1e-9, Tolerance::kRelative))
+            << cs.id << " " << law->id() << " " << n + 1;
+      }
+      EXPECT_EQ(c4.psd_warnings, 0);
+      EXPECT_EQ(c5.psd_warnings, 0);
+    }
+  }
+}
+
+// Observations never change W and reduce P (in the trace); corrections add S_M to P.
+TEST(Engine, HistoryIsConsistent) {
+  const LunarReturnScenario& s = ShippedScenario();
+  const FixedTimeOfArrival fta(*s.table, s.t_perigee());
+  const EngineResult r =
+      RunLinearCovariance(MakeEngineSetup(s, s.config.cases[3], WUpdate::kC4), fta);
+  ASSERT_EQ(r.history.size(), 1u + 34u + 3u + 1u);
+  EXPECT_EQ(r.history.front().event, "injection");
+  EXPECT_EQ(r.history.back().event, "end");
+  EXPECT_EQ(r.kalman_gains.size(), 34u);
+  for (const CorrectionRecord& c : r.corrections) {
+    EXPECT_TRUE(CompareMatrices(
+        c.P_after - c.P_before,
+        [&] {
+          Matrix6d m = Matrix6d::Zero();
+          m.bottomRightCorner<3, 3>() = s.S_M;
+          return m;
+        }(),
+        1e-20));
+    EXPECT_NEAR(c.rms_kms * c.rms_kms, c.C.trace(), 1e-18);
+  }
+}
+
+// A correction scheduled at perigee: Phi2 of Phi(t_p, t) is zero, the FTA law is undefined:
+// a NumericalError naming the correction (issue 7: not a NaN table).
+TEST(Engine, SingularGuidanceIsANamedNumericalError) {
+  const LunarReturnScenario& s = ShippedScenario();
+  const FixedTimeOfArrival fta(*s.table, s.t_perigee());
+  EngineSetup setup = MakeEngineSetup(s, s.config.cases[0], WUpdate::kC4);
+  Event e;
+  e.t = s.t_perigee();
+  e.t_h = s.HoursAfterTei(e.t);
+  e.kind = EventKind::kCorrection;
+  e.number = 4;
+  setup.events.push_back(e);
+  setup.t_end = s.t_perigee();
+  try {
+    RunLinearCovariance(setup, fta);
+    FAIL() << "expected NumericalError";
+  } catch (const NumericalError& err) {
+    EXPECT_NE(std::string(err.what()).find("correction 4"), std::string::npos) << err.what();
+    EXPECT_NE(std::string(err.what()).find("singular"), std::string::npos) << err.what();
+  }
+}
+
+}  // namespace
+}  // namespace lincov

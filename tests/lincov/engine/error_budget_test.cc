@@ -1,0 +1,114 @@
+#include "lincov/engine/error_budget.h"
+
+#include <gtest/gtest.h>
+
+#include "lincov/lunar_return/lunar_return_run.h"
+#include "tests/lincov/lunar_return/scenario_fixture.h"
+#include "tests/test_util.h"
+
+namespace lincov {
+namespace {
+
+using lincov::testing::CompareMatrices;
+using lincov::testing::ShippedScenario;
+using lincov::testing::Tolerance;
+
+// Oracle: linearity. The shares of all sources add up to the joint propagation of all sources
+// together to rounding (1e-10 relative, the bound): same operations, summed.
+TEST(ErrorBudget, SharesAddUpToTheTotal) {
+  const LunarReturnScenario& s = ShippedScenario();
+  const FixedTimeOfArrival fta(*s.table, s.t_perigee());
+  const FixedLandingSite fls(*s.table, s.t_perigee(), s.psi_p);
+  for (const CaseConfig& cs : s.config.cases) {
+    for (const GuidanceLaw* law :
+         {static_cast<const GuidanceLaw*>(&fta), static_cast<const GuidanceLaw*>(&fls)}) {
+      const EngineSetup setup = MakeEngineSetup(s, cs, WUpdate::kC4);
+      const EngineResult run = RunLinearCovariance(setup, *law);
+      const ErrorBudget b = ComputeErrorBudget(setup, run);
+      EXPECT_EQ(b.sources.size(), cs.mechanization_errors ? 6u : 3u);
+      for (std::size_t n = 0; n < run.corrections.size(); ++n) {
+        Matrix3d sum = Matrix3d::Zero();
+        for (const auto& src : b.sources) sum += src.C[n];
+        EXPECT_TRUE(CompareMatrices(sum, b.total.C[n], 1e-10, Tolerance::kRelative))
+            << cs.id << " " << law->id() << " correction " << n + 1;
+      }
+      Matrix6d w = Matrix6d::Zero(), p = Matrix6d::Zero();
+      for (const auto& src : b.sources) {
+        w += src.W_end;
+        p += src.P_end;
+      }
+      EXPECT_TRUE(CompareMatrices(w, b.total.W_end, 1e-10, Tolerance::kRelative)) << cs.id;
+      EXPECT_TRUE(CompareMatrices(p, b.total.P_end, 1e-10, Tolerance::kRelative)) << cs.id;
+    }
+  }
+}
+
+// Oracle: the engine's own recursion ((C1)-(C4), Joseph form), which shares no code with the
+// 12x12 joint propagation, with S_M = 0 (see below). The corrections agree to 1e-8 relative:
+// the two use different algebra on covariances whose eigenvalues span ~1e10 (km^2 vs
+// km^2/s^2), so rounding of 1e-16 in the largest appears at ~1e-9 in C_n (measured 2e-9).
+// W and P carried to entry (where Phi(entry, 49 h) amplifies the velocity directions, which
+// are the least well determined by rounding) agree to 1e-4 relative (measured 7e-6); and the
+// cross-covariance E[x e^T] equals P (orthogonality of the optimal estimate and its error).
+TEST(ErrorBudget, JointPropagationReproducesTheEngine) {
+  const LunarReturnScenario& s = ShippedScenario();
+  for (const char* id : {"1b", "3c"}) {
+    const CaseConfig* cs = nullptr;
+    for (const auto& c : s.config.cases) {
+      if (c.id == id) cs = &c;
+    }
+    ASSERT_NE(cs, nullptr);
+    const FixedTimeOfArrival fta(*s.table, s.t_perigee());
+    const FixedLandingSite fls(*s.table, s.t_perigee(), s.psi_p);
+    for (const GuidanceLaw* law :
+         {static_cast<const GuidanceLaw*>(&fta), static_cast<const GuidanceLaw*>(&fls)}) {
+      EngineSetup setup = MakeEngineSetup(s, *cs, WUpdate::kC4);
+      setup.S_M.setZero();
+      const EngineResult run = RunLinearCovariance(setup, *law);
+      const ErrorBudget b = ComputeErrorBudget(setup, run);
+      for (std::size_t n = 0; n < run.corrections.size(); ++n) {
+        EXPECT_TRUE(CompareMatrices(b.total.C[n], run.corrections[n].C, 1e-8, Tolerance::kRelative))
+            << id << " " << law->id() << " correction " << n + 1;
+      }
+      EXPECT_TRUE(CompareMatrices(b.total.W_end, run.W_c4_end, 1e-4, Tolerance::kRelative));
+      EXPECT_TRUE(CompareMatrices(b.total.P_end, run.P_end, 1e-4, Tolerance::kRelative));
+      EXPECT_TRUE(CompareMatrices(b.cross_end, run.P_end, 1e-4, Tolerance::kRelative));
+    }
+  }
+}
+
+// With the shipped S_M (0.01 m/s per axis), (C4)'s neglect of the correlation -B S_M B^T
+// changes the corrections by a small amount: measured below 1 % of C_n; the bound is 2 %.
+TEST(ErrorBudget, MeasurementErrorCorrelationIsSmall) {
+  const LunarReturnScenario& s = ShippedScenario();
+  const CaseConfig& cs = s.config.cases.at(3);  // 1b
+  const FixedTimeOfArrival fta(*s.table, s.t_perigee());
+  const EngineSetup setup = MakeEngineSetup(s, cs, WUpdate::kC4);
+  const EngineResult run = RunLinearCovariance(setup, fta);
+  const ErrorBudget b = ComputeErrorBudget(setup, run);
+  for (std::size_t n = 0; n < run.corrections.size(); ++n) {
+    EXPECT_NEAR(b.total.C[n].trace() / run.corrections[n].C.trace(), 1.0, 0.02) << n + 1;
+  }
+}
+
+// Table III: the part of correction n due to errors in making correction n-1. Because the
+// filter is told of the measured correction, eta_{n-1} shifts the estimate with the state, and
+// the exact share equals the seed's (C16) term tr(G Phi S Phi^T G^T).
+TEST(ErrorBudget, PreviousCorrectionShareEqualsSeedTerm) {
+  const LunarReturnScenario& s = ShippedScenario();
+  const LunarReturnResults res = RunLunarReturn(s);
+  for (const CaseResult& cr : res.cases) {
+    for (const LawResult* lr : {&cr.fta, &cr.fls}) {
+      for (std::size_t n = 1; n < lr->corrections_rms_mps.size(); ++n) {
+        ASSERT_TRUE(lr->previous_correction_error_rms_mps[n].has_value());
+        ASSERT_TRUE(lr->previous_correction_error_exact_rms_mps[n].has_value());
+        EXPECT_NEAR(*lr->previous_correction_error_exact_rms_mps[n],
+                    *lr->previous_correction_error_rms_mps[n], 1e-9)
+            << cr.config.id << " " << lr->law << " " << n + 1;
+      }
+    }
+  }
+}
+
+}  // namespace
+}  // namespace lincov

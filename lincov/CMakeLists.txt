@@ -13,11 +13,11 @@ add_subdirectory(scenario)
 add_subdirectory(lunar_return)
 add_subdirectory(circumlunar)
 add_subdirectory(mars_approach)
-#add_subdirectory(registry)
+add_subdirectory(registry)
 add_subdirectory(cli)
 
 # Everything below the command line, for tests and benchmarks.
 add_library(lincov_core INTERFACE)
 add_library(lincov::core ALIAS lincov_core)
-target_link_libraries(lincov_core INTERFACE lincov::lunar_return
+target_link_libraries(lincov_core INTERFACE lincov::registry lincov::lunar_return
                                             lincov::circumlunar lincov::mars_approach)

@@ -52,3 +52,10 @@ lincov_add_test(models star_horizon)
 lincov_add_test(lincov/circumlunar circumlunar_analysis)
 lincov_add_test(lincov/circumlunar circumlunar_report)
 lincov_add_test(lincov/lunar_return numerical_stress)
+
+# Includes point downward only (DESIGN.md): a checker with its own self-test. Debian's python3
+# (a pyenv shim first on PATH may lack what other tests need; this one needs only the stdlib).
+find_program(LINCOV_SYSTEM_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
+add_test(NAME architecture/include_direction
+         COMMAND ${LINCOV_SYSTEM_PYTHON} ${CMAKE_SOURCE_DIR}/tests/architecture/include_direction.py
+                 ${CMAKE_SOURCE_DIR})

@@ -11,33 +11,34 @@
 #include <cstdlib>
 #include <exception>
 #include <filesystem>
+#include <functional>
 #include <future>
+#include <memory>
 #include <optional>
 #include <stdexcept>
 #include <string>
 #include <thread>
 #include <vector>
 
-#include "lincov/circumlunar/circumlunar_report.h"
+#include "lincov/config/config_error.h"
 #include "lincov/lunar_return/config_loader.h"
 #include "lincov/lunar_return/lunar_return.h"
+#include "lincov/lunar_return/lunar_return_kind.h"
 #include "lincov/lunar_return/lunar_return_report.h"
-#include "lincov/lunar_return/lunar_return_run.h"
-#include "lincov/mars_approach/mars_approach.h"
 #include "lincov/lunar_return/oem_export.h"
 #include "lincov/lunar_return/results_json.h"
 #include "lincov/lunar_return/sweep.h"
 #include "lincov/lunar_return/validation.h"
-#include "models/constants.h"
-#include "models/time_scales.h"
+#include "lincov/registry/registry.h"
+#include "lincov/scenario/exit_status.h"
+#include "lincov/scenario/report_writer.h"
+#include "lincov/scenario/scenario.h"
 #include "reports/atomic_file.h"
-#include "reports/figure.h"
 #include "reports/oem.h"
 
 namespace lincov {
 namespace {
 
-namespace c = lincov::constants;
 namespace fs = std::filesystem;
 
 constexpr char kVersion[] = "lincov 0.1.0";
@@ -92,59 +93,6 @@ void CheckOutputDirectory(const std::string& dir) {
       dir, reports::kReportMarker));
 }
 
-void PrintTrajectory(const LunarReturnScenario& s) {
-  const auto& r = s.reference;
-  fmt::print("Reference trajectory: {}\n", s.config.name);
-  fmt::print("  TEI              {} UTC  (TDB JD {:.6f})\n", models::TdbSecondsToIso(r.tei_time),
-             c::kJ2000Jd + r.tei_time / c::kSecondsPerDay);
-  fmt::print(
-      "  parking orbit    {:.3f} km altitude, TEI speed {:.6f} km/s rel. Moon, angle {:.6f} rad\n",
-      r.pericynthion_altitude_km, r.tei_speed_mci, r.tei_position_angle);
-  fmt::print("  entry (6500 km)  {} UTC, {:.4f} h after TEI, speed {:.5f} km/s\n",
-             models::TdbSecondsToIso(r.entry_time),
-             (r.entry_time - r.tei_time) / c::kSecondsPerHour, r.entry_state.tail<3>().norm());
-  fmt::print("  vacuum perigee   {:.4f} km altitude, {:.4f} h after TEI, V_p {:.5f} km/s\n",
-             r.perigee_radius_km - c::kRadiusEarth,
-             (r.perigee_time - r.tei_time) / c::kSecondsPerHour, r.perigee_speed);
-  fmt::print("  landing          {} UTC at {:.4f} deg N {:.4f} deg E (D_L {:.4f} deg)\n",
-             models::TdbSecondsToIso(r.landing_time),
-             s.spec.site.geodetic_latitude_rad * c::kRadToDeg,
-             s.spec.site.east_longitude_rad * c::kRadToDeg, r.landing_declination * c::kRadToDeg);
-  fmt::print("  arrival params   phi {:.6f} rad, alpha {:.4f} deg, t_F {:.2f} s\n",
-             r.entry_range_angle, r.azimuth * c::kRadToDeg, r.landing_time - r.entry_time);
-  fmt::print("  Ceres            {}\n", r.ceres_report);
-  fmt::print("  residuals (km)   {:.2e} {:.2e} {:.2e} {:.2e}\n", r.final_residual_km[0],
-             r.final_residual_km[1], r.final_residual_km[2], r.final_residual_km[3]);
-}
-
-void PrintResults(const LunarReturnResults& res) {
-  fmt::print("\nRMS velocity corrections, m/s (seed 001 Table II layout)\n");
-  fmt::print("{:<5} {:>6} {:>5} {:>9} | {:>23} {:>7} | {:>23} {:>7} | {:>5}\n", "case", "k", "mech",
-             "injection", "FTA corrections", "total", "FLS corrections", "total", "ratio");
-  for (const auto& cr : res.cases) {
-    fmt::print("{:<5} {:>6g} {:>5} {:>9} |", cr.config.id, cr.config.k_sigma,
-               cr.config.mechanization_errors ? "std" : "none",
-               cr.config.injection == InjectionKind::kStandard ? "standard" : "spherical");
-    for (const LawResult* law : {&cr.fta, &cr.fls}) {
-      std::string corr;
-      for (double v : law->corrections_rms_mps) corr += fmt::format(" {:7.3f}", v);
-      fmt::print("{:>24} {:>7.3f} |", corr, law->total_rms_mps);
-    }
-    fmt::print(" {:>5.3f}\n", cr.fls_to_fta_total_ratio);
-  }
-  fmt::print("\nRMS perigee altitude (Table IV), km: case FTA FLS\n");
-  for (const auto& cr : res.cases) {
-    fmt::print("{:<5} {:>7.2f} {:>7.2f}\n", cr.config.id, cr.fta.entry.perigee_altitude_rms_km,
-               cr.fls.entry.perigee_altitude_rms_km);
-  }
-}
-
-std::vector<std::string> WithSeed(std::vector<std::string> overrides,
-                                  const std::optional<unsigned long long>& seed) {
-  if (seed) overrides.push_back(fmt::format("entry.seed={}", *seed));
-  return overrides;
-}
-
 ReportFormats FormatsOrUsage(const std::string& list) {
   try {
     return ParseReportFormats(list);
@@ -152,14 +100,6 @@ ReportFormats FormatsOrUsage(const std::string& list) {
     throw UsageError(e.what());
   }
 }
-
-/// Everything a `run` computes, in memory.
-struct RunOutput {
-  LunarReturnScenario scenario;
-  LunarReturnResults results;
-  std::optional<LunarReturnScenario> compare_scenario;
-  std::optional<LunarReturnResults> compare_results;
-};
 
 struct Options {
   std::string config;
@@ -179,10 +119,33 @@ struct Options {
   int samples{2000};
 };
 
+/// The scenario of a config, or a UsageError when `command` handles only the lunar return.
+const Scenario& ScenarioOf(const ConfigInput& input) {
+  return FindScenario(ScenarioKindOf(input), input.path);
+}
+
+void RequireLunarReturn(const ConfigInput& input, const char* command) {
+  const Scenario& s = ScenarioOf(input);
+  if (s.Kind() != LunarReturnKind().Kind()) {
+    throw UsageError(fmt::format("{}: `lincov {}` takes a lunar_return config, found scenario {}",
+                                 input.path, command, s.Kind()));
+  }
+}
+
+RunContext MakeContext(int threads) {
+  RunContext ctx;
+  ctx.threads = threads;
+  ctx.cancel = &g_interrupted;
+  ctx.progress_bar = true;
+  return ctx;
+}
+
 int DoTrajectory(const Options& o) {
+  const ConfigInput input{o.config, std::nullopt, o.set};
+  RequireLunarReturn(input, "trajectory");
   const LunarReturnScenario scenario =
       Interruptible([&] { return BuildLunarReturn(LoadScenarioConfig(o.config, o.set)); });
-  PrintTrajectory(scenario);
+  fmt::print("{}", TrajectorySummary(scenario));
   if (!o.json.empty()) {
     reports::WriteFileAtomically(o.json, DumpJson(TrajectoryJson(scenario)));
   }
@@ -194,82 +157,41 @@ int DoTrajectory(const Options& o) {
   return kExitOk;
 }
 
-/// The config's `scenario:` key ("lunar_return" when absent or unreadable: the lunar-return
-/// loader then reports the problem with its file:line:column message).
-std::string ScenarioKind(const std::string& path) {
-  try {
-    const YAML::Node root = YAML::LoadFile(path);
-    if (root.IsMap() && root["scenario"] && root["scenario"].IsScalar()) {
-      return root["scenario"].as<std::string>();
-    }
-  } catch (const YAML::Exception&) {
-  }
-  return "lunar_return";
-}
-
+/// `lincov run`: any scenario, through the scenario interface. Bad input (the config, an option
+/// the scenario does not take, -o) is found before anything is computed.
 int DoRun(const Options& o) {
-  const std::string kind = ScenarioKind(o.config);
-  if (kind == "mars_approach") {
-    CheckOutputDirectory(o.out_dir);
-    return RunMarsApproachCommand(o.config, o.set, o.out_dir, o.json);
-  }
-  if (kind == "circumlunar") {
-    CheckOutputDirectory(o.out_dir);
-    return RunCircumlunarCommand(o.config, o.set, o.out_dir, o.json);
-  }
+  RunRequest request;
+  request.config = ConfigInput{o.config, std::nullopt, o.set};
+  if (o.seed) request.seed = *o.seed;
+  request.compare = o.compare;
+  request.oem = OemRequest{o.oem, o.oem_case, o.oem_law, o.oem_step_s};
+  const Scenario& scenario = ScenarioOf(request.config);
   const ReportFormats formats = FormatsOrUsage(o.formats);
   CheckOutputDirectory(o.out_dir);
-  const std::vector<std::string> overrides = WithSeed(o.set, o.seed);
-  // Validate both configs before computing anything.
-  const ScenarioConfig config = LoadScenarioConfig(o.config, overrides);
-  std::optional<ScenarioConfig> compare_config;
-  if (!o.compare.empty()) compare_config = LoadScenarioConfig(o.compare, overrides);
-  RunOutput out = Interruptible([&] {
-    RunOutput r{BuildLunarReturn(config), {}, std::nullopt, std::nullopt};
-    r.results = RunLunarReturn(r.scenario, o.threads);
-    if (compare_config) {
-      r.compare_scenario.emplace(BuildLunarReturn(*compare_config));
-      r.compare_results = RunLunarReturn(*r.compare_scenario, o.threads);
-    }
-    return r;
-  });
-  PrintTrajectory(out.scenario);
-  PrintResults(out.results);
-  ReportOptions ro;
-  ro.formats = formats;
-  ro.cancel = &g_interrupted;
-  ro.threads = o.threads;
-  if (out.compare_results) {
-    ro.comparison =
-        ScheduleComparison{fs::path(o.config).stem().string(), fs::path(o.compare).stem().string(),
-                           &*out.compare_scenario, &*out.compare_results};
-  }
-  WriteLunarReturnReport(o.out_dir, out.scenario, out.results, ro);
-  if (!o.json.empty()) {
-    reports::WriteFileAtomically(o.json,
-                                 ReportResultsJson(out.scenario, out.results, ro.comparison));
-  }
-  if (!o.oem.empty()) {
-    // The reference with the W and P covariances of one case and law after each correction.
-    const CaseResult* chosen = nullptr;
-    for (const CaseResult& cr : out.results.cases) {
-      if (cr.config.id == o.oem_case) chosen = &cr;
-    }
-    if (chosen == nullptr) {
-      throw UsageError(
-          fmt::format("--oem-case {}: expected one of the config's case ids", o.oem_case));
-    }
-    OemOptions opt;
-    opt.step_s = o.oem_step_s;
-    opt.covariances = o.oem_law == "fta" ? &chosen->fta.engine : &chosen->fls.engine;
-    opt.covariance_label = fmt::format("case {} {}", o.oem_case, o.oem_law);
-    reports::WriteFileAtomically(o.oem, reports::WriteOemKvn(ReferenceOem(out.scenario, opt)));
-  }
+  scenario.Check(request);
+  const RunContext context = MakeContext(o.threads);
+  const std::unique_ptr<ScenarioOutput> out =
+      Interruptible([&] { return scenario.Run(request, context); });
+  fmt::print("{}", out->Summary());
+  std::fflush(stdout);
+  ReportWriteOptions wo;
+  wo.formats = formats;
+  wo.cancel = &g_interrupted;
+  wo.threads = o.threads;
+  const ScenarioReport report = out->Report(formats);
+  const std::vector<SideFile> side_files = out->SideFiles();
+  WriteScenarioReport(o.out_dir, report, wo);
+  if (!o.json.empty()) reports::WriteFileAtomically(o.json, report.results_json);
+  for (const SideFile& f : side_files) reports::WriteFileAtomically(f.path, f.contents);
   fmt::print("\nReport written to {}/ (open {}/index.html in a browser)\n", o.out_dir, o.out_dir);
   return kExitOk;
 }
 
+/// `lincov validate`: the whole-flight Monte Carlo of one lunar-return case. On Ctrl-C it prints
+/// the samples completed so far and exits with 130.
 int DoValidate(const Options& o) {
+  const ConfigInput input{o.config, std::nullopt, o.set};
+  RequireLunarReturn(input, "validate");
   ValidationOptions v;
   if (!o.case_id.empty()) v.case_id = o.case_id;
   v.samples = o.samples;
@@ -277,10 +199,18 @@ int DoValidate(const Options& o) {
   v.threads = o.threads;
   v.progress = true;
   v.cancel = &g_interrupted;
-  return RunValidateCommand(o.config, o.set, v, o.json);
+  const LunarReturnScenario scenario = BuildLunarReturn(SingleCaseConfig(input, v.case_id));
+  const ValidationReport rep = RunValidation(scenario, v);
+  fmt::print("{}", ValidationTable(rep));
+  std::fflush(stdout);
+  if (!o.json.empty()) {
+    reports::WriteFileAtomically(o.json, ValidationJson(rep).dump(2) + "\n");
+  }
+  return rep.cancelled ? kExitInterrupted : kExitOk;
 }
 
 int DoSweep(const Options& o) {
+  RequireLunarReturn(ConfigInput{o.config, std::nullopt, o.set}, "sweep");
   const ReportFormats formats = FormatsOrUsage(o.formats);
   CheckOutputDirectory(o.out_dir);
   std::vector<VarySpec> vary;
@@ -289,7 +219,10 @@ int DoSweep(const Options& o) {
   so.threads = o.threads;
   so.case_id = o.case_id;
   so.cancel = &g_interrupted;
-  const std::vector<std::string> overrides = WithSeed(o.set, o.seed);
+  RunRequest request;
+  request.config = ConfigInput{o.config, std::nullopt, o.set};
+  if (o.seed) request.seed = *o.seed;
+  const std::vector<std::string> overrides = LunarReturnOverrides(request);
   const SweepResults res = Interruptible([&] { return RunSweep(o.config, overrides, vary, so); });
   ReportOptions ro;
   ro.formats = formats;
@@ -323,164 +256,170 @@ void InstallInterruptHandler() {
   sigaction(SIGINT, &sa, nullptr);
 }
 
+namespace {
+
+const char kSetHelp[] =
+    "Override a config value by its YAML path, validated like the file; repeatable (e.g. "
+    "errors.cutoff_sigma_mps=0.05, schedule.corrections[2].time_h=53, cases[0].k_sigma=2)";
+const char kThreadsHelp[] = "Worker threads (results do not depend on it)";
+constexpr int kMaxThreads = 256;
+constexpr double kMinOemStepS = 1.0;
+constexpr double kMaxOemStepS = 86400.0;
+constexpr int kMinSamples = 2;
+constexpr int kMaxSamples = 1000000;
+constexpr int kDefaultValidationSamples = 2000;
+
+void AddConfigArgument(CLI::App* cmd, Options& o) {
+  cmd->add_option("config", o.config, "Scenario YAML file (e.g. configs/mclean1966.yaml)")
+      ->required()
+      ->check(CLI::ExistingFile);
+}
+
+void AddThreads(CLI::App* cmd, Options& o, int default_threads, const std::string& note) {
+  cmd->add_option("--threads", o.threads,
+                  fmt::format("{}, 1 to {}{}", kThreadsHelp, kMaxThreads, note))
+      ->default_val(default_threads)
+      ->check(CLI::Range(1, kMaxThreads));
+}
+
+void AddOemStep(CLI::App* cmd, Options& o) {
+  cmd->add_option("--oem-step", o.oem_step_s, "OEM state spacing, s (1 to 86400)")
+      ->default_val(600.0)
+      ->check(CLI::Range(kMinOemStepS, kMaxOemStepS));
+}
+
+CLI::App* AddTrajectoryCommand(CLI::App& app, Options& o) {
+  auto* cmd =
+      app.add_subcommand("trajectory", "Target the reference trajectory, print its summary");
+  AddConfigArgument(cmd, o);
+  cmd->add_option("--json", o.json, "Also write the reference summary as JSON to FILE");
+  cmd->add_option("--oem", o.oem, "Also write the reference as a CCSDS OEM 2.0 (KVN) file");
+  AddOemStep(cmd, o);
+  cmd->add_option("--set", o.set, kSetHelp);
+  return cmd;
+}
+
+CLI::App* AddRunCommand(CLI::App& app, Options& o) {
+  auto* cmd = app.add_subcommand(
+      "run",
+      "Run the config's scenario (lunar_return, circumlunar or mars_approach: its `scenario:` "
+      "key) and write the report directory");
+  AddConfigArgument(cmd, o);
+  cmd->add_option("-o,--output", o.out_dir,
+                  "Report directory (tables, figures, index.html); replaced atomically")
+      ->default_val("report");
+  cmd->add_option("--format", o.formats,
+                  "Table files to write, comma list of md, csv, tex, json (figures and "
+                  "index.html are always written)")
+      ->default_val(kAllFormats);
+  cmd->add_option("--seed", o.seed,
+                  "Seed of the scenario's Monte Carlo (lunar return: entry.seed, 1965 in the "
+                  "shipped config; circumlunar: monte_carlo.seed); default: the config's");
+  AddThreads(cmd, o, 1, "");
+  cmd->add_option("--set", o.set, kSetHelp);
+  cmd->add_option("--json", o.json, "Also write results.json to FILE");
+  cmd->add_option("--compare", o.compare,
+                  "Lunar return: second scenario to compare with (e.g. "
+                  "configs/mclean1966_revised.yaml): adds the schedule comparison table; --set "
+                  "and --seed apply to both")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--oem", o.oem,
+                  "Lunar return: also write the reference with the W and P covariances after "
+                  "each correction of one case and law as a CCSDS OEM 2.0 (KVN) file (km^2, "
+                  "km^2/s, km^2/s^2)");
+  cmd->add_option("--oem-case", o.oem_case, "Case of the --oem covariances")->default_val("1b");
+  cmd->add_option("--oem-law", o.oem_law, "Guidance law of the --oem covariances: fta or fls")
+      ->default_val("fls")
+      ->check(CLI::IsMember({"fta", "fls"}));
+  AddOemStep(cmd, o);
+  return cmd;
+}
+
+CLI::App* AddValidateCommand(CLI::App& app, Options& o) {
+  auto* cmd = app.add_subcommand(
+      "validate",
+      "Lunar return: Monte Carlo of the whole nonlinear flight (true trajectory, onboard "
+      "filter, App. B correction errors, entry) against the linear results of one case");
+  AddConfigArgument(cmd, o);
+  cmd->add_option("--case", o.case_id, "Case id")->default_val("1b");
+  cmd->add_option("--samples", o.samples, "Number of sampled flights, 2 to 1000000")
+      ->default_val(kDefaultValidationSamples)
+      ->check(CLI::Range(kMinSamples, kMaxSamples));
+  cmd->add_option("--seed", o.seed, "Seed of the per-sample random streams (default 1)");
+  AddThreads(cmd, o, 1, "");
+  cmd->add_option("--json", o.json, "Also write the comparison as JSON to FILE");
+  cmd->add_option("--set", o.set, kSetHelp);
+  return cmd;
+}
+
+CLI::App* AddSweepCommand(CLI::App& app, Options& o) {
+  auto* cmd = app.add_subcommand(
+      "sweep",
+      "Lunar return: run the scenario over a grid of config values (trade study) and write a "
+      "table and figures");
+  AddConfigArgument(cmd, o);
+  cmd->add_option("--vary", o.vary,
+                  "KEY=V1,V2,... or KEY=START:STOP:STEP (STOP included), KEY a YAML path as "
+                  "for --set; repeatable: the grid is the cartesian product, the first --vary "
+                  "slowest")
+      ->required();
+  cmd->add_option("-o,--output", o.out_dir, "Sweep directory (replaced atomically)")
+      ->default_val("sweep");
+  cmd->add_option("--format", o.formats, "Table files, comma list of md, csv, tex, json")
+      ->default_val(kAllFormats);
+  const int hw = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  AddThreads(cmd, o, hw, " (default: the number of CPUs)");
+  cmd->add_option("--case", o.case_id,
+                  "Case shown in detail (total and final correction, perigee-altitude error); "
+                  "default 1b, or the first case if there is no 1b");
+  cmd->add_option("--seed", o.seed, "Seed of the entry-phase Monte Carlo (overrides entry.seed)");
+  cmd->add_option("--set", o.set, std::string(kSetHelp) + "; applied before the --vary values");
+  return cmd;
+}
+
+/// Runs one subcommand; every failure becomes one line on stderr and the one exit status of
+/// lincov/scenario/exit_status.h.
+int Guarded(const std::function<int()>& command, const std::string& config_path) {
+  try {
+    return command();
+  } catch (const UsageError& e) {
+    std::fprintf(stderr, "lincov: %s\n", OneLine(e.what()).c_str());
+    return kExitBadInput;
+  } catch (...) {
+    const Failure f = DescribeFailure(std::current_exception(), g_interrupted.load(), config_path);
+    std::fprintf(stderr, "lincov: %s\n", f.message.c_str());
+    return f.status;
+  }
+}
+
+}  // namespace
+
 int RunCli(int argc, char** argv) {
   CLI::App app{
       "lincov: linear covariance analysis of spacecraft midcourse guidance (McLean & Cicolani "
-      "1965 lunar return, FTA vs FLS).\nExit status: 0 ok, 1 numerical failure, 2 bad input, "
-      "130 interrupted."};
+      "1965 lunar return, FTA vs FLS; Levine 1963 circumlunar; Hamer & Johnson 1972 Mars "
+      "approach).\nExit status: 0 ok, 1 numerical failure, 2 bad input, 130 interrupted."};
   app.set_version_flag("--version", std::string(kVersion));
   app.require_subcommand(1);
   // One Options per subcommand: CLI11 writes an option's default into its variable when the
   // option is defined, so two subcommands sharing a variable (run's -o "report", sweep's -o
   // "sweep") would leave the last definition's default for both.
   Options ot, orun, oval, osw;
-  const std::string set_help =
-      "Override a config value by its YAML path, validated like the file; repeatable (e.g. "
-      "errors.cutoff_sigma_mps=0.05, schedule.corrections[2].time_h=53, cases[0].k_sigma=2)";
-  const std::string threads_help = "Worker threads (results do not depend on it)";
-
-  auto* traj =
-      app.add_subcommand("trajectory", "Target the reference trajectory, print its summary");
-  traj->add_option("config", ot.config, "Scenario YAML file (e.g. configs/mclean1966.yaml)")
-      ->required()
-      ->check(CLI::ExistingFile);
-  traj->add_option("--json", ot.json, "Also write the reference summary as JSON to FILE");
-  traj->add_option("--oem", ot.oem, "Also write the reference as a CCSDS OEM 2.0 (KVN) file");
-  traj->add_option("--oem-step", ot.oem_step_s, "OEM state spacing, s (1 to 86400)")
-      ->default_val(600.0)
-      ->check(CLI::Range(1.0, 86400.0));
-  traj->add_option("--set", ot.set, set_help);
-
-  auto* run = app.add_subcommand(
-      "run", "Run every case with FTA and FLS guidance and write the report directory");
-  run->add_option("config", orun.config, "Scenario YAML file (e.g. configs/mclean1966.yaml)")
-      ->required()
-      ->check(CLI::ExistingFile);
-  run->add_option("-o,--output", orun.out_dir,
-                  "Report directory (tables, figures, index.html); replaced atomically")
-      ->default_val("report");
-  run->add_option("--format", orun.formats,
-                  "Table files to write, comma list of md, csv, tex, json (figures and "
-                  "index.html are always written)")
-      ->default_val(kAllFormats);
-  run->add_option("--seed", orun.seed,
-                  "Seed of the entry-phase Monte Carlo (overrides entry.seed; default: the "
-                  "config's, 1965 in the shipped one)");
-  run->add_option("--threads", orun.threads, threads_help + ", 1 to 256")
-      ->default_val(1)
-      ->check(CLI::Range(1, 256));
-  run->add_option("--set", orun.set, set_help);
-  run->add_option("--json", orun.json, "Also write results.json to FILE");
-  run->add_option("--compare", orun.compare,
-                  "Second scenario to compare with (e.g. configs/mclean1966_revised.yaml): adds "
-                  "the schedule comparison table; --set and --seed apply to both")
-      ->check(CLI::ExistingFile);
-
-  run->add_option("--oem", orun.oem,
-                  "Also write the reference with the W and P covariances after each correction "
-                  "of one case and law as a CCSDS OEM 2.0 (KVN) file (km^2, km^2/s, km^2/s^2)");
-  run->add_option("--oem-case", orun.oem_case, "Case of the --oem covariances")->default_val("1b");
-  run->add_option("--oem-law", orun.oem_law, "Guidance law of the --oem covariances: fta or fls")
-      ->default_val("fls")
-      ->check(CLI::IsMember({"fta", "fls"}));
-  run->add_option("--oem-step", orun.oem_step_s, "OEM state spacing, s (1 to 86400)")
-      ->default_val(600.0)
-      ->check(CLI::Range(1.0, 86400.0));
-
-  auto* validate = app.add_subcommand(
-      "validate",
-      "Monte Carlo of the whole nonlinear flight (true trajectory, onboard filter, App. B "
-      "correction errors, entry) against the linear results of one case");
-  validate->add_option("config", oval.config, "Scenario YAML file (e.g. configs/mclean1966.yaml)")
-      ->required()
-      ->check(CLI::ExistingFile);
-  validate->add_option("--case", oval.case_id, "Case id")->default_val("1b");
-  validate->add_option("--samples", oval.samples, "Number of sampled flights, 2 to 1000000")
-      ->default_val(2000)
-      ->check(CLI::Range(2, 1000000));
-  validate->add_option("--seed", oval.seed, "Seed of the per-sample random streams (default 1)");
-  validate->add_option("--threads", oval.threads, threads_help + ", 1 to 256")
-      ->default_val(1)
-      ->check(CLI::Range(1, 256));
-  validate->add_option("--json", oval.json, "Also write the comparison as JSON to FILE");
-  validate->add_option("--set", oval.set, set_help);
-
-  auto* sweep = app.add_subcommand(
-      "sweep",
-      "Run the scenario over a grid of config values (trade study) and write a table "
-      "and figures");
-  sweep->add_option("config", osw.config, "Scenario YAML file (e.g. configs/mclean1966.yaml)")
-      ->required()
-      ->check(CLI::ExistingFile);
-  sweep
-      ->add_option("--vary", osw.vary,
-                   "KEY=V1,V2,... or KEY=START:STOP:STEP (STOP included), KEY a YAML path as "
-                   "for --set; repeatable: the grid is the cartesian product, the first --vary "
-                   "slowest")
-      ->required();
-  sweep->add_option("-o,--output", osw.out_dir, "Sweep directory (replaced atomically)")
-      ->default_val("sweep");
-  sweep->add_option("--format", osw.formats, "Table files, comma list of md, csv, tex, json")
-      ->default_val(kAllFormats);
-  const int hw = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  sweep
-      ->add_option("--threads", osw.threads,
-                   fmt::format("{}, 1 to 256 (default: the number of CPUs)", threads_help))
-      ->default_val(hw)
-      ->check(CLI::Range(1, 256));
-  sweep->add_option("--case", osw.case_id,
-                    "Case shown in detail (total and final correction, perigee-altitude error); "
-                    "default 1b, or the first case if there is no 1b");
-  sweep->add_option("--seed", osw.seed,
-                    "Seed of the entry-phase Monte Carlo (overrides entry.seed)");
-  sweep->add_option("--set", osw.set, set_help + "; applied before the --vary values");
-
+  CLI::App* traj = AddTrajectoryCommand(app, ot);
+  CLI::App* run = AddRunCommand(app, orun);
+  CLI::App* validate = AddValidateCommand(app, oval);
+  AddSweepCommand(app, osw);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
-    std::string what = e.what();
-    for (char& ch : what) ch = ch == '\n' ? ' ' : ch;
-    std::fprintf(stderr, "lincov: %s (see lincov --help)\n", what.c_str());
+    std::fprintf(stderr, "lincov: %s (see lincov --help)\n", OneLine(e.what()).c_str());
     return kExitBadInput;
   }
-
-  try {
-    if (traj->parsed()) return DoTrajectory(ot);
-    if (run->parsed()) return DoRun(orun);
-    if (validate->parsed()) return DoValidate(oval);
-    return DoSweep(osw);
-  } catch (const Interrupted&) {
-    std::fputs("lincov: interrupted; no report written\n", stderr);
-    return kExitInterrupted;
-  } catch (const ConfigError& e) {
-    std::fprintf(stderr, "lincov: %s\n", e.what());
-    return kExitBadInput;
-  } catch (const UsageError& e) {
-    std::fprintf(stderr, "lincov: %s\n", e.what());
-    return kExitBadInput;
-  } catch (const std::invalid_argument& e) {
-    const Options& o = traj->parsed() ? ot : run->parsed() ? orun : validate->parsed() ? oval : osw;
-    std::fprintf(stderr, "lincov: %s: %s\n", o.config.c_str(), e.what());
-    return kExitBadInput;
-  } catch (const reports::GnuplotError& e) {
-    if (g_interrupted.load()) {
-      std::fputs("lincov: interrupted; no report written\n", stderr);
-      return kExitInterrupted;
-    }
-    std::fprintf(stderr, "lincov: drawing a figure failed: %s\n", e.what());
-    return kExitNumerical;
-  } catch (const fs::filesystem_error& e) {
-    std::fprintf(stderr, "lincov: writing failed: %s\n", e.what());
-    return kExitNumerical;
-  } catch (const std::exception& e) {
-    if (g_interrupted.load()) {
-      std::fputs("lincov: interrupted; no report written\n", stderr);
-      return kExitInterrupted;
-    }
-    std::fprintf(stderr, "lincov: numerical failure: %s\n", e.what());
-    return kExitNumerical;
-  }
+  if (traj->parsed()) return Guarded([&] { return DoTrajectory(ot); }, ot.config);
+  if (run->parsed()) return Guarded([&] { return DoRun(orun); }, orun.config);
+  if (validate->parsed()) return Guarded([&] { return DoValidate(oval); }, oval.config);
+  return Guarded([&] { return DoSweep(osw); }, osw.config);
 }
 
 }  // namespace lincov

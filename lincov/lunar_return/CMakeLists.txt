@@ -10,6 +10,7 @@ add_library(lincov_lunar_return STATIC
   oem_export.cc
   results_json.cc
   lunar_return_report.cc
+  lunar_return_kind.cc
 )
 add_library(lincov::lunar_return ALIAS lincov_lunar_return)
 target_link_libraries(lincov_lunar_return PUBLIC lincov::engine lincov::scenario lincov::config lincov::reports yaml-cpp fmt::fmt

@@ -9,8 +9,8 @@
 #include <sstream>
 #include <utility>
 
-#include "lincov/sampling/parallel_for.h"
 #include "lincov/lunar_return/results_json.h"
+#include "lincov/sampling/parallel_for.h"
 #include "models/constants.h"
 #include "models/time_scales.h"
 #include "reports/atomic_file.h"
@@ -715,13 +715,19 @@ reports::HtmlReport LunarReturnHtml(const LunarReturnScenario& scenario,
 std::string ReportResultsJson(const LunarReturnScenario& scenario,
                               const LunarReturnResults& results,
                               const std::optional<ScheduleComparison>& comparison) {
+  return DumpJson(ReportResultsDocument(scenario, results, comparison));
+}
+
+nlohmann::json ReportResultsDocument(const LunarReturnScenario& scenario,
+                                     const LunarReturnResults& results,
+                                     const std::optional<ScheduleComparison>& comparison) {
   nlohmann::json j = ResultsJson(scenario, results);
   if (comparison && comparison->scenario != nullptr && comparison->results != nullptr) {
     j["comparison"] = {{"label", comparison->compared_label},
                        {"config", comparison->scenario->config.source_path},
                        {"results", ResultsJson(*comparison->scenario, *comparison->results)}};
   }
-  return DumpJson(j);
+  return j;
 }
 
 ScenarioReport LunarReturnReport(const LunarReturnScenario& scenario,

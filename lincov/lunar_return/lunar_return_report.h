@@ -22,6 +22,7 @@
 //   WriteLunarReturnReport("report", scenario, res, opt);
 #include <atomic>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -126,6 +127,11 @@ reports::HtmlReport LunarReturnHtml(const LunarReturnScenario& scenario,
 std::string ReportResultsJson(const LunarReturnScenario& scenario,
                               const LunarReturnResults& results,
                               const std::optional<ScheduleComparison>& comparison);
+
+/// The document of ReportResultsJson.
+nlohmann::json ReportResultsDocument(const LunarReturnScenario& scenario,
+                                     const LunarReturnResults& results,
+                                     const std::optional<ScheduleComparison>& comparison);
 
 /// Everything of the report directory in memory: tables, figures, results.json, index.html.
 ScenarioReport LunarReturnReport(const LunarReturnScenario& scenario,

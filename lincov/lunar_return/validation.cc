@@ -22,8 +22,8 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "lincov/lunar_return/config_loader.h"
 #include "lincov/engine/guidance_law.h"
+#include "lincov/lunar_return/config_loader.h"
 #include "lincov/sampling/parallel_for.h"
 #include "lincov/sampling/progress_bar.h"
 #include "lincov/sampling/psd_check.h"
@@ -41,11 +41,6 @@ constexpr double kKmsToMps = 1e3;
 /// Distinguishes this Monte Carlo's streams from other Monte Carlos run with the same seed
 /// (ASCII "VALI").
 constexpr std::uint32_t kStreamTag = 0x56414c49u;
-/// Exit statuses of RunValidateCommand (lincov/main.cc's convention; 130 = 128 + SIGINT).
-constexpr int kExitOk = 0;
-constexpr int kExitNumerical = 1;
-constexpr int kExitBadInput = 2;
-constexpr int kExitCancelled = 130;
 /// Relative round-off allowed below zero in the eigenvalues of P0 / S_M before they count as
 /// not PSD (the eigen-solver's resolution is ~1e-15 of the largest; 1e-12 leaves margin).
 constexpr double kPsdTolerance = 1e-12;
@@ -547,43 +542,6 @@ std::string ValidationTable(const ValidationReport& r) {
         100.0 * f.rel_diff, f.within ? "ok" : "DIFFERS");
   }
   return o.str();
-}
-
-int RunValidateCommand(const std::string& config, const std::vector<std::string>& overrides,
-                       const ValidationOptions& options, const std::string& json_path) {
-  try {
-    ScenarioConfig cfg = LoadScenarioConfig(config, overrides);
-    // Only the requested case: the linear run then costs one case, not the whole table.
-    std::vector<CaseConfig> keep;
-    for (const CaseConfig& cs : cfg.cases) {
-      if (cs.id == options.case_id) keep.push_back(cs);
-    }
-    if (keep.empty()) {
-      std::string known;
-      for (const CaseConfig& cs : cfg.cases) known += (known.empty() ? "" : ", ") + cs.id;
-      std::fprintf(stderr, "lincov: %s: unknown case '%s' (the config has: %s)\n", config.c_str(),
-                   options.case_id.c_str(), known.c_str());
-      return kExitBadInput;
-    }
-    cfg.cases = keep;
-    const LunarReturnScenario scenario = BuildLunarReturn(cfg);
-    const ValidationReport rep = RunValidation(scenario, options);
-    std::cout << ValidationTable(rep) << std::flush;
-    if (!json_path.empty()) {
-      reports::WriteFileAtomically(std::filesystem::path(json_path),
-                                   ValidationJson(rep).dump(2) + "\n");
-    }
-    return rep.cancelled ? kExitCancelled : kExitOk;
-  } catch (const ConfigError& e) {
-    std::fprintf(stderr, "lincov: %s\n", e.what());
-    return kExitBadInput;
-  } catch (const std::invalid_argument& e) {
-    std::fprintf(stderr, "lincov: %s: %s\n", config.c_str(), e.what());
-    return kExitBadInput;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "lincov: numerical failure: %s\n", e.what());
-    return kExitNumerical;
-  }
 }
 
 }  // namespace lincov

@@ -204,12 +204,4 @@ nlohmann::json ValidationJson(const ValidationReport& report);
 /// verdict ("ok" or "DIFFERS"), with a header line (case, samples, seed, failures, wall time).
 std::string ValidationTable(const ValidationReport& report);
 
-/// `lincov validate CONFIG [--case ID] [--samples N] [--seed S] [--threads N] [--json FILE]`:
-/// loads CONFIG with the --set overrides, keeps only the requested case, runs the validation,
-/// prints ValidationTable on stdout and writes ValidationJson to json_path (if not empty).
-/// Returns the exit status: 0 ok (also when figures differ: the table says so), 1 numerical
-/// failure, 2 bad input (config, unknown case), 130 cancelled (after printing the partial table).
-int RunValidateCommand(const std::string& config, const std::vector<std::string>& overrides,
-                       const ValidationOptions& options, const std::string& json_path);
-
 }  // namespace lincov

@@ -22,7 +22,6 @@ struct Failure {
 /// Classifies the exception `error`. `interrupted` (the cancel flag) wins over every error but
 /// bad input found before any work: an error thrown after Ctrl-C is a consequence of it.
 /// `config_path` names the file in messages of a std::invalid_argument that does not name it.
-Failure DescribeFailure(std::exception_ptr error, bool interrupted,
-                        const std::string& config_path);
+Failure DescribeFailure(std::exception_ptr error, bool interrupted, const std::string& config_path);
 
 }  // namespace lincov

@@ -44,8 +44,8 @@ void CheckCancel(const std::atomic<bool>* cancel);
 struct ScenarioReport {
   std::string title;  ///< when non-empty, tables.md starts with "# title" and a blank line
   std::vector<reports::Table> tables;
-  std::vector<reports::Figure> figures;  ///< written as figures/NAME.svg
-  std::string results_json;              ///< text of results.json (written when formats.json)
+  std::vector<reports::Figure> figures;   ///< written as figures/NAME.svg
+  std::string results_json;               ///< text of results.json (written when formats.json)
   std::optional<std::string> index_html;  ///< rendered index.html, if the scenario has one
   /// When true, a machine without gnuplot gets the report without figures and a warning on
   /// stderr; when false, it is an error (reports::GnuplotError).

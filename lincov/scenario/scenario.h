@@ -41,10 +41,10 @@ using ProgressCallback =
 
 /// How a run may use the machine and how it is stopped. Results never depend on `threads`.
 struct RunContext {
-  int threads{1};                           ///< worker threads, >= 1
+  int threads{1};                            ///< worker threads, >= 1
   const std::atomic<bool>* cancel{nullptr};  ///< set by SIGINT / KeyboardInterrupt
-  ProgressCallback progress;                ///< optional
-  bool progress_bar{false};                 ///< draw a progress bar on stderr
+  ProgressCallback progress;                 ///< optional
+  bool progress_bar{false};                  ///< draw a progress bar on stderr
 };
 
 /// The run options beyond the config that only some scenarios take.
@@ -59,10 +59,10 @@ std::string_view RunOptionName(RunOption option);
 
 /// What `--oem` asks for (lunar return).
 struct OemRequest {
-  std::string path;         ///< empty: none
+  std::string path;  ///< empty: none
   std::string case_id{"1b"};
-  std::string law{"fls"};   ///< "fta" or "fls"
-  double step_s{600.0};     ///< state spacing, s
+  std::string law{"fls"};  ///< "fta" or "fls"
+  double step_s{600.0};    ///< state spacing, s
 };
 
 /// Everything a run is asked to do.

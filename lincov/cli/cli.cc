@@ -275,7 +275,12 @@ void AddConfigArgument(CLI::App* cmd, Options& o) {
       ->check(CLI::ExistingFile);
 }
 
-void AddThreads(CLI::App* cmd, Options& o, int default_threads, const std::string& note) {
+/// The machine's cores: the default thread count (results never depend on it).
+int MachineCores() { return static_cast<int>(std::max(1u, std::thread::hardware_concurrency())); }
+
+void AddThreads(CLI::App* cmd, Options& o) {
+  const int default_threads = MachineCores();
+  const std::string note = " (default: the number of CPUs)";
   cmd->add_option("--threads", o.threads,
                   fmt::format("{}, 1 to {}{}", kThreadsHelp, kMaxThreads, note))
       ->default_val(default_threads)
@@ -315,7 +320,7 @@ CLI::App* AddRunCommand(CLI::App& app, Options& o) {
   cmd->add_option("--seed", o.seed,
                   "Seed of the scenario's Monte Carlo (lunar return: entry.seed, 1965 in the "
                   "shipped config; circumlunar: monte_carlo.seed); default: the config's");
-  AddThreads(cmd, o, 1, "");
+  AddThreads(cmd, o);
   cmd->add_option("--set", o.set, kSetHelp);
   cmd->add_option("--json", o.json, "Also write results.json to FILE");
   cmd->add_option("--compare", o.compare,
@@ -346,7 +351,7 @@ CLI::App* AddValidateCommand(CLI::App& app, Options& o) {
       ->default_val(kDefaultValidationSamples)
       ->check(CLI::Range(kMinSamples, kMaxSamples));
   cmd->add_option("--seed", o.seed, "Seed of the per-sample random streams (default 1)");
-  AddThreads(cmd, o, 1, "");
+  AddThreads(cmd, o);
   cmd->add_option("--json", o.json, "Also write the comparison as JSON to FILE");
   cmd->add_option("--set", o.set, kSetHelp);
   return cmd;
@@ -367,8 +372,7 @@ CLI::App* AddSweepCommand(CLI::App& app, Options& o) {
       ->default_val("sweep");
   cmd->add_option("--format", o.formats, "Table files, comma list of md, csv, tex, json")
       ->default_val(kAllFormats);
-  const int hw = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  AddThreads(cmd, o, hw, " (default: the number of CPUs)");
+  AddThreads(cmd, o);
   cmd->add_option("--case", o.case_id,
                   "Case shown in detail (total and final correction, perigee-altitude error); "
                   "default 1b, or the first case if there is no 1b");

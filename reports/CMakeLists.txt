@@ -6,6 +6,7 @@ add_library(lincov_reports STATIC
   figure.cc
   html_report.cc
   oem.cc
+  oem_reader.cc
 )
 add_library(lincov::reports ALIAS lincov_reports)
 target_include_directories(lincov_reports PUBLIC ${PROJECT_SOURCE_DIR})

@@ -1,9 +1,10 @@
 #pragma once
 // CCSDS Orbit Ephemeris Message (OEM), version 2.0, in Keyword = Value Notation (KVN):
-// a writer and a parser. Reference: CCSDS 502.0-B-2, Orbit Data Messages (2009), section 5
-// (OEM) and its KVN syntax rules. Section and table numbers cited below ("502.0 5.2.5.4") are
-// those of 502.0-B-3 (2023), whose rules are the same as B-2's for everything used here
-// (OEM 5.2.2-5.2.5; lines, KVN, values, time formats and comments 7.3-7.8).
+// the message types and the writer (the parser is in reports/oem_reader.h). Reference: CCSDS
+// 502.0-B-2, Orbit Data Messages (2009), section 5 (OEM) and its KVN syntax rules. Section and
+// table numbers cited below ("502.0 5.2.5.4") are those of 502.0-B-3 (2023), whose rules are
+// the same as B-2's for everything used here (OEM 5.2.2-5.2.5; lines, KVN, values, time
+// formats and comments 7.3-7.8).
 // GMAT, Orekit and STK read this format.
 //
 // The types are plain values with no physics: states in km and km/s, covariances in km²,
@@ -62,7 +63,7 @@
 //   seg.states.push_back({"1969-07-22T04:55:42.000000", x, y, z, vx, vy, vz});
 //   seg.covariances.push_back({seg.start_time, "", PackLowerTriangle(W), "W at injection"});
 //   std::string text = WriteOemKvn(oem);
-//   Oem back = ParseOemKvn(text);                 // same values, bit for bit
+//   Oem back = ParseOemKvn(text);                 // oem_reader.h: same values, bit for bit
 #include <Eigen/Core>
 
 #include <array>
@@ -136,21 +137,6 @@ struct Oem {
 /// differ (502.0 5.2.4.5), or a line would be longer than the 254 characters 502.0 allows.
 /// The time order of states and covariances is the caller's responsibility (not checked).
 std::string WriteOemKvn(const Oem& oem);
-
-/// Parses OEM KVN text (versions 1.0 and 2.0): blank lines anywhere, COMMENT lines in the
-/// header, in metadata, before the ephemeris lines and in the covariance section, "KEY =
-/// VALUE" with any blanks around '=', CR LF line ends, ephemeris lines with 6 or 9 numbers,
-/// several covariance matrices per section (one section per segment is standard; more are
-/// accepted and appended), covariance values in any line layout as long as each matrix has 21.
-/// Keyword order within a block, time order and a common TIME_SYSTEM are not enforced.
-/// Values are kept as written (trimmed); epochs are checked for format only.
-/// Throws std::runtime_error "OEM line N: ..." on malformed input, among others: first line
-/// not CCSDS_OEM_VERS or an unsupported version; unknown or repeated keyword in the header,
-/// metadata or covariance section; missing mandatory keyword; META_START without META_STOP;
-/// an ephemeris line with a bad epoch or not 6 or 9 numbers; a malformed number; a COMMENT
-/// between ephemeris lines; a covariance matrix without EPOCH or with != 21 values; a
-/// missing COVARIANCE_STOP; a segment without ephemeris lines; no segment at all.
-Oem ParseOemKvn(const std::string& text);
 
 /// True if `epoch` has a 502.0 time format (7.5.10):
 /// "YYYY-MM-DDThh:mm:ss[.d...][Z]" or "YYYY-DDDThh:mm:ss[.d...][Z]", fields in range

@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "reports/oem.h"
+#include "reports/oem_reader.h"
 
 extern char** environ;
 

@@ -5,6 +5,7 @@
 #include "lincov/lunar_return/lunar_return_run.h"
 #include "models/time_scales.h"
 #include "reports/oem.h"
+#include "reports/oem_reader.h"
 #include "tests/lincov/lunar_return/scenario_fixture.h"
 #include "tests/test_util.h"
 

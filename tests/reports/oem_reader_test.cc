@@ -1,0 +1,382 @@
+// Tests of reports/oem_reader (the CCSDS OEM KVN parser). Oracles, none sharing code with
+// oem_reader.cc:
+// - hand-written sample messages in the style of the standard's annex examples, parsed and
+//   compared with the values typed in the test;
+// - malformed messages, whose error line numbers are counted by hand.
+// All numerical comparisons are exact (no tolerance): the parser (std::from_chars) and the
+// compiler both round a decimal literal to the nearest double, so a parsed "1.5e-04" equals the
+// literal 1.5e-04 exactly. Write -> parse round trips are in oem_test.cc.
+#include "reports/oem_reader.h"
+
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstddef>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "reports/oem.h"
+#include "tests/reports/oem_test_util.h"
+
+namespace lincov::reports {
+namespace {
+
+using oem_test::ExpectSameMessage;
+using oem_test::ExpectSameState;
+using oem_test::SameBits;
+
+// ---------------------------------------------------------------------------------------
+// A sample in the style of the annex examples of CCSDS 502.0 (hand-written values): header
+// comments, aligned "KEY = value" with extra blanks, all optional metadata, data comments,
+// a covariance section with three matrices (section comment, per-matrix comment, blank
+// lines, COV_REF_FRAME on two), a second segment with accelerations and a day-of-year epoch.
+constexpr const char* kSample = R"(CCSDS_OEM_VERS = 2.0
+COMMENT  Sample message in the layout of the CCSDS 502.0 annex examples.
+COMMENT  Values are invented for the parser test.
+CREATION_DATE = 2024-202T12:00:00Z
+ORIGINATOR    = LINCOV SAMPLE
+
+META_START
+COMMENT Segment 1: coast before the maneuver
+OBJECT_NAME          = LUNAR RETURN PROBE
+OBJECT_ID            = 2024-999A
+CENTER_NAME          = EARTH
+REF_FRAME            = EME2000
+TIME_SYSTEM          = UTC
+START_TIME           = 2024-07-20T12:00:00.000
+USEABLE_START_TIME   = 2024-07-20T12:10:00.000
+USEABLE_STOP_TIME    = 2024-07-20T12:50:00.000
+STOP_TIME            = 2024-07-20T13:00:00.000
+INTERPOLATION        = HERMITE
+INTERPOLATION_DEGREE = 7
+META_STOP
+
+COMMENT This ephemeris was produced for the parser test only. Its accuracy
+COMMENT is not stated.
+2024-07-20T12:00:00.000  -361234.567  120345.678  45678.9012  -0.123456  -0.987654  -0.345678
+2024-07-20T12:30:00.000  -361456.789  118567.891  45056.7890  -0.123789  -0.988012  -0.345901
+2024-07-20T13:00:00.000  -361679.012  116789.012  44434.5678  -0.124122  -0.988370  -0.346124
+
+COVARIANCE_START
+COMMENT Navigation solutions at the start and the end of the segment
+EPOCH = 2024-07-20T12:00:00.000
+COV_REF_FRAME = EME2000
+ 2.5000000e-01
+ 1.2000000e-02  3.6000000e-01
+-7.5000000e-03 -2.1000000e-02  4.9000000e-01
+ 1.1000000e-06  2.2000000e-06 -3.3000000e-06  4.0000000e-09
+-4.4000000e-06  5.5000000e-06  6.6000000e-06  1.0000000e-10  9.0000000e-09
+ 7.7000000e-06 -8.8000000e-06  9.9000000e-06 -2.0000000e-10  3.0000000e-10  1.6000000e-08
+
+EPOCH = 2024-07-20T12:30:00.000
+ 1.0 2.0 3.0 4.0 5.0 6.0 7.0
+ 8.0 9.0 10.0 11.0 12.0 13.0 14.0
+ 15.0 16.0 17.0 18.0 19.0 20.0 21.0
+COMMENT Propagated, in the radial-transverse-normal frame
+EPOCH          =  2024-07-20T13:00:00.000
+COV_REF_FRAME  =  RTN
++1.0E+00
+0.0 1.0E+00
+0.0 0.0 1.0E+00
+0.0 0.0 0.0 1.0E-06
+0.0 0.0 0.0 0.0 1.0E-06
+0.0 0.0 0.0 0.0 0.0 1.0E-06
+COVARIANCE_STOP
+
+META_START
+COMMENT Segment 2: after the maneuver, with accelerations
+OBJECT_NAME = LUNAR RETURN PROBE
+OBJECT_ID = 2024-999A
+CENTER_NAME = EARTH
+REF_FRAME = EME2000
+TIME_SYSTEM = UTC
+START_TIME = 2024-07-20T13:00:00.000
+STOP_TIME = 2024-202T13:30:00Z
+META_STOP
+2024-07-20T13:00:00.000 -361679.012 116789.012 44434.5678 -0.125 -0.99 -0.35 1.0e-6 -2.0e-6 3.0E-07
+2024-202T13:30:00Z -361904.012 115007.012 43804.5678 -0.125 -0.99 -0.35 1.0e-6 -2.0e-6 3.0E-07
+)";
+
+TEST(OemTest, ParsesSampleInTheStandardsStyle) {
+  const Oem oem = ParseOemKvn(kSample);
+  EXPECT_EQ(oem.originator, "LINCOV SAMPLE");
+  EXPECT_EQ(oem.creation_date, "2024-202T12:00:00Z");
+  EXPECT_EQ(oem.comments, (std::vector<std::string>{
+                              "Sample message in the layout of the CCSDS 502.0 annex examples.",
+                              "Values are invented for the parser test."}));
+  ASSERT_EQ(oem.segments.size(), 2u);
+
+  const OemSegment& s1 = oem.segments[0];
+  EXPECT_EQ(s1.object_name, "LUNAR RETURN PROBE");
+  EXPECT_EQ(s1.object_id, "2024-999A");
+  EXPECT_EQ(s1.center_name, "EARTH");
+  EXPECT_EQ(s1.ref_frame, "EME2000");
+  EXPECT_EQ(s1.time_system, "UTC");
+  EXPECT_EQ(s1.start_time, "2024-07-20T12:00:00.000");
+  EXPECT_EQ(s1.useable_start_time, "2024-07-20T12:10:00.000");
+  EXPECT_EQ(s1.useable_stop_time, "2024-07-20T12:50:00.000");
+  EXPECT_EQ(s1.stop_time, "2024-07-20T13:00:00.000");
+  EXPECT_EQ(s1.ref_frame_epoch, "");
+  EXPECT_EQ(s1.interpolation, "HERMITE");
+  EXPECT_EQ(s1.interpolation_degree, std::optional<int>(7));
+  EXPECT_EQ(s1.comments, std::vector<std::string>{"Segment 1: coast before the maneuver"});
+  EXPECT_EQ(
+      s1.data_comments,
+      (std::vector<std::string>{
+          "This ephemeris was produced for the parser test only. Its accuracy", "is not stated."}));
+  ASSERT_EQ(s1.states.size(), 3u);
+  ExpectSameState(s1.states[0], {"2024-07-20T12:00:00.000", -361234.567, 120345.678, 45678.9012,
+                                 -0.123456, -0.987654, -0.345678});
+  ExpectSameState(s1.states[2], {"2024-07-20T13:00:00.000", -361679.012, 116789.012, 44434.5678,
+                                 -0.124122, -0.988370, -0.346124});
+
+  ASSERT_EQ(s1.covariances.size(), 3u);
+  const OemCovariance& c1 = s1.covariances[0];
+  EXPECT_EQ(c1.epoch, "2024-07-20T12:00:00.000");
+  EXPECT_EQ(c1.ref_frame, "EME2000");
+  EXPECT_EQ(c1.comment, "Navigation solutions at the start and the end of the segment");
+  const std::array<double, 21> c1_lower = {
+      2.5e-01,                                                    // row 1
+      1.2e-02,  3.6e-01,                                          // row 2
+      -7.5e-03, -2.1e-02, 4.9e-01,                                // row 3
+      1.1e-06,  2.2e-06,  -3.3e-06, 4.0e-09,                      // row 4
+      -4.4e-06, 5.5e-06,  6.6e-06,  1.0e-10,  9.0e-09,            // row 5
+      7.7e-06,  -8.8e-06, 9.9e-06,  -2.0e-10, 3.0e-10, 1.6e-08};  // row 6
+  for (std::size_t k = 0; k < 21; ++k) EXPECT_TRUE(SameBits(c1.lower[k], c1_lower[k])) << k;
+
+  // Second matrix: 21 values in a non-standard layout (7 a line), no frame, no comment.
+  const OemCovariance& c2 = s1.covariances[1];
+  EXPECT_EQ(c2.epoch, "2024-07-20T12:30:00.000");
+  EXPECT_EQ(c2.ref_frame, "");
+  EXPECT_EQ(c2.comment, "");
+  for (std::size_t k = 0; k < 21; ++k) EXPECT_EQ(c2.lower[k], static_cast<double>(k + 1)) << k;
+
+  const OemCovariance& c3 = s1.covariances[2];
+  EXPECT_EQ(c3.epoch, "2024-07-20T13:00:00.000");
+  EXPECT_EQ(c3.ref_frame, "RTN");
+  EXPECT_EQ(c3.comment, "Propagated, in the radial-transverse-normal frame");
+  const Eigen::Matrix<double, 6, 6> m3 = UnpackLowerTriangle(c3.lower);
+  Eigen::Matrix<double, 6, 6> expected3 = Eigen::Matrix<double, 6, 6>::Zero();
+  expected3.diagonal() << 1.0, 1.0, 1.0, 1e-6, 1e-6, 1e-6;
+  EXPECT_EQ(m3, expected3);
+
+  const OemSegment& s2 = oem.segments[1];
+  EXPECT_EQ(s2.comments,
+            std::vector<std::string>{"Segment 2: after the maneuver, with accelerations"});
+  EXPECT_EQ(s2.stop_time, "2024-202T13:30:00Z");
+  EXPECT_TRUE(s2.data_comments.empty());
+  EXPECT_TRUE(s2.covariances.empty());
+  ASSERT_EQ(s2.states.size(), 2u);
+  OemEpochState last{
+      "2024-202T13:30:00Z", -361904.012, 115007.012, 43804.5678, -0.125, -0.99, -0.35};
+  last.acceleration = std::array<double, 3>{1.0e-6, -2.0e-6, 3.0e-7};
+  ExpectSameState(s2.states[1], last);
+
+  // What was parsed can be written and parsed again without change.
+  ExpectSameMessage(ParseOemKvn(WriteOemKvn(oem)), oem);
+}
+
+TEST(OemTest, ToleratesCrLfTabsAndLeadingBlankLines) {
+  const std::string text =
+      "\r\n\r\nCCSDS_OEM_VERS=1.0\r\n"
+      "CREATION_DATE=2024-01-01T00:00:00\r\n"
+      "ORIGINATOR=\tX Y\t\r\n"
+      "META_START\r\n"
+      "OBJECT_NAME=A\r\nOBJECT_ID=B\r\nCENTER_NAME=EARTH\r\nREF_FRAME=GCRF\r\n"
+      "TIME_SYSTEM=TDB\r\nSTART_TIME=2024-01-01T00:00:00\r\nSTOP_TIME=2024-01-01T00:00:00\r\n"
+      "META_STOP\r\n"
+      "2024-01-01T00:00:00\t1.5\t-2\t3e3\t+4.0\t5.\t.5";  // no final line end
+  const Oem oem = ParseOemKvn(text);
+  EXPECT_EQ(oem.originator, "X Y");
+  ASSERT_EQ(oem.segments.size(), 1u);
+  ASSERT_EQ(oem.segments[0].states.size(), 1u);
+  ExpectSameState(oem.segments[0].states[0],
+                  {"2024-01-01T00:00:00", 1.5, -2.0, 3000.0, 4.0, 5.0, 0.5});
+}
+
+// ---------------------------------------------------------------------------------------
+// Parser errors. The message (or the empty string if nothing was thrown).
+std::string ParseError(const std::string& text) {
+  try {
+    ParseOemKvn(text);
+  } catch (const std::runtime_error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+// Lines 1-4.
+const std::string kHeader =
+    "CCSDS_OEM_VERS = 2.0\n"
+    "CREATION_DATE = 2024-03-01T12:00:00\n"
+    "ORIGINATOR = TEST\n"
+    "\n";
+// Lines 5-12 after kHeader (META_START ... STOP_TIME, no META_STOP).
+const std::string kMetaOpen =
+    "META_START\n"
+    "OBJECT_NAME = X\n"
+    "OBJECT_ID = 2024-999A\n"
+    "CENTER_NAME = EARTH\n"
+    "REF_FRAME = EME2000\n"
+    "TIME_SYSTEM = TDB\n"
+    "START_TIME = 2024-01-01T00:00:00\n"
+    "STOP_TIME = 2024-01-01T00:01:00\n";
+// Lines 13-15: META_STOP and two states.
+const std::string kMetaStopAndStates =
+    "META_STOP\n"
+    "2024-01-01T00:00:00 1 2 3 4 5 6\n"
+    "2024-01-01T00:01:00 1 2 3 4 5 6\n";
+// Lines 16-17; then six rows of the identity (lines 18-23) and COVARIANCE_STOP (line 24).
+const std::string kCovarianceOpen =
+    "COVARIANCE_START\n"
+    "EPOCH = 2024-01-01T00:00:00\n";
+const std::string kIdentityRows = "1\n0 1\n0 0 1\n0 0 0 1\n0 0 0 0 1\n0 0 0 0 0 1\n";
+
+#define EXPECT_PARSE_ERROR(text, line, fragment)                                            \
+  do {                                                                                      \
+    const std::string message = ParseError(text);                                           \
+    EXPECT_NE(message.find("OEM line " #line ": "), std::string::npos)                      \
+        << "message: '" << message << "'";                                                  \
+    EXPECT_NE(message.find(fragment), std::string::npos) << "message: '" << message << "'"; \
+  } while (false)
+
+TEST(OemParseErrorTest, TheValidBaseParses) {
+  // The pieces below assemble a valid message; each error test breaks one thing.
+  const Oem oem = ParseOemKvn(kHeader + kMetaOpen + kMetaStopAndStates + kCovarianceOpen +
+                              kIdentityRows + "COVARIANCE_STOP\n");
+  ASSERT_EQ(oem.segments.size(), 1u);
+  EXPECT_EQ(oem.segments[0].states.size(), 2u);
+  ASSERT_EQ(oem.segments[0].covariances.size(), 1u);
+  EXPECT_EQ(UnpackLowerTriangle(oem.segments[0].covariances[0].lower),
+            (Eigen::Matrix<double, 6, 6>::Identity()));
+}
+
+TEST(OemParseErrorTest, MissingMetaStop) {
+  // A data line at line 13 where META_STOP should be.
+  EXPECT_PARSE_ERROR(kHeader + kMetaOpen + "2024-01-01T00:00:00 1 2 3 4 5 6\n", 13,
+                     "missing META_STOP (META_START at line 5)");
+  // A second META_START at line 13.
+  EXPECT_PARSE_ERROR(kHeader + kMetaOpen + "META_START\n", 13, "missing META_STOP");
+  // End of message inside the metadata: reported at the last non-blank line, 12.
+  EXPECT_PARSE_ERROR(kHeader + kMetaOpen + "\n\n", 12, "missing META_STOP");
+}
+
+TEST(OemParseErrorTest, WrongNumberOfNumbersOnADataLine) {
+  EXPECT_PARSE_ERROR(kHeader + kMetaOpen + "META_STOP\n2024-01-01T00:00:00 1 2 3 4 5\n", 14,
+                     "has 5 numbers after the epoch, expected 6");
+  EXPECT_PARSE_ERROR(kHeader + kMetaOpen +
+                         "META_STOP\n\n2024-01-01T00:00:00 1 2 3 4 5 6\n"
+                         "2024-01-01T00:01:00 1 2 3 4 5 6 7\n",
+                     16, "has 7 numbers");
+  EXPECT_PARSE_ERROR(kHeader + kMetaOpen + "META_STOP\n2024-01-01T00:00:00\n", 14, "has 0 numbers");
+}
+
+TEST(OemParseErrorTest, BadNumbersAndEpochs) {
+  EXPECT_PARSE_ERROR(kHeader + kMetaOpen + "META_STOP\n2024-01-01T00:00:00 1 2 3 4 1.2.3 6\n", 14,
+                     "'1.2.3' is not a finite number");
+  EXPECT_PARSE_ERROR(kHeader + kMetaOpen + "META_STOP\n2024-01-01T00:00:00 1 2 nan 4 5 6\n", 14,
+                     "'nan' is not a finite number");
+  EXPECT_PARSE_ERROR(kHeader + kMetaOpen + "META_STOP\n2024-01-01T00:00:00 1 2 3 4 5 1e999\n", 14,
+                     "'1e999' is not a finite number");
+  EXPECT_PARSE_ERROR(kHeader + kMetaOpen + "META_STOP\n2024-13-01T00:00:00 1 2 3 4 5 6\n", 14,
+                     "'2024-13-01T00:00:00' is not a 502.0 epoch");
+  EXPECT_PARSE_ERROR(kHeader + kMetaOpen + "META_STOP\nX 1 2 3 4 5 6\n", 14,
+                     "'X' is not a 502.0 epoch");
+}
+
+TEST(OemParseErrorTest, UnknownOrRepeatedKeywords) {
+  EXPECT_PARSE_ERROR(kHeader + "META_START\nOBJECT_NAME = X\nORBIT_TYPE = HALO\n", 7,
+                     "unknown metadata keyword ORBIT_TYPE");
+  EXPECT_PARSE_ERROR(kHeader + "META_START\nOBJECT_NAME = X\nOBJECT_NAME = Y\n", 7,
+                     "repeated keyword OBJECT_NAME");
+  EXPECT_PARSE_ERROR("CCSDS_OEM_VERS = 2.0\nMESSAGE_ID = 12\n", 2,
+                     "unknown header keyword MESSAGE_ID");
+  EXPECT_PARSE_ERROR(kHeader + "META_START\nobject_name = X\n", 6, "malformed keyword");
+  EXPECT_PARSE_ERROR(kHeader + "META_START\nOBJECT_NAME =\n", 6, "empty value for OBJECT_NAME");
+}
+
+TEST(OemParseErrorTest, MissingMandatoryItems) {
+  // No OBJECT_ID: reported at META_STOP (line 12).
+  EXPECT_PARSE_ERROR(kHeader +
+                         "META_START\nOBJECT_NAME = X\nCENTER_NAME = EARTH\nREF_FRAME = GCRF\n"
+                         "TIME_SYSTEM = TDB\nSTART_TIME = 2024-01-01T00:00:00\n"
+                         "STOP_TIME = 2024-01-01T00:00:00\nMETA_STOP\n",
+                     12, "has no OBJECT_ID");
+  EXPECT_PARSE_ERROR("CCSDS_OEM_VERS = 2.0\nCREATION_DATE = 2024-01-01T00:00:00\nMETA_START\n", 3,
+                     "header has no ORIGINATOR");
+  // A segment without ephemeris lines, followed by another segment (line 14).
+  EXPECT_PARSE_ERROR(kHeader + kMetaOpen + "META_STOP\nMETA_START\n", 14,
+                     "segment starting at line 5 has no ephemeris data lines");
+  EXPECT_PARSE_ERROR(kHeader + kMetaOpen + "META_STOP\n", 13, "has no ephemeris data lines");
+  EXPECT_PARSE_ERROR(kHeader, 3, "no segment");
+}
+
+TEST(OemParseErrorTest, VersionLine) {
+  EXPECT_PARSE_ERROR("\n\nCREATION_DATE = 2024-01-01T00:00:00\n", 3,
+                     "the first line must be 'CCSDS_OEM_VERS = 2.0'");
+  EXPECT_PARSE_ERROR("CCSDS_OEM_VERS = 3.0\n", 1, "unsupported CCSDS_OEM_VERS '3.0'");
+  EXPECT_PARSE_ERROR("", 1, "empty message");
+}
+
+TEST(OemParseErrorTest, CommentBetweenDataLines) {
+  EXPECT_PARSE_ERROR(
+      kHeader + kMetaOpen + "META_STOP\n2024-01-01T00:00:00 1 2 3 4 5 6\nCOMMENT late\n", 15,
+      "COMMENT between ephemeris data lines");
+}
+
+TEST(OemParseErrorTest, CovarianceWithTooFewOrTooManyValues) {
+  // 20 values: row 6 (line 23) has 5; detected at COVARIANCE_STOP, line 24.
+  EXPECT_PARSE_ERROR(kHeader + kMetaOpen + kMetaStopAndStates + kCovarianceOpen +
+                         "1\n0 1\n0 0 1\n0 0 0 1\n0 0 0 0 1\n0 0 0 0 0\nCOVARIANCE_STOP\n",
+                     24, "covariance matrix (EPOCH at line 17) has 20 values, expected 21");
+  // 20 values followed by the next EPOCH (line 24).
+  EXPECT_PARSE_ERROR(kHeader + kMetaOpen + kMetaStopAndStates + kCovarianceOpen +
+                         "1\n0 1\n0 0 1\n0 0 0 1\n0 0 0 0 1\n0 0 0 0 0\n"
+                         "EPOCH = 2024-01-01T00:01:00\n",
+                     24, "has 20 values");
+  // 22 values: the 22nd is on line 23.
+  EXPECT_PARSE_ERROR(kHeader + kMetaOpen + kMetaStopAndStates + kCovarianceOpen +
+                         "1\n0 1\n0 0 1\n0 0 0 1\n0 0 0 0 1\n0 0 0 0 0 1 0\nCOVARIANCE_STOP\n",
+                     23, "has more than 21 values");
+}
+
+TEST(OemParseErrorTest, CovarianceSectionStructure) {
+  // Values before any EPOCH (line 17).
+  EXPECT_PARSE_ERROR(kHeader + kMetaOpen + kMetaStopAndStates + "COVARIANCE_START\n1\n", 17,
+                     "covariance values before any EPOCH");
+  // End of message inside the section: last line is 23.
+  EXPECT_PARSE_ERROR(kHeader + kMetaOpen + kMetaStopAndStates + kCovarianceOpen + kIdentityRows, 23,
+                     "missing COVARIANCE_STOP (COVARIANCE_START at line 16)");
+  // META_START inside the section (line 24).
+  EXPECT_PARSE_ERROR(
+      kHeader + kMetaOpen + kMetaStopAndStates + kCovarianceOpen + kIdentityRows + "META_START\n",
+      24, "missing COVARIANCE_STOP");
+  EXPECT_PARSE_ERROR(
+      kHeader + kMetaOpen + kMetaStopAndStates + kCovarianceOpen + "COV_FRAME = RTN\n", 18,
+      "unknown covariance keyword COV_FRAME");
+  EXPECT_PARSE_ERROR(
+      kHeader + kMetaOpen + kMetaStopAndStates + kCovarianceOpen + "1\n" + "COV_REF_FRAME = RTN\n",
+      19, "COV_REF_FRAME must follow a covariance EPOCH");
+  EXPECT_PARSE_ERROR(
+      kHeader + kMetaOpen + kMetaStopAndStates + kCovarianceOpen + "1 0\n" + "COMMENT here\n", 19,
+      "has 2 values");
+  EXPECT_PARSE_ERROR(kHeader + kMetaOpen + kMetaStopAndStates + kCovarianceOpen + kIdentityRows +
+                         "COMMENT dangling\nCOVARIANCE_STOP\n",
+                     25, "COMMENT lines at the end of the covariance section");
+  // A data line after COVARIANCE_STOP (line 25).
+  EXPECT_PARSE_ERROR(kHeader + kMetaOpen + kMetaStopAndStates + kCovarianceOpen + kIdentityRows +
+                         "COVARIANCE_STOP\n2024-01-01T00:02:00 1 2 3 4 5 6\n",
+                     25, "expected META_START or the end of the message");
+}
+
+TEST(OemParseErrorTest, LineNumbersCountCrLfOnce) {
+  // Line 14 is the bad data line also with CR LF line ends.
+  std::string text = kHeader + kMetaOpen + "META_STOP\n2024-01-01T00:00:00 1 2 3 4 5\n";
+  std::string crlf;
+  for (char c : text) crlf += c == '\n' ? std::string("\r\n") : std::string(1, c);
+  EXPECT_PARSE_ERROR(crlf, 14, "has 5 numbers");
+}
+
+}  // namespace
+}  // namespace lincov::reports

@@ -6,6 +6,7 @@ add_library(lincov_circumlunar STATIC
   circumlunar_analysis.cc
   circumlunar_monte_carlo.cc
   circumlunar_report.cc
+  circumlunar_kind.cc
 )
 add_library(lincov::circumlunar ALIAS lincov_circumlunar)
 target_link_libraries(lincov_circumlunar PUBLIC lincov::engine lincov::scenario lincov::reports lincov::lunar_return

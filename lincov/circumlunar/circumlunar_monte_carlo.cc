@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <exception>
 
@@ -157,17 +158,24 @@ CircumlunarMonteCarlo RunCircumlunarMonteCarlo(const CircumlunarScenario& s, con
                                                const InitialCovariances& ic,
                                                const std::vector<Sighting>& plan,
                                                const CircumlunarLinear& nominal, int samples,
-                                               std::uint64_t seed, int threads, bool progress) {
+                                               std::uint64_t seed, const RunContext& context) {
   if (samples < 2) {
     throw NumericalError(fmt::format(
         "circumlunar Monte Carlo: need at least 2 samples for an interval, got {}", samples));
   }
   std::vector<CircumlunarSample> runs(samples);
-  ProgressBar bar(fmt::format("circumlunar Monte Carlo, procedure {}", id), progress, samples);
-  ParallelFor(samples, threads, [&](int i) {
+  const std::string stage = fmt::format("circumlunar Monte Carlo, procedure {}", id);
+  ProgressBar bar(stage, context.progress_bar, samples);
+  std::atomic<long long> done{0};
+  ParallelFor(samples, context.threads, [&](int i) {
+    // A sample takes ~0.1 s: checking before each one stops a cancelled run well within 1 s.
+    if (context.cancel != nullptr && context.cancel->load()) return;
     runs[i] = FlyCircumlunarSample(s, id, ic, plan, nominal, seed, static_cast<std::uint64_t>(i));
     bar.Tick();
+    if (context.progress) context.progress(stage, ++done, samples);
   });
+  bar.Finish();
+  CheckCancel(context.cancel);
   CircumlunarMonteCarlo out;
   out.id = id;
   out.samples = samples;

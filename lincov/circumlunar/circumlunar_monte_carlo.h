@@ -25,6 +25,7 @@
 #include <vector>
 
 #include "lincov/circumlunar/circumlunar_analysis.h"
+#include "lincov/scenario/scenario.h"
 
 namespace lincov {
 
@@ -67,12 +68,15 @@ struct CircumlunarMonteCarlo {
   int point3_position{0};  ///< samples whose point-3 law was position guidance
 };
 
-/// `samples` samples (>= 2) on `threads` workers (<= 0: all); the result does not depend on
-/// threads. progress: a bar on stderr when it is a terminal.
+/// `samples` samples (>= 2) on context.threads workers (<= 0: all); the result does not depend
+/// on threads. Each sample first checks context.cancel (a set flag skips the rest; then
+/// @throws Interrupted); context.progress is called after each sample from the worker thread
+/// (stage "circumlunar Monte Carlo, procedure ID"), and context.progress_bar draws a bar on
+/// stderr when it is a terminal.
 CircumlunarMonteCarlo RunCircumlunarMonteCarlo(const CircumlunarScenario& s, const std::string& id,
                                                const InitialCovariances& ic,
                                                const std::vector<Sighting>& plan,
                                                const CircumlunarLinear& nominal, int samples,
-                                               std::uint64_t seed, int threads, bool progress);
+                                               std::uint64_t seed, const RunContext& context);
 
 }  // namespace lincov

@@ -1,7 +1,6 @@
 #include "lincov/circumlunar/circumlunar_report.h"
 
 #include <fmt/format.h>
-#include <unistd.h>
 
 #include <Eigen/Eigenvalues>
 #include <cmath>
@@ -92,74 +91,83 @@ double AngleAboutMotion(const Vector3d& a, const Vector3d& b, const Vector3d& n)
 reports::Cell Num(double v) { return reports::Cell(std::in_place_type<double>, v); }
 reports::Cell Text(std::string v) { return reports::Cell(std::in_place_type<std::string>, v); }
 
+// The point-3 rule on each side of its threshold (see RuleSides): `rule` is the rule's own
+// result, procedures 4 and 3 its sides (reused from `r` when the config ran them).
+RuleSides StudyRule(const CircumlunarScenario& s, const CircumlunarResults& r,
+                    const CircumlunarProcedureResult& rule) {
+  const auto& cfg = s.config;
+  RuleSides sides;
+  sides.threshold_mph = cfg.guidance.rule_threshold_mph;
+  auto side = [&](const char* id) {
+    for (const CircumlunarProcedureResult& q : r.procedures) {
+      if (q.linear.id == id) return q.linear;
+    }
+    return AnalyseCircumlunarLinear(s, id, r.ic, r.plan);
+  };
+  const CircumlunarLinear pos = side("4");
+  const CircumlunarLinear per = side("3");
+  // dv_3 under the position law: N(dv_nom, C_3).
+  const Vector3d mean = pos.nominal.dv[2];
+  // A square root of the PSD C_3 that a rank-deficient C_3 cannot break (negative rounding
+  // eigenvalues clamped to 0), unlike a Cholesky factor.
+  const Eigen::SelfAdjointEigenSolver<Matrix3d> eig(0.5 * (pos.C[2] + pos.C[2].transpose()));
+  const Matrix3d L = eig.eigenvectors() * eig.eigenvalues().cwiseMax(0.0).cwiseSqrt().asDiagonal();
+  int below = 0;
+  double ms_below = 0.0;  // sum of |dv_3|^2 (mph^2) over the draws below the threshold
+  SampleStream rng(cfg.monte_carlo.seed, 0, kRuleStreamTag);  // one stream: serial loop
+  for (int i = 0; i < kRuleDraws; ++i) {
+    const double z1 = rng.Normal();  // named: argument order is unspecified
+    const double z2 = rng.Normal();
+    const double z3 = rng.Normal();
+    const Vector3d z(z1, z2, z3);
+    const double m = (mean + L * z).norm() * kMphPerKms;
+    if (m < sides.threshold_mph) {
+      ++below;
+      ms_below += m * m;
+    }
+  }
+  sides.p_position_linear = static_cast<double>(below) / kRuleDraws;
+  if (rule.mc && rule.mc->samples > rule.mc->failed) {
+    sides.p_position_mc =
+        static_cast<double>(rule.mc->point3_position) / (rule.mc->samples - rule.mc->failed);
+  }
+  for (int k = 0; k < kCircumlunarPoints; ++k) {
+    sides.rms_position_side[k] = pos.rms_mph[k];
+    sides.rms_perilune_side[k] = per.rms_mph[k];
+    const double q = sides.p_position_linear;
+    // Point 3 itself: the position side's mean square conditional on being below the
+    // threshold (exact for the Gaussian); later points: unconditional (the approximation).
+    const double ms_pos =
+        k == 2 ? (below > 0 ? ms_below / below : 0.0) : pos.rms_mph[k] * pos.rms_mph[k];
+    sides.rms_mixture[k] = std::sqrt(q * ms_pos + (1.0 - q) * per.rms_mph[k] * per.rms_mph[k]);
+  }
+  return sides;
+}
+
 }  // namespace
 
-CircumlunarResults RunCircumlunar(const CircumlunarScenario& s, bool progress) {
+CircumlunarResults RunCircumlunar(const CircumlunarScenario& s, const RunContext& context) {
   const auto& cfg = s.config;
   CircumlunarResults r;
   r.ic = CircumlunarInitialCovariances(s);
   r.plan = PlanSightings(s, r.ic);
   for (const Sighting& g : r.plan) r.moon_sightings += g.moon ? 1 : 0;
   for (const std::string& id : cfg.guidance.procedures) {
+    CheckCancel(context.cancel);
     CircumlunarProcedureResult p;
     p.linear = AnalyseCircumlunarLinear(s, id, r.ic, r.plan);
     if (cfg.monte_carlo.samples >= 2) {
+      CheckCancel(context.cancel);
       p.mc = RunCircumlunarMonteCarlo(s, id, r.ic, r.plan, p.linear, cfg.monte_carlo.samples,
-                                      cfg.monte_carlo.seed, cfg.monte_carlo.threads, progress);
+                                      cfg.monte_carlo.seed, context);
     }
     r.procedures.push_back(std::move(p));
   }
   for (const CircumlunarProcedureResult& p : r.procedures) {
-    if (p.linear.id != "rule") continue;
-    RuleSides sides;
-    sides.threshold_mph = cfg.guidance.rule_threshold_mph;
-    // Procedures 4 and 3 are the rule's two sides: reuse them if the config ran them.
-    auto side = [&](const char* id) {
-      for (const CircumlunarProcedureResult& q : r.procedures) {
-        if (q.linear.id == id) return q.linear;
-      }
-      return AnalyseCircumlunarLinear(s, id, r.ic, r.plan);
-    };
-    const CircumlunarLinear pos = side("4");
-    const CircumlunarLinear per = side("3");
-    // dv_3 under the position law: N(dv_nom, C_3).
-    const Vector3d mean = pos.nominal.dv[2];
-    // A square root of the PSD C_3 that a rank-deficient C_3 cannot break (negative rounding
-    // eigenvalues clamped to 0), unlike a Cholesky factor.
-    const Eigen::SelfAdjointEigenSolver<Matrix3d> eig(0.5 * (pos.C[2] + pos.C[2].transpose()));
-    const Matrix3d L =
-        eig.eigenvectors() * eig.eigenvalues().cwiseMax(0.0).cwiseSqrt().asDiagonal();
-    int below = 0;
-    double ms_below = 0.0;  // sum of |dv_3|^2 (mph^2) over the draws below the threshold
-    SampleStream rng(cfg.monte_carlo.seed, 0, kRuleStreamTag);  // one stream: serial loop
-    for (int i = 0; i < kRuleDraws; ++i) {
-      const double z1 = rng.Normal();  // named: argument order is unspecified
-      const double z2 = rng.Normal();
-      const double z3 = rng.Normal();
-      const Vector3d z(z1, z2, z3);
-      const double m = (mean + L * z).norm() * kMphPerKms;
-      if (m < sides.threshold_mph) {
-        ++below;
-        ms_below += m * m;
-      }
-    }
-    sides.p_position_linear = static_cast<double>(below) / kRuleDraws;
-    if (p.mc && p.mc->samples > p.mc->failed) {
-      sides.p_position_mc =
-          static_cast<double>(p.mc->point3_position) / (p.mc->samples - p.mc->failed);
-    }
-    for (int k = 0; k < kCircumlunarPoints; ++k) {
-      sides.rms_position_side[k] = pos.rms_mph[k];
-      sides.rms_perilune_side[k] = per.rms_mph[k];
-      const double q = sides.p_position_linear;
-      // Point 3 itself: the position side's mean square conditional on being below the
-      // threshold (exact for the Gaussian); later points: unconditional (the approximation).
-      const double ms_pos =
-          k == 2 ? (below > 0 ? ms_below / below : 0.0) : pos.rms_mph[k] * pos.rms_mph[k];
-      sides.rms_mixture[k] = std::sqrt(q * ms_pos + (1.0 - q) * per.rms_mph[k] * per.rms_mph[k]);
-    }
-    r.rule = sides;
+    CheckCancel(context.cancel);
+    if (p.linear.id == "rule") r.rule = StudyRule(s, r, p);
   }
+  CheckCancel(context.cancel);
   r.time_coefficient = StudyTimeCoefficient(s);
   const auto& ref = s.reference;
   for (int i = 0; i < 3; ++i) {
@@ -261,274 +269,300 @@ nlohmann::json CircumlunarResultsJson(const CircumlunarScenario& s, const Circum
   return j;
 }
 
+namespace {
+
+// The reference, its correction points and the sighting plan.
+reports::Table ReferenceTable(const CircumlunarScenario& s, const CircumlunarResults& r) {
+  const auto& ref = s.reference;
+  reports::Table t;
+  t.id = "circumlunar_reference";
+  t.title = "Circumlunar reference, correction points and sightings";
+  t.stub_header = "Quantity";
+  t.columns = {{"Value", "", 3}};
+  auto h = [&](double tt) { return (tt - ref.tli_time) / c::kSecondsPerHour; };
+  t.AddRow("TLI (UTC)", {Text(models::TdbSecondsToIso(ref.tli_time))});
+  t.AddRow("TLI speed, km/s", {Num(ref.tli_speed)});
+  t.AddRow("perilune altitude, km", {Num(ref.perilune_altitude_km)});
+  t.AddRow("perilune, h after TLI", {Num(h(ref.perilune_time))});
+  t.AddRow("Moon's sphere of influence (Laplace), km", {Num(ref.soi_radius_km)});
+  t.AddRow("vacuum perigee, h after TLI", {Num(h(ref.perigee_time))});
+  t.AddRow("landing, h after TLI", {Num(h(ref.landing_time))});
+  t.AddRow("entry range angle phi, deg", {Num(ref.entry_range_angle * c::kRadToDeg)});
+  t.AddRow("perigee -> site angle alpha0, deg", {Num(s.perigee_target.alpha0 * c::kRadToDeg)});
+  for (int k = 0; k < kCircumlunarPoints; ++k) {
+    t.AddRow(fmt::format("point {}, h after TLI", k + 1), {Num(h(s.point_times[k]))});
+  }
+  for (int i = 0; i < 3; ++i) {
+    t.AddRow(fmt::format("angle r0 -> r_L0 at point {}, deg", 4 + i),
+             {Num(r.psi_rad[i] * c::kRadToDeg)});
+  }
+  t.AddRow(
+      "star-horizon sightings (Earth / Moon)",
+      {Text(fmt::format("{} ({} / {})", r.plan.size(),
+                        static_cast<int>(r.plan.size()) - r.moon_sightings, r.moon_sightings))});
+  t.notes.push_back(
+      "Perigee guidance puts the plane through r0 and the site r_L; near an angle of 180 deg "
+      "between them that plane is ill-determined (a change d of either direction across it "
+      "tilts the plane by ~d / sin(angle)), which is what makes corrections 4 and 5 large on "
+      "this reference, whose site lies only alpha0 beyond the vacuum perigee.");
+  return t;
+}
+
+// The corrections with perfect injection and measurements, ours and the seed's sec. 7.
+reports::Table PerfectCorrectionsTable(const CircumlunarResults& r, const Units& u) {
+  reports::Table t;
+  t.id = "perfect_corrections";
+  t.title = fmt::format("Velocity corrections under perfect injection and measurements ({})",
+                        u.speed_unit);
+  t.stub_header = "Procedure";
+  for (int k = 1; k <= kCircumlunarPoints; ++k)
+    t.columns.push_back({std::to_string(k), u.speed_unit, 3});
+  t.columns.push_back({"Total", u.speed_unit, 3});
+  // One row: the six corrections (mph) in report units and their total.
+  auto add = [&](const std::string& label, const auto& mph) {
+    std::vector<reports::Cell> cells;
+    double total = 0.0;
+    for (double m : mph) {
+      cells.push_back(Num(m * u.speed));
+      total += m;
+    }
+    cells.push_back(Num(total * u.speed));
+    t.AddRow(label, std::move(cells));
+  };
+  for (const auto& p : r.procedures) add(p.linear.id, p.linear.perfect_mph);
+  const char* seed_rows[3] = {"seed sec. 7: adjusted time", "seed sec. 7: improved perigee",
+                              "seed sec. 7: at 3 aim for 4"};
+  for (int i = 0; i < 3; ++i) add(seed_rows[i], seed000::kPerfectMph[i]);
+  t.notes.push_back(
+      "Our reference is targeted on the full dynamics and the laws' targets are taken from it, "
+      "so position and perilune guidance command ~0 on it; what remains measures each law's "
+      "own approximations (the original perigee law's planar assumption at points 4-6). The "
+      "seed's nominal was not consistent with its laws to that degree (its 0.9 mph at point "
+      "2 under perilune guidance), so only the trend is comparable: improved perigee guidance "
+      "removes corrections 5 and 6.");
+  return t;
+}
+
+// Table 2-5 analog, rows "1".."6": law, perfect, linear RMS, Monte Carlo RMS and interval, the
+// seed's five runs and their RMS, the dispersions before the correction.
+void AddCorrectionRows(reports::Table& t, const CircumlunarProcedureResult& p, int si,
+                       const Units& u) {
+  const CircumlunarLinear& lin = p.linear;
+  for (int k = 0; k < kCircumlunarPoints; ++k) {
+    std::vector<reports::Cell> cells = {Text(lin.nominal.law[k]), Num(lin.perfect_mph[k] * u.speed),
+                                        Num(lin.rms_mph[k] * u.speed)};
+    if (p.mc) {
+      const SampleStatistic& d = p.mc->dv_mph[k];
+      cells.push_back(Num(d.rms * u.speed));
+      cells.push_back(Num(d.lo * u.speed));
+      cells.push_back(Num(d.hi * u.speed));
+    } else {
+      cells.insert(cells.end(), 3, reports::Cell{});
+    }
+    if (si >= 0) {
+      cells.push_back(Text(Runs5(seed000::kCorrectionsMph[si][k], u.speed)));
+      cells.push_back(Num(Rms5(seed000::kCorrectionsMph[si][k]) * u.speed));
+    } else {
+      cells.insert(cells.end(), 2, reports::Cell{});
+    }
+    cells.push_back(Num(lin.w_position_before_mi[k] * u.dist));
+    cells.push_back(Num(lin.w_velocity_before_mph[k] * u.speed));
+    t.AddRow(std::to_string(k + 1), std::move(cells));
+  }
+}
+
+// Table 2-5 analog, rows "Total" and "Total per run". Two totals, each compared like with
+// like: the sum of the per-point RMS (linear and Monte Carlo), and the RMS over runs of the
+// per-run total sum_k |dv_k| (Monte Carlo and the seed's five TOTAL entries); the second is
+// never larger (Minkowski).
+void AddCorrectionTotals(reports::Table& t, const CircumlunarProcedureResult& p, int si,
+                         const Units& u) {
+  const CircumlunarLinear& lin = p.linear;
+  double perfect_total = 0.0;
+  for (double m : lin.perfect_mph) perfect_total += m;
+  std::vector<reports::Cell> total = {Text("sum of RMS"), Num(perfect_total * u.speed),
+                                      Num(lin.total_rms_mph * u.speed)};
+  total.push_back(p.mc ? Num(p.mc->sum_of_rms_mph * u.speed) : reports::Cell{});
+  total.insert(total.end(), 6, reports::Cell{});
+  t.AddRow("Total", std::move(total));
+  std::vector<reports::Cell> per_run = {Text("RMS of run totals"), reports::Cell{},
+                                        reports::Cell{}};
+  if (p.mc) {
+    per_run.push_back(Num(p.mc->total_mph.rms * u.speed));
+    per_run.push_back(Num(p.mc->total_mph.lo * u.speed));
+    per_run.push_back(Num(p.mc->total_mph.hi * u.speed));
+  } else {
+    per_run.insert(per_run.end(), 3, reports::Cell{});
+  }
+  if (si >= 0) {
+    per_run.push_back(Text(Runs5(seed000::kTotalMph[si], u.speed)));
+    per_run.push_back(Num(Rms5(seed000::kTotalMph[si]) * u.speed));
+  } else {
+    per_run.insert(per_run.end(), 2, reports::Cell{});
+  }
+  per_run.insert(per_run.end(), 2, reports::Cell{});
+  t.AddRow("Total per run", std::move(per_run));
+}
+
+// Tables 2-5 analogs (velocity corrections of one procedure; "table_rule" for the rule).
+reports::Table CorrectionsTable(const CircumlunarConfig& cfg, const CircumlunarProcedureResult& p,
+                                const Units& u) {
+  const CircumlunarLinear& lin = p.linear;
+  const int si = SeedIndex(lin.id);
+  reports::Table t;
+  t.id = si >= 0 ? fmt::format("table{}", 2 + si) : "table_rule";
+  t.number = si >= 0 ? std::to_string(2 + si) : "";
+  t.title =
+      fmt::format("Velocity corrections for guidance {} ({})", ProcedureName(lin.id), u.speed_unit);
+  t.stub_header = "Point";
+  t.columns = {{"Law", "", 0},
+               {"Perfect", u.speed_unit, 3},
+               {"Linear RMS", u.speed_unit, 2},
+               {"MC RMS", u.speed_unit, 2},
+               {"MC 95% lo", u.speed_unit, 2},
+               {"MC 95% hi", u.speed_unit, 2},
+               {"Seed runs 1-5", u.speed_unit, 0},
+               {"Seed RMS of 5", u.speed_unit, 1},
+               {"W position before", u.dist_unit, 1},
+               {"W velocity before", u.speed_unit, 2}};
+  AddCorrectionRows(t, p, si, u);
+  AddCorrectionTotals(t, p, si, u);
+  if (lin.id == "rule") {
+    t.notes.push_back(
+        "Linear columns: the branch the nominal takes at point 3 (position guidance; its "
+        "nominal correction is far below the threshold, so G is that law's); the linear "
+        "answer for the rule itself is the mixture of table point3_rule.");
+  }
+  if (p.mc) {
+    t.notes.push_back(
+        fmt::format("Monte Carlo: {} samples (seed {}), {} failed ({} by impact){}. Linear RMS = "
+                    "sqrt(|dv_nominal|^2 + tr G Sigma G^T). W before: RSS dispersion of the actual "
+                    "state just before the correction (linear).",
+                    p.mc->samples, cfg.monte_carlo.seed, p.mc->failed, p.mc->impacts,
+                    p.mc->failed ? " (first: " + p.mc->first_failure + ")" : ""));
+  }
+  return t;
+}
+
+// Tables 6-9 analogs (terminal conditions of one procedure; "table_rule_terminal").
+reports::Table TerminalTable(const CircumlunarProcedureResult& p, const Units& u) {
+  const CircumlunarLinear& lin = p.linear;
+  const int si = SeedIndex(lin.id);
+  reports::Table t;
+  t.id = si >= 0 ? fmt::format("table{}", 6 + si) : "table_rule_terminal";
+  t.number = si >= 0 ? std::to_string(6 + si) : "";
+  t.title = "Terminal conditions at indicated perigee for guidance " + ProcedureName(lin.id);
+  t.stub_header = "Quantity";
+  t.columns = {{"Unit", "", 0},      {"Linear mean", "", 3},   {"Linear RMS", "", 3},
+               {"MC mean", "", 3},   {"MC RMS", "", 3},        {"MC 95% lo", "", 3},
+               {"MC 95% hi", "", 3}, {"Seed runs 1-5", "", 0}, {"Seed RMS of 5", "", 3}};
+  for (int q = 0; q < kTerminalQuantities; ++q) {
+    const double f = TerminalFactor(u, q);
+    std::vector<reports::Cell> cells = {Text(TerminalUnit(u, q)), Num(lin.terminal_mean(q) * f),
+                                        Num(lin.terminal_rms(q) * f)};
+    if (p.mc) {
+      const SampleStatistic& d = p.mc->terminal[q];
+      cells.push_back(Num(d.mean * f));
+      cells.push_back(Num(d.rms * f));
+      cells.push_back(Num(d.lo * f));
+      cells.push_back(Num(d.hi * f));
+    } else {
+      cells.insert(cells.end(), 4, reports::Cell{});
+    }
+    if (si >= 0 && q < kSeedTerminalQuantities) {
+      cells.push_back(Text(Runs5(seed000::kTerminal[si][q], f)));
+      cells.push_back(Num(Rms5(seed000::kTerminal[si][q]) * f));
+    } else {
+      cells.insert(cells.end(), 2, reports::Cell{});
+    }
+    t.AddRow(TerminalLabels()[q], std::move(cells));
+  }
+  t.notes.push_back(
+      "Changes are from the reference's perigee; the target is the site where the law's own "
+      "re-entry model (sec. 5, 16 x the Earth's rate) brings the vehicle; the heading error "
+      "is folded into [-90, 90) deg. Linear: mean = the nominal flight's value, RMS = "
+      "sqrt(mean^2 + J Sigma J^T), J of the map from [dx; e] at the last sighting to these "
+      "quantities at the estimate's perigee.");
+  return t;
+}
+
+// The point-3 rule on each side of its threshold, their mixture and the rule as flown.
+reports::Table RuleTable(const CircumlunarResults& r, const RuleSides& rule, const Units& u) {
+  reports::Table t;
+  t.id = "point3_rule";
+  t.title = fmt::format(
+      "The sec. 8 rule at point 3 (position guidance to point 4 if below {:g} mph): linear "
+      "theory on each side of the threshold ({})",
+      rule.threshold_mph, u.speed_unit);
+  t.stub_header = "Case";
+  for (int k = 3; k <= kCircumlunarPoints; ++k)
+    t.columns.push_back({std::to_string(k), u.speed_unit, 2});
+  t.columns.push_back({"P(position)", "", 3});
+  auto row = [&](const std::string& label, const std::array<double, kCircumlunarPoints>& v,
+                 std::optional<double> prob) {
+    std::vector<reports::Cell> cells;
+    for (int k = 2; k < kCircumlunarPoints; ++k) cells.push_back(Num(v[k] * u.speed));
+    cells.push_back(prob ? Num(*prob) : reports::Cell{});
+    t.AddRow(label, std::move(cells));
+  };
+  row("position side (= procedure 4, linear)", rule.rms_position_side, 1.0);
+  row("perilune side (= procedure 3, linear)", rule.rms_perilune_side, 0.0);
+  row("mixture by P(|dv3| < threshold), linear (approx.)", rule.rms_mixture,
+      rule.p_position_linear);
+  for (const auto& p : r.procedures) {
+    if (p.linear.id != "rule" || !p.mc) continue;
+    std::array<double, kCircumlunarPoints> v{};
+    for (int k = 0; k < kCircumlunarPoints; ++k) v[k] = p.mc->dv_mph[k].rms;
+    row("as flown (Monte Carlo)", v, rule.p_position_mc);
+  }
+  t.notes.push_back(
+      "The rule is not smooth at the threshold: linear theory applies on each side, and the "
+      "branch probability comes from the Gaussian N(dv_nominal, G Sigma G^T) of the position "
+      "law's correction at point 3.");
+  return t;
+}
+
+// Sec. 7's time coefficient against the conic's and the law's.
+reports::Table TimeCoefficientTable(const CircumlunarScenario& s, const CircumlunarResults& r) {
+  const auto& cfg = s.config;
+  reports::Table t;
+  t.id = "time_coefficient";
+  t.title = "Sec. 7's Delta t_p = k r_o (r_p - r'_p) against the conic's (d t_p / d r_p) / r_o";
+  t.stub_header = "Point";
+  t.columns = {{"r_o", "km", 0},
+               {"k conic", "s/km^2", 8},
+               {"k of the law's correction", "s/km^2", 8},
+               {"k used", "s/km^2", 8}};
+  for (int i = 0; i < 3; ++i) {
+    t.AddRow(std::to_string(4 + i),
+             {Num(r.time_coefficient.r0_km[i]), Num(r.time_coefficient.k_conic_s_per_km2[i]),
+              Num(r.time_coefficient.k_law_s_per_km2[i]), Num(s.perigee_target.time_coefficient)});
+  }
+  t.notes.push_back(fmt::format(
+      "k = {:g} {} as configured. k conic: d t_p / d r_p / r_o along the step-3 conics "
+      "(fixed central angle); k of the law's correction: the perigee-time change the original "
+      "law's dv actually makes per achieved km of r_p, over r_o (full dynamics, +-10 km "
+      "aims). The latter is the seed's \"change in perigee time due to the correction\", and "
+      "16e-10 matches it in hours and statute miles (2.22e-6 s/km^2); in h/km^2 it would be "
+      "5.8e-6, in s/ft^2 1.7e-2.",
+      cfg.guidance.time_coefficient, cfg.guidance.time_coefficient_units));
+  return t;
+}
+
+}  // namespace
+
 std::vector<reports::Table> CircumlunarTables(const CircumlunarScenario& s,
                                               const CircumlunarResults& r) {
-  const auto& cfg = s.config;
-  const auto& ref = s.reference;
-  const Units u = UnitsOf(cfg.report_units);
+  const Units u = UnitsOf(s.config.report_units);
   std::vector<reports::Table> out;
-
-  {  // The reference and the navigation plan.
-    reports::Table t;
-    t.id = "circumlunar_reference";
-    t.title = "Circumlunar reference, correction points and sightings";
-    t.stub_header = "Quantity";
-    t.columns = {{"Value", "", 3}};
-    auto h = [&](double tt) { return (tt - ref.tli_time) / c::kSecondsPerHour; };
-    t.AddRow("TLI (UTC)", {Text(models::TdbSecondsToIso(ref.tli_time))});
-    t.AddRow("TLI speed, km/s", {Num(ref.tli_speed)});
-    t.AddRow("perilune altitude, km", {Num(ref.perilune_altitude_km)});
-    t.AddRow("perilune, h after TLI", {Num(h(ref.perilune_time))});
-    t.AddRow("Moon's sphere of influence (Laplace), km", {Num(ref.soi_radius_km)});
-    t.AddRow("vacuum perigee, h after TLI", {Num(h(ref.perigee_time))});
-    t.AddRow("landing, h after TLI", {Num(h(ref.landing_time))});
-    t.AddRow("entry range angle phi, deg", {Num(ref.entry_range_angle * c::kRadToDeg)});
-    t.AddRow("perigee -> site angle alpha0, deg", {Num(s.perigee_target.alpha0 * c::kRadToDeg)});
-    for (int k = 0; k < kCircumlunarPoints; ++k) {
-      t.AddRow(fmt::format("point {}, h after TLI", k + 1), {Num(h(s.point_times[k]))});
-    }
-    for (int i = 0; i < 3; ++i) {
-      t.AddRow(fmt::format("angle r0 -> r_L0 at point {}, deg", 4 + i),
-               {Num(r.psi_rad[i] * c::kRadToDeg)});
-    }
-    t.AddRow(
-        "star-horizon sightings (Earth / Moon)",
-        {Text(fmt::format("{} ({} / {})", r.plan.size(),
-                          static_cast<int>(r.plan.size()) - r.moon_sightings, r.moon_sightings))});
-    t.notes.push_back(
-        "Perigee guidance puts the plane through r0 and the site r_L; near an angle of 180 deg "
-        "between them that plane is ill-determined (a change d of either direction across it "
-        "tilts the plane by ~d / sin(angle)), which is what makes corrections 4 and 5 large on "
-        "this reference, whose site lies only alpha0 beyond the vacuum perigee.");
-    out.push_back(t);
+  out.push_back(ReferenceTable(s, r));
+  out.push_back(PerfectCorrectionsTable(r, u));
+  for (const CircumlunarProcedureResult& p : r.procedures) {
+    out.push_back(CorrectionsTable(s.config, p, u));
+    out.push_back(TerminalTable(p, u));
   }
-
-  {  // Perfect corrections.
-    reports::Table t;
-    t.id = "perfect_corrections";
-    t.title = fmt::format("Velocity corrections under perfect injection and measurements ({})",
-                          u.speed_unit);
-    t.stub_header = "Procedure";
-    for (int k = 1; k <= kCircumlunarPoints; ++k)
-      t.columns.push_back({std::to_string(k), u.speed_unit, 3});
-    t.columns.push_back({"Total", u.speed_unit, 3});
-    for (const auto& p : r.procedures) {
-      std::vector<reports::Cell> cells;
-      double total = 0.0;
-      for (double m : p.linear.perfect_mph) {
-        cells.push_back(Num(m * u.speed));
-        total += m;
-      }
-      cells.push_back(Num(total * u.speed));
-      t.AddRow(p.linear.id, std::move(cells));
-    }
-    const char* seed_rows[3] = {"seed sec. 7: adjusted time", "seed sec. 7: improved perigee",
-                                "seed sec. 7: at 3 aim for 4"};
-    for (int i = 0; i < 3; ++i) {
-      std::vector<reports::Cell> cells;
-      double total = 0.0;
-      for (double m : seed000::kPerfectMph[i]) {
-        cells.push_back(Num(m * u.speed));
-        total += m;
-      }
-      cells.push_back(Num(total * u.speed));
-      t.AddRow(seed_rows[i], std::move(cells));
-    }
-    t.notes.push_back(
-        "Our reference is targeted on the full dynamics and the laws' targets are taken from it, "
-        "so position and perilune guidance command ~0 on it; what remains measures each law's "
-        "own approximations (the original perigee law's planar assumption at points 4-6). The "
-        "seed's nominal was not consistent with its laws to that degree (its 0.9 mph at point "
-        "2 under perilune guidance), so only the trend is comparable: improved perigee guidance "
-        "removes corrections 5 and 6.");
-    out.push_back(t);
-  }
-
-  for (const auto& p : r.procedures) {
-    const CircumlunarLinear& lin = p.linear;
-    const int si = SeedIndex(lin.id);
-    {
-      reports::Table t;
-      t.id = si >= 0 ? fmt::format("table{}", 2 + si) : "table_rule";
-      t.number = si >= 0 ? std::to_string(2 + si) : "";
-      t.title = fmt::format("Velocity corrections for guidance {} ({})", ProcedureName(lin.id),
-                            u.speed_unit);
-      t.stub_header = "Point";
-      t.columns = {{"Law", "", 0},
-                   {"Perfect", u.speed_unit, 3},
-                   {"Linear RMS", u.speed_unit, 2},
-                   {"MC RMS", u.speed_unit, 2},
-                   {"MC 95% lo", u.speed_unit, 2},
-                   {"MC 95% hi", u.speed_unit, 2},
-                   {"Seed runs 1-5", u.speed_unit, 0},
-                   {"Seed RMS of 5", u.speed_unit, 1},
-                   {"W position before", u.dist_unit, 1},
-                   {"W velocity before", u.speed_unit, 2}};
-      double perfect_total = 0.0;
-      for (int k = 0; k < kCircumlunarPoints; ++k) {
-        perfect_total += lin.perfect_mph[k];
-        std::vector<reports::Cell> cells = {Text(lin.nominal.law[k]),
-                                            Num(lin.perfect_mph[k] * u.speed),
-                                            Num(lin.rms_mph[k] * u.speed)};
-        if (p.mc) {
-          const SampleStatistic& d = p.mc->dv_mph[k];
-          cells.push_back(Num(d.rms * u.speed));
-          cells.push_back(Num(d.lo * u.speed));
-          cells.push_back(Num(d.hi * u.speed));
-        } else {
-          cells.insert(cells.end(), 3, reports::Cell{});
-        }
-        if (si >= 0) {
-          cells.push_back(Text(Runs5(seed000::kCorrectionsMph[si][k], u.speed)));
-          cells.push_back(Num(Rms5(seed000::kCorrectionsMph[si][k]) * u.speed));
-        } else {
-          cells.insert(cells.end(), 2, reports::Cell{});
-        }
-        cells.push_back(Num(lin.w_position_before_mi[k] * u.dist));
-        cells.push_back(Num(lin.w_velocity_before_mph[k] * u.speed));
-        t.AddRow(std::to_string(k + 1), std::move(cells));
-      }
-      // Two totals, each compared like with like: the sum of the per-point RMS (linear and
-      // Monte Carlo), and the RMS over runs of the per-run total sum_k |dv_k| (Monte Carlo and
-      // the seed's five TOTAL entries); the second is never larger (Minkowski).
-      std::vector<reports::Cell> total = {Text("sum of RMS"), Num(perfect_total * u.speed),
-                                          Num(lin.total_rms_mph * u.speed)};
-      total.push_back(p.mc ? Num(p.mc->sum_of_rms_mph * u.speed) : reports::Cell{});
-      total.insert(total.end(), 6, reports::Cell{});
-      t.AddRow("Total", std::move(total));
-      std::vector<reports::Cell> per_run = {Text("RMS of run totals"), reports::Cell{},
-                                            reports::Cell{}};
-      if (p.mc) {
-        per_run.push_back(Num(p.mc->total_mph.rms * u.speed));
-        per_run.push_back(Num(p.mc->total_mph.lo * u.speed));
-        per_run.push_back(Num(p.mc->total_mph.hi * u.speed));
-      } else {
-        per_run.insert(per_run.end(), 3, reports::Cell{});
-      }
-      if (si >= 0) {
-        per_run.push_back(Text(Runs5(seed000::kTotalMph[si], u.speed)));
-        per_run.push_back(Num(Rms5(seed000::kTotalMph[si]) * u.speed));
-      } else {
-        per_run.insert(per_run.end(), 2, reports::Cell{});
-      }
-      per_run.insert(per_run.end(), 2, reports::Cell{});
-      t.AddRow("Total per run", std::move(per_run));
-      if (lin.id == "rule") {
-        t.notes.push_back(
-            "Linear columns: the branch the nominal takes at point 3 (position guidance; its "
-            "nominal correction is far below the threshold, so G is that law's); the linear "
-            "answer for the rule itself is the mixture of table point3_rule.");
-      }
-      if (p.mc) {
-        t.notes.push_back(fmt::format(
-            "Monte Carlo: {} samples (seed {}), {} failed ({} by impact){}. Linear RMS = "
-            "sqrt(|dv_nominal|^2 + tr G Sigma G^T). W before: RSS dispersion of the actual "
-            "state just before the correction (linear).",
-            p.mc->samples, cfg.monte_carlo.seed, p.mc->failed, p.mc->impacts,
-            p.mc->failed ? " (first: " + p.mc->first_failure + ")" : ""));
-      }
-      out.push_back(t);
-    }
-    {
-      reports::Table t;
-      t.id = si >= 0 ? fmt::format("table{}", 6 + si) : "table_rule_terminal";
-      t.number = si >= 0 ? std::to_string(6 + si) : "";
-      t.title = "Terminal conditions at indicated perigee for guidance " + ProcedureName(lin.id);
-      t.stub_header = "Quantity";
-      t.columns = {{"Unit", "", 0},      {"Linear mean", "", 3},   {"Linear RMS", "", 3},
-                   {"MC mean", "", 3},   {"MC RMS", "", 3},        {"MC 95% lo", "", 3},
-                   {"MC 95% hi", "", 3}, {"Seed runs 1-5", "", 0}, {"Seed RMS of 5", "", 3}};
-      for (int q = 0; q < kTerminalQuantities; ++q) {
-        const double f = TerminalFactor(u, q);
-        std::vector<reports::Cell> cells = {Text(TerminalUnit(u, q)), Num(lin.terminal_mean(q) * f),
-                                            Num(lin.terminal_rms(q) * f)};
-        if (p.mc) {
-          const SampleStatistic& d = p.mc->terminal[q];
-          cells.push_back(Num(d.mean * f));
-          cells.push_back(Num(d.rms * f));
-          cells.push_back(Num(d.lo * f));
-          cells.push_back(Num(d.hi * f));
-        } else {
-          cells.insert(cells.end(), 4, reports::Cell{});
-        }
-        if (si >= 0 && q < kSeedTerminalQuantities) {
-          cells.push_back(Text(Runs5(seed000::kTerminal[si][q], f)));
-          cells.push_back(Num(Rms5(seed000::kTerminal[si][q]) * f));
-        } else {
-          cells.insert(cells.end(), 2, reports::Cell{});
-        }
-        t.AddRow(TerminalLabels()[q], std::move(cells));
-      }
-      t.notes.push_back(
-          "Changes are from the reference's perigee; the target is the site where the law's own "
-          "re-entry model (sec. 5, 16 x the Earth's rate) brings the vehicle; the heading error "
-          "is folded into [-90, 90) deg. Linear: mean = the nominal flight's value, RMS = "
-          "sqrt(mean^2 + J Sigma J^T), J of the map from [dx; e] at the last sighting to these "
-          "quantities at the estimate's perigee.");
-      out.push_back(t);
-    }
-  }
-
-  if (r.rule) {
-    reports::Table t;
-    t.id = "point3_rule";
-    t.title = fmt::format(
-        "The sec. 8 rule at point 3 (position guidance to point 4 if below {:g} mph): linear "
-        "theory on each side of the threshold ({})",
-        r.rule->threshold_mph, u.speed_unit);
-    t.stub_header = "Case";
-    for (int k = 3; k <= kCircumlunarPoints; ++k)
-      t.columns.push_back({std::to_string(k), u.speed_unit, 2});
-    t.columns.push_back({"P(position)", "", 3});
-    auto row = [&](const std::string& label, const std::array<double, kCircumlunarPoints>& v,
-                   std::optional<double> prob) {
-      std::vector<reports::Cell> cells;
-      for (int k = 2; k < kCircumlunarPoints; ++k) cells.push_back(Num(v[k] * u.speed));
-      cells.push_back(prob ? Num(*prob) : reports::Cell{});
-      t.AddRow(label, std::move(cells));
-    };
-    row("position side (= procedure 4, linear)", r.rule->rms_position_side, 1.0);
-    row("perilune side (= procedure 3, linear)", r.rule->rms_perilune_side, 0.0);
-    row("mixture by P(|dv3| < threshold), linear (approx.)", r.rule->rms_mixture,
-        r.rule->p_position_linear);
-    for (const auto& p : r.procedures) {
-      if (p.linear.id != "rule" || !p.mc) continue;
-      std::array<double, kCircumlunarPoints> v{};
-      for (int k = 0; k < kCircumlunarPoints; ++k) v[k] = p.mc->dv_mph[k].rms;
-      row("as flown (Monte Carlo)", v, r.rule->p_position_mc);
-    }
-    t.notes.push_back(
-        "The rule is not smooth at the threshold: linear theory applies on each side, and the "
-        "branch probability comes from the Gaussian N(dv_nominal, G Sigma G^T) of the position "
-        "law's correction at point 3.");
-    out.push_back(t);
-  }
-
-  {
-    reports::Table t;
-    t.id = "time_coefficient";
-    t.title = "Sec. 7's Delta t_p = k r_o (r_p - r'_p) against the conic's (d t_p / d r_p) / r_o";
-    t.stub_header = "Point";
-    t.columns = {{"r_o", "km", 0},
-                 {"k conic", "s/km^2", 8},
-                 {"k of the law's correction", "s/km^2", 8},
-                 {"k used", "s/km^2", 8}};
-    for (int i = 0; i < 3; ++i) {
-      t.AddRow(
-          std::to_string(4 + i),
-          {Num(r.time_coefficient.r0_km[i]), Num(r.time_coefficient.k_conic_s_per_km2[i]),
-           Num(r.time_coefficient.k_law_s_per_km2[i]), Num(s.perigee_target.time_coefficient)});
-    }
-    t.notes.push_back(fmt::format(
-        "k = {:g} {} as configured. k conic: d t_p / d r_p / r_o along the step-3 conics "
-        "(fixed central angle); k of the law's correction: the perigee-time change the original "
-        "law's dv actually makes per achieved km of r_p, over r_o (full dynamics, +-10 km "
-        "aims). The latter is the seed's \"change in perigee time due to the correction\", and "
-        "16e-10 matches it in hours and statute miles (2.22e-6 s/km^2); in h/km^2 it would be "
-        "5.8e-6, in s/ft^2 1.7e-2.",
-        cfg.guidance.time_coefficient, cfg.guidance.time_coefficient_units));
-    out.push_back(t);
-  }
+  if (r.rule) out.push_back(RuleTable(r, *r.rule, u));
+  out.push_back(TimeCoefficientTable(s, r));
   return out;
 }
 
@@ -590,7 +624,10 @@ int RunCircumlunarCommand(const std::string& config_path, const std::vector<std:
   }
   try {
     const CircumlunarScenario s = BuildCircumlunarScenario(cfg);
-    const CircumlunarResults res = RunCircumlunar(s, isatty(fileno(stderr)) == 1);
+    RunContext context;
+    context.threads = cfg.monte_carlo.threads;
+    context.progress_bar = true;  // drawn only when stderr is a terminal
+    const CircumlunarResults res = RunCircumlunar(s, context);
     const nlohmann::json j = CircumlunarResultsJson(s, res);
     const std::vector<reports::Table> tables = CircumlunarTables(s, res);
     if (!out_dir.empty()) {

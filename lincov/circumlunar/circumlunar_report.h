@@ -17,6 +17,7 @@
 #include <nlohmann/json.hpp>
 
 #include "lincov/circumlunar/circumlunar_monte_carlo.h"
+#include "lincov/scenario/scenario.h"
 #include "reports/figure.h"
 #include "reports/table.h"
 
@@ -55,8 +56,11 @@ struct CircumlunarResults {
   std::array<double, 3> psi_rad{};
 };
 
-/// Runs everything the config asks for. @throws std::runtime_error, NumericalError.
-CircumlunarResults RunCircumlunar(const CircumlunarScenario& s, bool progress);
+/// Runs everything the config asks for; the Monte Carlo on context.threads workers (the results
+/// do not depend on it), reporting to context.progress / context.progress_bar. context.cancel
+/// is checked between stages and before each Monte Carlo sample.
+/// @throws Interrupted, std::runtime_error, NumericalError.
+CircumlunarResults RunCircumlunar(const CircumlunarScenario& s, const RunContext& context);
 
 nlohmann::json CircumlunarResultsJson(const CircumlunarScenario& s, const CircumlunarResults& r);
 std::vector<reports::Table> CircumlunarTables(const CircumlunarScenario& s,

@@ -17,6 +17,13 @@ namespace {
 
 namespace c = lincov::constants;
 using lincov::testing::CompareMatrices;
+
+// A run context with `n` worker threads, no cancel flag, no progress.
+RunContext Threads(int n) {
+  RunContext context;
+  context.threads = n;
+  return context;
+}
 using lincov::testing::Tolerance;
 
 const CircumlunarScenario& Scenario() {
@@ -153,7 +160,7 @@ TEST(CircumlunarAnalysis, LinearMatchesMonteCarloInTheLinearRegime) {
   for (const char* id : {"1", "2", "3", "4"}) {
     const CircumlunarLinear lin = AnalyseCircumlunarLinear(s, id, ic, plan);
     const CircumlunarMonteCarlo mc =
-        RunCircumlunarMonteCarlo(s, id, ic, plan, lin, kSamples, 1963, 2, false);
+        RunCircumlunarMonteCarlo(s, id, ic, plan, lin, kSamples, 1963, Threads(2));
     EXPECT_EQ(mc.failed, 0) << mc.first_failure;
     for (int k = 0; k < kCircumlunarPoints; ++k) {
       std::printf("procedure %s point %d: linear %.3f, MC %.3f [%.3f, %.3f] mph\n", id, k + 1,
@@ -198,9 +205,9 @@ TEST(CircumlunarAnalysis, MonteCarloIsIndependentOfThreads) {
   const InitialCovariances ic = CircumlunarInitialCovariances(s);
   const CircumlunarLinear lin = AnalyseCircumlunarLinear(s, "rule", ic, Plan());
   const CircumlunarMonteCarlo a =
-      RunCircumlunarMonteCarlo(s, "rule", ic, Plan(), lin, 8, 7, 1, false);
+      RunCircumlunarMonteCarlo(s, "rule", ic, Plan(), lin, 8, 7, Threads(1));
   const CircumlunarMonteCarlo b =
-      RunCircumlunarMonteCarlo(s, "rule", ic, Plan(), lin, 8, 7, 2, false);
+      RunCircumlunarMonteCarlo(s, "rule", ic, Plan(), lin, 8, 7, Threads(2));
   for (int k = 0; k < kCircumlunarPoints; ++k) EXPECT_EQ(a.dv_mph[k].rms, b.dv_mph[k].rms);
   for (int q = 0; q < kTerminalQuantities; ++q) EXPECT_EQ(a.terminal[q].rms, b.terminal[q].rms);
   // Common random numbers: sample 0 of two procedures sees the same injection errors, so their

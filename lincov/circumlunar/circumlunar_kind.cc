@@ -1,0 +1,98 @@
+#include "lincov/circumlunar/circumlunar_kind.h"
+
+#include <memory>
+#include <utility>
+
+#include "lincov/circumlunar/circumlunar.h"
+#include "lincov/circumlunar/circumlunar_config.h"
+#include "lincov/circumlunar/circumlunar_report.h"
+#include "lincov/lunar_return/results_json.h"  // DumpJson
+#include "reports/html_report.h"
+
+namespace lincov {
+namespace {
+
+// The request's config, validated, with --seed applied.
+CircumlunarConfig LoadRequestConfig(const RunRequest& request) {
+  const ConfigInput& in = request.config;
+  CircumlunarConfig cfg = in.text ? LoadCircumlunarConfigFromString(*in.text, in.path, in.overrides)
+                                  : LoadCircumlunarConfig(in.path, in.overrides);
+  if (request.seed) cfg.monte_carlo.seed = *request.seed;
+  return cfg;
+}
+
+// index.html: the tables, then the figures (figures/NAME.svg beside it).
+std::string IndexHtml(const CircumlunarConfig& cfg, const std::vector<reports::Table>& tables,
+                      const std::vector<reports::Figure>& figures) {
+  reports::HtmlReport page;
+  page.title = "Circumlunar midcourse guidance (Levine 1963): " + cfg.name;
+  reports::Section& t = page.sections.emplace_back();
+  t.heading = "Tables";
+  for (const reports::Table& table : tables) t.blocks.emplace_back(table);
+  reports::Section& f = page.sections.emplace_back();
+  f.heading = "Figures";
+  for (const reports::Figure& fig : figures) {
+    f.blocks.emplace_back(reports::SvgFigureRef(fig.name, fig.title));
+  }
+  return reports::RenderHtml(page);
+}
+
+class CircumlunarOutput : public ScenarioOutput {
+ public:
+  CircumlunarOutput(CircumlunarScenario scenario, CircumlunarResults results)
+      : scenario_(std::move(scenario)), results_(std::move(results)) {}
+
+  std::string Summary() const override { return ""; }
+
+  nlohmann::json Json() const override { return CircumlunarResultsJson(scenario_, results_); }
+
+  ScenarioReport Report(const ReportFormats& formats) const override {
+    ScenarioReport report;
+    report.tables = CircumlunarTables(scenario_, results_);
+    report.figures = CircumlunarFigures(scenario_, results_);
+    if (formats.json) report.results_json = DumpJson(Json());
+    report.index_html = IndexHtml(scenario_.config, report.tables, report.figures);
+    report.figures_optional = true;
+    return report;
+  }
+
+ private:
+  CircumlunarScenario scenario_;
+  CircumlunarResults results_;
+};
+
+class Circumlunar : public Scenario {
+ public:
+  std::string_view Kind() const override { return "circumlunar"; }
+
+  std::string_view Description() const override {
+    return "circumlunar flight, guidance procedures 1-4 and the point-3 rule (Levine 1963)";
+  }
+
+  bool Supports(RunOption option) const override { return option == RunOption::kSeed; }
+
+  void Check(const RunRequest& request) const override {
+    RequireSupportedOptions(*this, request);
+    LoadRequestConfig(request);
+  }
+
+  std::unique_ptr<ScenarioOutput> Run(const RunRequest& request,
+                                      const RunContext& context) const override {
+    RequireSupportedOptions(*this, request);
+    const CircumlunarConfig cfg = LoadRequestConfig(request);
+    CheckCancel(context.cancel);
+    CircumlunarScenario s = BuildCircumlunarScenario(cfg);
+    CheckCancel(context.cancel);
+    CircumlunarResults r = RunCircumlunar(s, context);
+    return std::make_unique<CircumlunarOutput>(std::move(s), std::move(r));
+  }
+};
+
+}  // namespace
+
+const Scenario& CircumlunarKind() {
+  static const Circumlunar kind;
+  return kind;
+}
+
+}  // namespace lincov

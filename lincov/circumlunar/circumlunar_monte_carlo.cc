@@ -168,7 +168,7 @@ CircumlunarMonteCarlo RunCircumlunarMonteCarlo(const CircumlunarScenario& s, con
   ProgressBar bar(stage, context.progress_bar, samples);
   std::atomic<long long> done{0};
   ParallelFor(samples, context.threads, [&](int i) {
-    // A sample takes ~0.1 s: checking before each one stops a cancelled run well within 1 s.
+    // A sample takes ~0.03 s: checking before each one stops a cancelled run well within 1 s.
     if (context.cancel != nullptr && context.cancel->load()) return;
     runs[i] = FlyCircumlunarSample(s, id, ic, plan, nominal, seed, static_cast<std::uint64_t>(i));
     bar.Tick();

@@ -7,8 +7,10 @@
 
 #include <atomic>
 #include <chrono>
+#include <cstdio>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <thread>
 #include <vector>
 
@@ -72,17 +74,23 @@ TEST(CircumlunarKind, ReportHasTablesFiguresJsonAndIndex) {
   EXPECT_EQ(out->Summary(), "");  // `lincov run -o DIR` shows nothing for this scenario
 }
 
-// The flag is set 0.5 s into the run, from another thread, with enough samples that the run
-// would otherwise last ~a minute. The interface promises a stop within 1 s; the bound checked
-// is 5 s because this 2-core machine runs other builds and tests at the same time (a loaded
-// core can stretch one ~0.1 s sample, or the scenario's targeting, several times); an
-// unchecked cancel flag would still fail it by tens of seconds.
+// The flag is set from another thread 0.5 s after the Monte Carlo has started (its first
+// progress report), with enough samples that the run would otherwise last about a minute. Not
+// 0.5 s after Run is called: the first ~2-5 s of a run are the reference's targeting
+// (transition::TargetCircumlunar, a Ceres solve with no cancel hook), which the flag cannot
+// interrupt; it is checked right after it. The interface promises a stop within 1 s; the bound
+// checked is 5 s because this 2-core machine runs other builds and tests at the same time (a
+// sample takes ~0.03 s alone and a few times that on a loaded core); a flag checked only
+// between procedures would fail it by tens of seconds.
 TEST(CircumlunarKind, CancelStopsRunWithInterrupted) {
   std::atomic<bool> cancel{false};
+  std::atomic<bool> started{false};
   RunContext context = Threads(2);
   context.cancel = &cancel;
+  context.progress = [&](std::string_view, long long, long long) { started = true; };
   std::optional<Clock::time_point> set_at;
   std::thread setter([&] {
+    while (!started) std::this_thread::sleep_for(std::chrono::milliseconds(10));
     std::this_thread::sleep_for(std::chrono::milliseconds(500));
     set_at = Clock::now();
     cancel = true;
@@ -94,6 +102,7 @@ TEST(CircumlunarKind, CancelStopsRunWithInterrupted) {
     interrupted = true;
   }
   const Clock::time_point stopped = Clock::now();
+  started = true;  // in case Run failed before its Monte Carlo: let the setter finish
   setter.join();
   EXPECT_TRUE(interrupted);
   ASSERT_TRUE(set_at.has_value());

@@ -5,12 +5,13 @@
 #include <string>
 
 #include "lincov/config/config_error.h"
+#include "lincov/circumlunar/circumlunar_kind.h"
 #include "lincov/lunar_return/lunar_return_kind.h"
 
 namespace lincov {
 
 const std::vector<const Scenario*>& AllScenarios() {
-  static const std::vector<const Scenario*> kAll = {&LunarReturnKind()};
+  static const std::vector<const Scenario*> kAll = {&LunarReturnKind(), &CircumlunarKind()};
   return kAll;
 }
 

@@ -1,9 +1,14 @@
-# Mars approach guidance of seed 003 (Hamer & Johnson): config, nominal, error budget, figures.
+# Mars approach guidance of seed 003 (Hamer & Johnson): config, nominal, error budget, report,
+# and the scenario of the one run path (mars_approach_kind.h).
 add_library(lincov_mars_approach STATIC
   mars_approach_config.cc
   mars_approach.cc
+  mars_approach_report.cc
+  mars_approach_kind.cc
 )
 add_library(lincov::mars_approach ALIAS lincov_mars_approach)
+# lincov::lunar_return only for ConfigError via mars_approach_config.h (the config loader is
+# being rewritten on lincov/config; then this link goes).
 target_link_libraries(lincov_mars_approach PUBLIC lincov::engine lincov::scenario lincov::reports
                                            lincov::lunar_return yaml-cpp fmt::fmt
                                            nlohmann_json::nlohmann_json

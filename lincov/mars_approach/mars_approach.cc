@@ -5,16 +5,20 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <atomic>
 #include <boost/math/tools/roots.hpp>
 #include <cmath>
 #include <cstdint>
-#include <cstdio>
-#include <iostream>
+#include <functional>
+#include <memory>
 #include <random>
 #include <stdexcept>
+#include <tuple>
 
+#include "lincov/sampling/parallel_for.h"
+#include "lincov/sampling/progress_bar.h"
 #include "lincov/sampling/psd_check.h"
-#include "lincov/lunar_return/results_json.h"
+#include "lincov/scenario/report_writer.h"
 #include "models/approach_guidance.h"
 #include "models/constants.h"
 #include "models/ephemeris.h"
@@ -22,9 +26,6 @@
 #include "models/kepler.h"
 #include "models/mars_dynamics.h"
 #include "models/time_scales.h"
-#include "reports/atomic_file.h"
-#include "reports/figure.h"
-#include "reports/table.h"
 #include "transition/lambert.h"
 
 namespace lincov {
@@ -65,17 +66,6 @@ constexpr double kSunTableMarginS = kDay;
 /// derivative cancels in the central difference; integration noise ~1e-12 x 2.5e6 km / 2e-5 km/s
 /// ~ 1e-1 s on Phi2 entries of ~1e6 s, 1e-7 relative.
 constexpr double kStmVelocityStepKms = 1e-5;
-
-// Seed 003 Table I (km): rows measurement, scatter, cut-off, total; pattern A and (B) in
-// parentheses; columns T_p = 2.2 and 0.5 days. Table II (deg). Printed beside our values.
-struct SeedTable1 {
-  double t_p_days, measurement_a, measurement_b, scatter_a, scatter_b, cutoff, total_a, total_b;
-};
-constexpr SeedTable1 kSeedTable1[] = {{2.2, 26.0, 29.5, 17.2, 2.0, 17.0, 35.5, 34.1},
-                                      {0.5, 6.2, 6.0, 17.2, 2.0, 4.0, 18.7, 7.5}};
-const char* const kSeedTable2[2][4] = {
-    {"89.5 to 90.5", "±10", "89.8 to 90.2", "88 to 90, -88 to -90"},
-    {"70 to 110", "±60", "88 to 92", "89.8 to 90, -89.8 to -90"}};
 
 // --- Conic quantities as templates (Jet for exact gradients) ---
 
@@ -129,25 +119,6 @@ Linear LinearStats(const Vector6d& a, const Vector6d& g, const Matrix6d& w) {
   return ConditionalLinearFit(a, g, w);
 }
 
-/// Least-squares line y = c0 + k D through the samples; returns k and the residual sigma
-/// (n - 2 degrees of freedom).
-std::pair<double, double> FitLine(const std::vector<double>& d, const std::vector<double>& y) {
-  const std::size_t n = d.size();
-  double md = 0, my = 0;
-  for (std::size_t i = 0; i < n; ++i) md += d[i], my += y[i];
-  md /= n;
-  my /= n;
-  double sdd = 0, sdy = 0, syy = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    sdd += (d[i] - md) * (d[i] - md);
-    sdy += (d[i] - md) * (y[i] - my);
-    syy += (y[i] - my) * (y[i] - my);
-  }
-  const double k = sdy / sdd;
-  const double rss = std::max(0.0, syy - k * sdy);
-  return {k, std::sqrt(rss / static_cast<double>(n - 2))};
-}
-
 double DvPerKm(const Vector6d& x, double lambda, double rp, double mu) {
   const double plus = ApproachDeltaVEq3(x, lambda, rp + kRpStepKm, mu).lesser;
   const double minus = ApproachDeltaVEq3(x, lambda, rp - kRpStepKm, mu).lesser;
@@ -175,11 +146,6 @@ double QuadraticResidual(const std::vector<double>& d, const std::vector<double>
   return std::sqrt((a * coef - b).squaredNorm() / static_cast<double>(n - 3));
 }
 
-/// One sample's state at each evaluation time.
-struct SampleStates {
-  std::vector<Vector6d> x;  // per evaluation time
-};
-
 AllowableRange FindRange(const std::vector<DirectionSweepPoint>& pts, bool theta_axis,
                          double factor) {
   AllowableRange r;
@@ -200,6 +166,23 @@ AllowableRange FindRange(const std::vector<DirectionSweepPoint>& pts, bool theta
 }
 
 }  // namespace
+
+std::pair<double, double> FitLine(const std::vector<double>& d, const std::vector<double>& y) {
+  const std::size_t n = d.size();
+  double md = 0, my = 0;
+  for (std::size_t i = 0; i < n; ++i) md += d[i], my += y[i];
+  md /= n;
+  my /= n;
+  double sdd = 0, sdy = 0, syy = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    sdd += (d[i] - md) * (d[i] - md);
+    sdy += (d[i] - md) * (y[i] - my);
+    syy += (y[i] - my) * (y[i] - my);
+  }
+  const double k = sdy / sdd;
+  const double rss = std::max(0.0, syy - k * sdy);
+  return {k, std::sqrt(rss / static_cast<double>(n - 2))};
+}
 
 ConditionalFit ConditionalLinearFit(const Vector6d& a, const Vector6d& g, const Matrix6d& w) {
   const double var_d = a.dot(w * a), cov = g.dot(w * a), var_y = g.dot(w * g);
@@ -328,364 +311,531 @@ Vector3d MidcourseErrorSample(const MarsApproachConfig& cfg, int p, int k, const
   return e * u;
 }
 
-MarsApproachResults RunMarsApproach(const MarsApproachConfig& cfg) {
-  MarsApproachResults res;
-  res.nominal = BuildMarsApproachNominal(cfg);
-  const MarsApproachNominal& nom = res.nominal;
-  const double mu = nom.mu;
-  const double t_mc = cfg.midcourse_days_before_periapsis * kDay;  // before periapsis
-  // Dynamics: Mars two-body, or with the Sun as a third body (dynamics.sun_third_body). With the
-  // Sun the nominal is the seed's periapsis state propagated back with the Sun (so its periapsis
-  // is the seed's), the Monte Carlo runs with the Sun, and W uses the STM of that flow (central
-  // differences); r_p, eq. (3) and D stay the two-body (osculating) quantities at T_p as in the
-  // seed's procedure.
-  std::shared_ptr<const models::SunFromMarsTable> sun_table;
-  if (cfg.sun_third_body) {
-    sun_table = std::make_shared<const models::SunFromMarsTable>(
-        nom.t_periapsis - t_mc - kSunTableMarginS, nom.t_periapsis + kSunTableMarginS,
-        kSunTableStepS);
-  }
-  const models::MarsApproachDynamics dyn(mu, sun_table);
-  // State at tb1 (s before periapsis) from x0 at tb0.
-  auto flow = [&](double tb0, const Vector6d& x0, double tb1) {
+// ------------------------------------------------------------------------------------------
+// The run, stage by stage: setup, Monte Carlo, linear W, Table I, sweeps (Table II, plane
+// control, the figures' samples), Figs. 6 and 18, range determination.
+
+namespace {
+
+constexpr MidcoursePattern kPatterns[2] = {MidcoursePattern::kAlongV, MidcoursePattern::kNormalV};
+
+/// What every stage shares: the config, the nominal, the dynamics, the final-midcourse state,
+/// the frame of its errors and the evaluation times.
+struct ApproachSetup {
+  ApproachSetup(const MarsApproachConfig& config, const MarsApproachNominal& nominal);
+
+  /// State at tb1 (s before periapsis) from x0 at tb0 (6x1, km, km/s, Mars-centred GCRS).
+  Vector6d Flow(double tb0, const Vector6d& x0, double tb1) const {
     return dyn.Propagate(nom.t_periapsis - tb0, x0, nom.t_periapsis - tb1, cfg.rel_tol,
                          cfg.abs_tol);
-  };
-  auto nominal_at = [&](double tb) {
-    return cfg.sun_third_body ? flow(0.0, nom.x_periapsis, tb) : nom.StateBefore(tb);
-  };
-  const Vector6d x_mc = nominal_at(t_mc);
+  }
+  /// The nominal state tb seconds before periapsis.
+  Vector6d NominalAt(double tb) const {
+    return cfg.sun_third_body ? Flow(0.0, nom.x_periapsis, tb) : nom.StateBefore(tb);
+  }
+  /// Index in `eval` of the time t_days before periapsis.
+  std::size_t EvalIndex(double t_days) const {
+    return static_cast<std::size_t>(
+        std::find_if(eval.begin(), eval.end(),
+                     [&](double t) { return std::abs(t - t_days * kDay) < 1e-6; }) -
+        eval.begin());
+  }
+
+  const MarsApproachConfig& cfg;
+  const MarsApproachNominal& nom;
+  double mu;
+  double t_mc;  ///< final midcourse, s before periapsis
+  models::MarsApproachDynamics dyn;
+  Vector6d x_mc;     ///< nominal state at the final midcourse
+  Vector6d x_frame;  ///< a state whose V and orbit normal give the midcourse error frame
+  double sigma_theta, sigma_alpha, lambda, sigma_c;  ///< rad, rad, rad, km/s
+  std::vector<double> eval;  ///< evaluation times, s before periapsis, decreasing
+};
+
+ApproachSetup::ApproachSetup(const MarsApproachConfig& config, const MarsApproachNominal& nominal)
+    : cfg(config),
+      nom(nominal),
+      mu(nominal.mu),
+      t_mc(config.midcourse_days_before_periapsis * kDay),
+      // Dynamics: Mars two-body, or with the Sun as a third body (dynamics.sun_third_body).
+      // With the Sun the nominal is the seed's periapsis state propagated back with the Sun (so
+      // its periapsis is the seed's), the Monte Carlo runs with the Sun, and W uses the STM of
+      // that flow (central differences); r_p, eq. (3) and D stay the two-body (osculating)
+      // quantities at T_p as in the seed's procedure.
+      dyn(nominal.mu, config.sun_third_body
+                          ? std::make_shared<const models::SunFromMarsTable>(
+                                nominal.t_periapsis - t_mc - kSunTableMarginS,
+                                nominal.t_periapsis + kSunTableMarginS, kSunTableStepS)
+                          : nullptr),
+      sigma_theta(config.sigma_theta_arcsec * c::kArcsecToRad),
+      sigma_alpha(config.sigma_alpha_arcsec * c::kArcsecToRad),
+      lambda(config.lambda_deg * c::kDegToRad),
+      sigma_c(config.cutoff_sigma_mps / kMpsPerKms) {
+  x_mc = NominalAt(t_mc);
   // The frame of the midcourse errors (along V, in-plane and out-of-plane): V at midcourse and
   // the nominal approach plane. Two-body the osculating plane at midcourse is that plane; with
   // the Sun it is not (at 2.5e6 km, b / r = 0.2 deg, while the Sun turns V by ~0.6 deg), so the
   // plane is taken at periapsis: x_frame = [V x h_p; V] has V and that plane's normal h_p.
   const Vector3d h_p = nom.x_periapsis.head<3>().cross(nom.x_periapsis.tail<3>()).normalized();
-  Vector6d x_frame = x_mc;
+  x_frame = x_mc;
   if (cfg.sun_third_body) x_frame.head<3>() = x_mc.tail<3>().cross(h_p);
-  const double sigma_theta = cfg.sigma_theta_arcsec * c::kArcsecToRad;
-  const double sigma_alpha = cfg.sigma_alpha_arcsec * c::kArcsecToRad;
-  const double lambda = cfg.lambda_deg * c::kDegToRad;
-  const double sigma_c = cfg.cutoff_sigma_mps / kMpsPerKms;
-
   // Evaluation times (s before periapsis), decreasing = forward in time.
-  std::vector<double> eval = cfg.t_p_days;
+  eval = cfg.t_p_days;
   eval.push_back(cfg.sweep_t_p_days);
   for (double& t : eval) t *= kDay;
   std::sort(eval.begin(), eval.end(), std::greater<double>());
   eval.erase(std::unique(eval.begin(), eval.end()), eval.end());
-  auto eval_index = [&](double t_days) {
-    return static_cast<std::size_t>(
-        std::find_if(eval.begin(), eval.end(),
-                     [&](double t) { return std::abs(t - t_days * kDay) < 1e-6; }) -
-        eval.begin());
-  };
+}
 
-  const MidcoursePattern patterns[2] = {MidcoursePattern::kAlongV, MidcoursePattern::kNormalV};
+/// The Monte Carlo states: mc[p][k][j] is sample k of pattern index p at evaluation time
+/// eval[j] (6x1, km, km/s, Mars-centred GCRS axes).
+using ApproachMonteCarlo = std::vector<std::vector<std::vector<Vector6d>>>;
 
-  // Monte Carlo: each sample from its own stream (seed, pattern, index).
-  std::vector<std::vector<SampleStates>> mc(2);
-  for (int pi = 0; pi < 2; ++pi) {
-    const Vector3d v_hat = x_frame.tail<3>().normalized();
-    const Vector3d h_hat = x_frame.head<3>().cross(x_frame.tail<3>()).normalized();
-    const Vector3d n_hat = v_hat.cross(h_hat);
-    const Vector3d d = patterns[pi] == MidcoursePattern::kAlongV ? v_hat : n_hat;
-    const Vector3d p = patterns[pi] == MidcoursePattern::kAlongV ? n_hat : v_hat;
-    mc[pi].resize(cfg.samples);
-    for (int k = 0; k < cfg.samples; ++k) {
-      Vector6d x = x_mc;
-      x.tail<3>() += MidcourseErrorSample(cfg, pi, k, d, p, h_hat);
-      double t = t_mc;
-      for (double tb : eval) {
-        x = flow(t, x, tb);
-        t = tb;
-        mc[pi][k].x.push_back(x);
-      }
-    }
+/// A stage's progress: the context's callback and, when asked, the stderr bar. Tick() may be
+/// called from any thread.
+class StageProgress {
+ public:
+  StageProgress(const RunContext& context, std::string stage, int total)
+      : context_(context),
+        stage_(std::move(stage)),
+        total_(total),
+        bar_(stage_, context.progress_bar, total) {}
+  ~StageProgress() { bar_.Finish(); }
+  StageProgress(const StageProgress&) = delete;
+  StageProgress& operator=(const StageProgress&) = delete;
+  void Tick() {
+    bar_.Tick();
+    const long long done = ++done_;
+    if (context_.progress) context_.progress(stage_, done, total_);
   }
 
-  // Linear W at each evaluation time, per pattern.
-  auto w_at = [&](int pi, double t_before) -> Matrix6d {
-    if (!cfg.sun_third_body) return FinalMidcourseDispersion(nom, cfg, patterns[pi], t_before);
-    // W = Phi W0 Phi^T with W0 = diag(0, W_v): only Phi's velocity columns (Phi2; Phi4) matter.
-    Eigen::Matrix<double, 6, 3> phi_v;
-    for (int i = 0; i < 3; ++i) {
-      Vector6d dx = Vector6d::Zero();
-      dx(3 + i) = kStmVelocityStepKms;
-      phi_v.col(i) = (flow(t_mc, x_mc + dx, t_before) - flow(t_mc, x_mc - dx, t_before)) /
-                     (2.0 * kStmVelocityStepKms);
-    }
-    const Matrix3d wv =
-        MidcourseVelocityCovariance(x_frame, patterns[pi], cfg.dv_sigma_mps / kMpsPerKms,
-                                    cfg.pointing_in_plane_sigma_deg * c::kDegToRad,
-                                    cfg.pointing_out_of_plane_sigma_deg * c::kDegToRad);
-    Matrix6d w = Symmetrize(phi_v * wv * phi_v.transpose());
-    RequirePsd(w, fmt::format("W at T_p = {:.3f} days (pattern {}, with the Sun)", t_before / kDay,
-                              PatternName(patterns[pi])));
-    return w;
-  };
+ private:
+  const RunContext& context_;
+  std::string stage_;
+  long long total_;
+  ProgressBar bar_;
+  std::atomic<long long> done_{0};
+};
 
-  /// Linear and MC statistics of a quantity (rp or inclination) against D along l at eval j.
-  struct Stats {
-    Linear lin;
-    double slope_mc, scatter_mc, scatter_mc_quadratic;
-  };
-  auto stats = [&](int pi, std::size_t j, const Vector6d& xn, const Matrix6d& w, const Vector3d& l,
-                   bool inclination) {
-    Vector6d a = Vector6d::Zero();
-    a.head<3>() = l;
-    const Vector6d g = inclination ? InclinationGradient(xn) : RpGradient(xn, mu);
-    Stats s{LinearStats(a, g, w), 0, 0, 0};
-    std::vector<double> dd(cfg.samples), yy(cfg.samples);
-    const double y0 = inclination ? models::Inclination(xn) : PeriapsisRadiusT(xn, mu);
-    for (int k = 0; k < cfg.samples; ++k) {
-      const Vector6d& xa = mc[pi][k].x[j];
-      dd[k] = models::DeviationFromPositions(l, xa.head<3>(), xn.head<3>());
-      yy[k] = (inclination ? models::Inclination(xa) : PeriapsisRadiusT(xa, mu)) - y0;
-    }
-    std::tie(s.slope_mc, s.scatter_mc) = FitLine(dd, yy);
-    s.scatter_mc_quadratic = QuadraticResidual(dd, yy);
-    return s;
-  };
-
-  // --- Table I ---
-  for (double tp : cfg.t_p_days) {
-    const std::size_t j = eval_index(tp);
-    const Vector6d xn = nominal_at(tp * kDay);
-    const double r = xn.head<3>().norm();
-    const double theta_n = cfg.theta_n_deg * c::kDegToRad;
-    // The direction of D is built at the measurement time from the nominal line of sight and
-    // orbit plane there, theta_n from the line of sight to Mars. The seed settles this: "The
-    // results in table I apply to a deviation direction taken perpendicular to the nominal
-    // range vector (theta_n = 90 deg)" (Approach-guidance accuracy), with figure 7's "the
-    // deviation lies in the nominal orbital plane and is perpendicular to the nominal radius
-    // vector" and Table II's 89.5-90.5 deg for pattern A.
-    //
-    // Why dr_p/dD is 0.23, not the seed's 0.93, for pattern A at T_p = 0.5 day (seed Table I:
-    // 6.2 km = 0.93 x r sigma_theta, r = 137 700 km). A single angle at a fixed time cannot tell
-    // an along-track (timing) error s from a cross-track one: D = l . dr picks up s (l . V_hat) =
-    // s cos(gamma) for l perpendicular to r (gamma the flight-path angle; cos(gamma) = h / (r V)
-    // = 0.056 at 0.5 day, 0.014 at 2.2 days). Pattern A's 2 m/s along V over 9.5 days gives
-    // sigma_s = 1680 km, i.e. 94 km in D, against the 51 km cross-track part that carries r_p
-    // (1.8 deg of 2 m/s); the regression slope is about 0.91 x 51^2 / (51^2 + 94^2) = 0.21 (0.234
-    // from W with the correlations), and the Monte Carlo with the full dynamics agrees (0.234). A
-    // slope >= 0.84 (6.2 km - 10 %) would need sigma_s cos(gamma) <= 0.3 x 51 km, i.e. an along-V
-    // error <= 0.32 m/s, or a cross-track dispersion 6x ours (uncorrected sigma r_p ~ 290 km),
-    // against the seed's "2 m/sec", "1.8 deg" and "Uncorrected values of dr_p in figures 9 and 10
-    // are less than 200 km". A direction perpendicular to V instead (theta = 90 + 3.2 deg at 0.5
-    // day) does give 0.91, the seed's value, but needs the range in D = r_n cos(theta_n) - r_a
-    // cos(theta_a): eq. (5) with the subtended-angle sigma_r (339 km at 0.5 day) makes sigma_D 20
-    // km (the seed's own "theta_n = 85 deg ... 28 km" example uses the same eq. (5) and slope
-    // 0.93); the along-track ambiguity comes back through the range. At 2.2 days, where cos(gamma)
-    // is 4x smaller, our 0.95 and 26.3 km match the seed's 0.93 and 26.0 km. So the seed's 6.2 km
-    // does not follow from a consistent reading; we keep theta_n measured from the line of sight
-    // and report the perpendicular-to-V direction beside it (Table I ingredients).
-    const Vector3d l = DeviationDirection(xn, theta_n, cfg.delta_n_deg * c::kDegToRad);
-    // The comparison direction: perpendicular to the nominal V in the plane of V and t_hat,
-    // tilted delta_n out of the orbit plane like l.
-    const Vector3d h_hat = xn.head<3>().cross(xn.tail<3>()).normalized();
-    Vector3d n_v = xn.tail<3>().normalized().cross(h_hat);
-    if (n_v.dot(DeviationDirection(xn, c::kPi / 2, 0.0)) < 0.0) n_v = -n_v;
-    const double delta_n = cfg.delta_n_deg * c::kDegToRad;
-    const Vector3d l_v = std::cos(delta_n) * n_v + std::sin(delta_n) * h_hat;
-    const double theta_v = models::StarToBodyAngle(l_v, xn.head<3>());
-    const double sigma_r =
-        models::SigmaRangeSubtended(r, cfg.mars_radius_km, cfg.sigma_radius_km, sigma_alpha);
-    const double sigma_d = models::SigmaDeviation(theta_n, r, sigma_r, sigma_theta);
-    const double dv_per_km = DvPerKm(xn, lambda, nom.rp_km, mu);
-    for (int pi = 0; pi < 2; ++pi) {
-      const Matrix6d w = w_at(pi, tp * kDay);
-      const Stats s = stats(pi, j, xn, w, l, false);
-      Table1Row row;
-      row.t_p_days = tp;
-      row.pattern = patterns[pi];
-      row.r_km = r;
-      row.sigma_d_km = sigma_d;
-      row.slope = s.lin.slope;
-      row.slope_mc = s.slope_mc;
-      row.measurement_km = std::abs(s.lin.slope) * sigma_d;
-      {
-        Vector6d a_v = Vector6d::Zero();
-        a_v.head<3>() = l_v;
-        const ConditionalFit fv = ConditionalLinearFit(a_v, RpGradient(xn, mu), w);
-        row.theta_perp_v_deg = theta_v * c::kRadToDeg;
-        row.slope_perp_v = fv.slope;
-        row.scatter_perp_v_km = fv.scatter;
-        row.measurement_perp_v_km =
-            std::abs(fv.slope) * models::SigmaDeviation(theta_v, r, sigma_r, sigma_theta);
-      }
-      row.scatter_km = s.lin.scatter;
-      row.scatter_mc_km = s.scatter_mc;
-      row.scatter_mc_quadratic_km = s.scatter_mc_quadratic;
-      row.cutoff_km = sigma_c / dv_per_km;
-      row.total_km = std::sqrt(row.measurement_km * row.measurement_km +
-                               row.scatter_km * row.scatter_km + row.cutoff_km * row.cutoff_km);
-      row.total_mc_km =
-          std::sqrt(row.measurement_km * row.measurement_km +
-                    row.scatter_mc_km * row.scatter_mc_km + row.cutoff_km * row.cutoff_km);
-      row.sigma_rp_uncorrected_km = s.lin.sigma_y;
-      const Vector3d r_hat = xn.head<3>().normalized();
-      row.sigma_r_along_km = std::sqrt(r_hat.dot(w.topLeftCorner<3, 3>() * r_hat));
-      row.dv_per_km_mps = dv_per_km * kMpsPerKms;
-      double ss = 0;
-      for (int k = 0; k < cfg.samples; ++k) {
-        const double dv = ApproachDeltaVEq3(mc[pi][k].x[j], lambda, nom.rp_km, mu).lesser;
-        ss += dv * dv;
-      }
-      row.dv_rms_mps = std::sqrt(ss / cfg.samples) * kMpsPerKms;
-      res.table1.push_back(row);
-    }
-  }
-
-  // --- Sweeps (Table II) and plane control at the sweep time ---
-  const std::size_t js = eval_index(cfg.sweep_t_p_days);
-  const Vector6d xs = nominal_at(cfg.sweep_t_p_days * kDay);
-  const double rs = xs.head<3>().norm();
-  const double sigma_d_s = rs * sigma_theta;  // eq. (7); range taken as nominal (see notes)
+/// Each sample from its own stream (seed, pattern, index), `context.threads` at a time; the
+/// cancel flag is checked before every sample.
+ApproachMonteCarlo RunApproachMonteCarlo(const ApproachSetup& s, const RunContext& context) {
+  const int n = s.cfg.samples;
+  ApproachMonteCarlo mc(2, std::vector<std::vector<Vector6d>>(n));
+  // Error frame per pattern: along (d), across (p), normal (h_hat).
+  Vector3d along[2], across[2];
+  const Vector3d v_hat = s.x_frame.tail<3>().normalized();
+  const Vector3d h_hat = s.x_frame.head<3>().cross(s.x_frame.tail<3>()).normalized();
+  const Vector3d n_hat = v_hat.cross(h_hat);
   for (int pi = 0; pi < 2; ++pi) {
-    const Matrix6d w = w_at(pi, cfg.sweep_t_p_days * kDay);
-    PatternSweeps sw;
-    sw.pattern = patterns[pi];
-    auto point = [&](double th_deg, double de_deg, bool incl) {
-      const double th = th_deg * c::kDegToRad;
-      const Vector3d l = DeviationDirection(xs, th, de_deg * c::kDegToRad);
-      const Stats s = stats(pi, js, xs, w, l, incl);
-      const double unit = incl ? c::kRadToDeg : 1.0;
-      DirectionSweepPoint p;
-      p.theta_n_deg = th_deg;
-      p.delta_n_deg = de_deg;
-      p.slope = s.lin.slope * unit;
-      p.scatter_km = s.lin.scatter * unit;
-      p.scatter_mc_km = s.scatter_mc * unit;
-      const double meas = std::abs(s.lin.slope) * unit * rs * std::sin(th) * sigma_theta;
-      p.total_km = std::hypot(meas, p.scatter_km);
-      p.total_mc_km = std::hypot(meas, p.scatter_mc_km);
-      return p;
-    };
-    const double hw = cfg.theta_sweep_half_width_deg, ts = cfg.theta_sweep_step_deg;
-    const int nt = static_cast<int>(std::round(2 * hw / ts));
-    for (int i = 0; i <= nt; ++i) {
-      const double th = 90.0 - hw + i * ts;
-      sw.rp_theta.push_back(point(th, 0.0, false));
-      sw.i_theta.push_back(point(th, 90.0, true));
+    along[pi] = kPatterns[pi] == MidcoursePattern::kAlongV ? v_hat : n_hat;
+    across[pi] = kPatterns[pi] == MidcoursePattern::kAlongV ? n_hat : v_hat;
+  }
+  StageProgress progress(context, "Mars approach Monte Carlo", 2 * n);
+  ParallelFor(2 * n, context.threads, [&](int i) {
+    CheckCancel(context.cancel);
+    const int pi = i / n, k = i % n;
+    Vector6d x = s.x_mc;
+    x.tail<3>() += MidcourseErrorSample(s.cfg, pi, k, along[pi], across[pi], h_hat);
+    double t = s.t_mc;
+    std::vector<Vector6d>& states = mc[pi][k];
+    for (double tb : s.eval) {
+      x = s.Flow(t, x, tb);
+      t = tb;
+      states.push_back(x);
     }
-    sw.rp_theta_range = FindRange(sw.rp_theta, true, cfg.allowable_factor);
-    sw.i_theta_range = FindRange(sw.i_theta, true, cfg.allowable_factor);
-    // delta_n sweeps at the best theta_n of the theta_n sweep.
-    const double ds = cfg.delta_sweep_step_deg;
-    const int nd = static_cast<int>(std::round(180.0 / ds));
-    for (int i = 0; i <= nd; ++i) {
-      sw.rp_delta.push_back(point(sw.rp_theta_range.best_deg, -90.0 + i * ds, false));
-    }
-    const int np = static_cast<int>(std::round(2 * kPlaneDeltaHalfWidthDeg / ds));
-    for (int i = 0; i <= np; ++i) {
-      sw.i_delta.push_back(
-          point(sw.i_theta_range.best_deg, 90.0 - kPlaneDeltaHalfWidthDeg + i * ds, true));
-    }
-    sw.rp_delta_range = FindRange(sw.rp_delta, false, cfg.allowable_factor);
-    sw.i_delta_range = FindRange(sw.i_delta, false, cfg.allowable_factor);
-    res.sweeps.push_back(sw);
+    progress.Tick();
+  });
+  return mc;
+}
 
-    // Plane control, theta_n = delta_n = 90 deg.
-    PlaneControl pc;
-    pc.pattern = patterns[pi];
-    const Vector3d l_plane = DeviationDirection(xs, c::kPi / 2, c::kPi / 2);
-    const Stats si = stats(pi, js, xs, w, l_plane, true);
-    pc.di_dD_deg_per_km = si.lin.slope * c::kRadToDeg;
-    pc.scatter_i_deg = si.lin.scatter * c::kRadToDeg;
-    pc.scatter_i_mc_deg = si.scatter_mc * c::kRadToDeg;
-    pc.sigma_i_deg = std::hypot(pc.scatter_i_mc_deg, pc.di_dD_deg_per_km * sigma_d_s);
-    pc.sigma_i_uncorrected_deg = si.lin.sigma_y * c::kRadToDeg;
-    const Vector6d x_soi = nom.StateBefore(cfg.t_soi_days * kDay);
-    const double xi_inf = std::asin(x_soi.tail<3>().normalized().z());
-    pc.node_per_inclination_formula =
-        models::NodeShiftPerInclination(models::Inclination(xs), xi_inf);
-    // Regression of the node change on the inclination change, and the plane-change Delta V.
-    double sii = 0, sni = 0, mi = 0, mn = 0, ssdv = 0;
-    std::vector<double> di(cfg.samples), dn(cfg.samples);
-    const Vector3d h_n = xs.head<3>().cross(xs.tail<3>()).normalized();
-    for (int k = 0; k < cfg.samples; ++k) {
-      const Vector6d& xa = mc[pi][k].x[js];
-      di[k] = models::Inclination(xa) - models::Inclination(xs);
-      dn[k] = std::remainder(models::NodeLongitude(xa) - models::NodeLongitude(xs), 2 * c::kPi);
-      mi += di[k];
-      mn += dn[k];
-      const Vector3d h_a = xa.head<3>().cross(xa.tail<3>()).normalized();
-      const double phi = std::atan2(h_a.cross(h_n).norm(), h_a.dot(h_n));
+/// Linear W at t_before (s before periapsis) for pattern index pi (6x6, km, km/s, Mars-centred
+/// GCRS axes): two-body FinalMidcourseDispersion, or with the Sun W = Phi_v W_v Phi_v^T with
+/// Phi_v (6x3) the central-difference velocity columns of the flow's STM.
+Matrix6d LinearW(const ApproachSetup& s, int pi, double t_before) {
+  const MarsApproachConfig& cfg = s.cfg;
+  if (!cfg.sun_third_body) return FinalMidcourseDispersion(s.nom, cfg, kPatterns[pi], t_before);
+  // W = Phi W0 Phi^T with W0 = diag(0, W_v): only Phi's velocity columns (Phi2; Phi4) matter.
+  Eigen::Matrix<double, 6, 3> phi_v;
+  for (int i = 0; i < 3; ++i) {
+    Vector6d dx = Vector6d::Zero();
+    dx(3 + i) = kStmVelocityStepKms;
+    phi_v.col(i) = (s.Flow(s.t_mc, s.x_mc + dx, t_before) - s.Flow(s.t_mc, s.x_mc - dx, t_before)) /
+                   (2.0 * kStmVelocityStepKms);
+  }
+  const Matrix3d wv =
+      MidcourseVelocityCovariance(s.x_frame, kPatterns[pi], cfg.dv_sigma_mps / kMpsPerKms,
+                                  cfg.pointing_in_plane_sigma_deg * c::kDegToRad,
+                                  cfg.pointing_out_of_plane_sigma_deg * c::kDegToRad);
+  Matrix6d w = Symmetrize(phi_v * wv * phi_v.transpose());
+  RequirePsd(w, fmt::format("W at T_p = {:.3f} days (pattern {}, with the Sun)", t_before / kDay,
+                            PatternName(kPatterns[pi])));
+  return w;
+}
+
+/// Linear and Monte Carlo statistics of a quantity (r_p or inclination) against D along l.
+struct Stats {
+  Linear lin;
+  double slope_mc, scatter_mc, scatter_mc_quadratic;
+};
+
+/// Stats at evaluation time j (nominal xn there, W there) for pattern index pi.
+Stats FitStats(const ApproachSetup& s, const ApproachMonteCarlo& mc, int pi, std::size_t j,
+               const Vector6d& xn, const Matrix6d& w, const Vector3d& l, bool inclination) {
+  Vector6d a = Vector6d::Zero();
+  a.head<3>() = l;
+  const Vector6d g = inclination ? InclinationGradient(xn) : RpGradient(xn, s.mu);
+  Stats st{LinearStats(a, g, w), 0, 0, 0};
+  const int n = s.cfg.samples;
+  std::vector<double> dd(n), yy(n);
+  const double y0 = inclination ? models::Inclination(xn) : PeriapsisRadiusT(xn, s.mu);
+  for (int k = 0; k < n; ++k) {
+    const Vector6d& xa = mc[pi][k][j];
+    dd[k] = models::DeviationFromPositions(l, xa.head<3>(), xn.head<3>());
+    yy[k] = (inclination ? models::Inclination(xa) : PeriapsisRadiusT(xa, s.mu)) - y0;
+  }
+  std::tie(st.slope_mc, st.scatter_mc) = FitLine(dd, yy);
+  st.scatter_mc_quadratic = QuadraticResidual(dd, yy);
+  return st;
+}
+
+/// The measurement geometry of Table I at one T_p (both patterns share it).
+struct Table1Geometry {
+  double t_p_days;
+  std::size_t j;     ///< evaluation index
+  Vector6d xn;       ///< nominal state
+  double r;          ///< nominal range, km
+  Vector3d l;        ///< D direction (theta_n from the line of sight)
+  Vector3d l_v;      ///< the comparison direction perpendicular to V
+  double theta_v;    ///< theta of l_v, rad
+  double sigma_r;    ///< subtended-angle range sigma, km
+  double sigma_d;    ///< eq. (5), km
+  double dv_per_km;  ///< |dDeltaV/dr_p|, km/s per km
+};
+
+Table1Geometry MakeTable1Geometry(const ApproachSetup& s, double tp) {
+  const MarsApproachConfig& cfg = s.cfg;
+  Table1Geometry g;
+  g.t_p_days = tp;
+  g.j = s.EvalIndex(tp);
+  g.xn = s.NominalAt(tp * kDay);
+  const Vector6d& xn = g.xn;
+  g.r = xn.head<3>().norm();
+  const double theta_n = cfg.theta_n_deg * c::kDegToRad;
+  // The direction of D is built at the measurement time from the nominal line of sight and
+  // orbit plane there, theta_n from the line of sight to Mars. The seed settles this: "The
+  // results in table I apply to a deviation direction taken perpendicular to the nominal
+  // range vector (theta_n = 90 deg)" (Approach-guidance accuracy), with figure 7's "the
+  // deviation lies in the nominal orbital plane and is perpendicular to the nominal radius
+  // vector" and Table II's 89.5-90.5 deg for pattern A.
+  //
+  // Why dr_p/dD is 0.23, not the seed's 0.93, for pattern A at T_p = 0.5 day (seed Table I:
+  // 6.2 km = 0.93 x r sigma_theta, r = 137 700 km). A single angle at a fixed time cannot tell
+  // an along-track (timing) error s from a cross-track one: D = l . dr picks up s (l . V_hat) =
+  // s cos(gamma) for l perpendicular to r (gamma the flight-path angle; cos(gamma) = h / (r V)
+  // = 0.056 at 0.5 day, 0.014 at 2.2 days). Pattern A's 2 m/s along V over 9.5 days gives
+  // sigma_s = 1680 km, i.e. 94 km in D, against the 51 km cross-track part that carries r_p
+  // (1.8 deg of 2 m/s); the regression slope is about 0.91 x 51^2 / (51^2 + 94^2) = 0.21 (0.234
+  // from W with the correlations), and the Monte Carlo with the full dynamics agrees (0.234). A
+  // slope >= 0.84 (6.2 km - 10 %) would need sigma_s cos(gamma) <= 0.3 x 51 km, i.e. an along-V
+  // error <= 0.32 m/s, or a cross-track dispersion 6x ours (uncorrected sigma r_p ~ 290 km),
+  // against the seed's "2 m/sec", "1.8 deg" and "Uncorrected values of dr_p in figures 9 and 10
+  // are less than 200 km". A direction perpendicular to V instead (theta = 90 + 3.2 deg at 0.5
+  // day) does give 0.91, the seed's value, but needs the range in D = r_n cos(theta_n) - r_a
+  // cos(theta_a): eq. (5) with the subtended-angle sigma_r (339 km at 0.5 day) makes sigma_D 20
+  // km (the seed's own "theta_n = 85 deg ... 28 km" example uses the same eq. (5) and slope
+  // 0.93); the along-track ambiguity comes back through the range. At 2.2 days, where cos(gamma)
+  // is 4x smaller, our 0.95 and 26.3 km match the seed's 0.93 and 26.0 km. So the seed's 6.2 km
+  // does not follow from a consistent reading; we keep theta_n measured from the line of sight
+  // and report the perpendicular-to-V direction beside it (Table I ingredients).
+  g.l = DeviationDirection(xn, theta_n, cfg.delta_n_deg * c::kDegToRad);
+  // The comparison direction: perpendicular to the nominal V in the plane of V and t_hat,
+  // tilted delta_n out of the orbit plane like l.
+  const Vector3d h_hat = xn.head<3>().cross(xn.tail<3>()).normalized();
+  Vector3d n_v = xn.tail<3>().normalized().cross(h_hat);
+  if (n_v.dot(DeviationDirection(xn, c::kPi / 2, 0.0)) < 0.0) n_v = -n_v;
+  const double delta_n = cfg.delta_n_deg * c::kDegToRad;
+  g.l_v = std::cos(delta_n) * n_v + std::sin(delta_n) * h_hat;
+  g.theta_v = models::StarToBodyAngle(g.l_v, xn.head<3>());
+  g.sigma_r =
+      models::SigmaRangeSubtended(g.r, cfg.mars_radius_km, cfg.sigma_radius_km, s.sigma_alpha);
+  g.sigma_d = models::SigmaDeviation(theta_n, g.r, g.sigma_r, s.sigma_theta);
+  g.dv_per_km = DvPerKm(xn, s.lambda, s.nom.rp_km, s.mu);
+  return g;
+}
+
+/// Table I's entries for pattern index pi at the geometry g.
+Table1Row MakeTable1Row(const ApproachSetup& s, const ApproachMonteCarlo& mc,
+                        const Table1Geometry& g, int pi) {
+  const Vector6d& xn = g.xn;
+  const Matrix6d w = LinearW(s, pi, g.t_p_days * kDay);
+  const Stats st = FitStats(s, mc, pi, g.j, xn, w, g.l, false);
+  Table1Row row;
+  row.t_p_days = g.t_p_days;
+  row.pattern = kPatterns[pi];
+  row.r_km = g.r;
+  row.sigma_d_km = g.sigma_d;
+  row.slope = st.lin.slope;
+  row.slope_mc = st.slope_mc;
+  row.measurement_km = std::abs(st.lin.slope) * g.sigma_d;
+  {
+    Vector6d a_v = Vector6d::Zero();
+    a_v.head<3>() = g.l_v;
+    const ConditionalFit fv = ConditionalLinearFit(a_v, RpGradient(xn, s.mu), w);
+    row.theta_perp_v_deg = g.theta_v * c::kRadToDeg;
+    row.slope_perp_v = fv.slope;
+    row.scatter_perp_v_km = fv.scatter;
+    row.measurement_perp_v_km =
+        std::abs(fv.slope) * models::SigmaDeviation(g.theta_v, g.r, g.sigma_r, s.sigma_theta);
+  }
+  row.scatter_km = st.lin.scatter;
+  row.scatter_mc_km = st.scatter_mc;
+  row.scatter_mc_quadratic_km = st.scatter_mc_quadratic;
+  row.cutoff_km = s.sigma_c / g.dv_per_km;
+  row.total_km = std::sqrt(row.measurement_km * row.measurement_km +
+                           row.scatter_km * row.scatter_km + row.cutoff_km * row.cutoff_km);
+  row.total_mc_km =
+      std::sqrt(row.measurement_km * row.measurement_km + row.scatter_mc_km * row.scatter_mc_km +
+                row.cutoff_km * row.cutoff_km);
+  row.sigma_rp_uncorrected_km = st.lin.sigma_y;
+  const Vector3d r_hat = xn.head<3>().normalized();
+  row.sigma_r_along_km = std::sqrt(r_hat.dot(w.topLeftCorner<3, 3>() * r_hat));
+  row.dv_per_km_mps = g.dv_per_km * kMpsPerKms;
+  double ss = 0;
+  for (int k = 0; k < s.cfg.samples; ++k) {
+    const double dv = ApproachDeltaVEq3(mc[pi][k][g.j], s.lambda, s.nom.rp_km, s.mu).lesser;
+    ss += dv * dv;
+  }
+  row.dv_rms_mps = std::sqrt(ss / s.cfg.samples) * kMpsPerKms;
+  return row;
+}
+
+/// Table I: per T_p of guidance.t_p_days, pattern A then B.
+std::vector<Table1Row> MakeTable1(const ApproachSetup& s, const ApproachMonteCarlo& mc,
+                                  const RunContext& context) {
+  std::vector<Table1Row> rows;
+  for (double tp : s.cfg.t_p_days) {
+    CheckCancel(context.cancel);
+    const Table1Geometry g = MakeTable1Geometry(s, tp);
+    for (int pi = 0; pi < 2; ++pi) rows.push_back(MakeTable1Row(s, mc, g, pi));
+  }
+  return rows;
+}
+
+/// The sweep time's nominal, its W and the sample index there.
+struct SweepGeometry {
+  int pi;
+  std::size_t js;  ///< evaluation index of sweep.t_p_days
+  Vector6d xs;     ///< nominal state
+  double rs;       ///< nominal range, km
+  Matrix6d w;      ///< linear W (6x6, km, km/s)
+};
+
+SweepGeometry MakeSweepGeometry(const ApproachSetup& s, int pi) {
+  SweepGeometry g;
+  g.pi = pi;
+  g.js = s.EvalIndex(s.cfg.sweep_t_p_days);
+  g.xs = s.NominalAt(s.cfg.sweep_t_p_days * kDay);
+  g.rs = g.xs.head<3>().norm();
+  g.w = LinearW(s, pi, s.cfg.sweep_t_p_days * kDay);
+  return g;
+}
+
+/// One sweep point: D at (th_deg, de_deg), statistics of r_p (or the inclination, deg units).
+DirectionSweepPoint SweepPoint(const ApproachSetup& s, const ApproachMonteCarlo& mc,
+                               const SweepGeometry& g, double th_deg, double de_deg, bool incl) {
+  const double th = th_deg * c::kDegToRad;
+  const Vector3d l = DeviationDirection(g.xs, th, de_deg * c::kDegToRad);
+  const Stats st = FitStats(s, mc, g.pi, g.js, g.xs, g.w, l, incl);
+  const double unit = incl ? c::kRadToDeg : 1.0;
+  DirectionSweepPoint p;
+  p.theta_n_deg = th_deg;
+  p.delta_n_deg = de_deg;
+  p.slope = st.lin.slope * unit;
+  p.scatter_km = st.lin.scatter * unit;
+  p.scatter_mc_km = st.scatter_mc * unit;
+  const double meas = std::abs(st.lin.slope) * unit * g.rs * std::sin(th) * s.sigma_theta;
+  p.total_km = std::hypot(meas, p.scatter_km);
+  p.total_mc_km = std::hypot(meas, p.scatter_mc_km);
+  return p;
+}
+
+/// Table II's sweeps of one pattern; the points `context.threads` at a time, each into its own
+/// slot (so the result does not depend on the threads).
+PatternSweeps MakePatternSweeps(const ApproachSetup& s, const ApproachMonteCarlo& mc,
+                                const SweepGeometry& g, const RunContext& context) {
+  const MarsApproachConfig& cfg = s.cfg;
+  PatternSweeps sw;
+  sw.pattern = kPatterns[g.pi];
+  const double hw = cfg.theta_sweep_half_width_deg, ts = cfg.theta_sweep_step_deg;
+  const int nt = static_cast<int>(std::round(2 * hw / ts));
+  const double ds = cfg.delta_sweep_step_deg;
+  const int nd = static_cast<int>(std::round(180.0 / ds));
+  const int np = static_cast<int>(std::round(2 * kPlaneDeltaHalfWidthDeg / ds));
+  StageProgress progress(context,
+                         fmt::format("Mars approach sweeps, pattern {}", PatternName(sw.pattern)),
+                         2 * (nt + 1) + nd + 1 + np + 1);
+  sw.rp_theta.resize(nt + 1);
+  sw.i_theta.resize(nt + 1);
+  ParallelFor(nt + 1, context.threads, [&](int i) {
+    CheckCancel(context.cancel);
+    const double th = 90.0 - hw + i * ts;
+    sw.rp_theta[i] = SweepPoint(s, mc, g, th, 0.0, false);
+    sw.i_theta[i] = SweepPoint(s, mc, g, th, 90.0, true);
+    progress.Tick();
+    progress.Tick();
+  });
+  sw.rp_theta_range = FindRange(sw.rp_theta, true, cfg.allowable_factor);
+  sw.i_theta_range = FindRange(sw.i_theta, true, cfg.allowable_factor);
+  // delta_n sweeps at the best theta_n of the theta_n sweep.
+  sw.rp_delta.resize(nd + 1);
+  sw.i_delta.resize(np + 1);
+  ParallelFor(nd + 1 + np + 1, context.threads, [&](int i) {
+    CheckCancel(context.cancel);
+    if (i <= nd) {
+      sw.rp_delta[i] = SweepPoint(s, mc, g, sw.rp_theta_range.best_deg, -90.0 + i * ds, false);
+    } else {
+      const int m = i - (nd + 1);
+      sw.i_delta[m] = SweepPoint(s, mc, g, sw.i_theta_range.best_deg,
+                                 90.0 - kPlaneDeltaHalfWidthDeg + m * ds, true);
+    }
+    progress.Tick();
+  });
+  sw.rp_delta_range = FindRange(sw.rp_delta, false, cfg.allowable_factor);
+  sw.i_delta_range = FindRange(sw.i_delta, false, cfg.allowable_factor);
+  return sw;
+}
+
+/// Plane control (appendix) at the sweep time, theta_n = delta_n = 90 deg.
+PlaneControl MakePlaneControl(const ApproachSetup& s, const ApproachMonteCarlo& mc,
+                              const SweepGeometry& g) {
+  const MarsApproachConfig& cfg = s.cfg;
+  const Vector6d& xs = g.xs;
+  const double sigma_d_s = g.rs * s.sigma_theta;  // eq. (7); range taken as nominal (see notes)
+  PlaneControl pc;
+  pc.pattern = kPatterns[g.pi];
+  const Vector3d l_plane = DeviationDirection(xs, c::kPi / 2, c::kPi / 2);
+  const Stats si = FitStats(s, mc, g.pi, g.js, xs, g.w, l_plane, true);
+  pc.di_dD_deg_per_km = si.lin.slope * c::kRadToDeg;
+  pc.scatter_i_deg = si.lin.scatter * c::kRadToDeg;
+  pc.scatter_i_mc_deg = si.scatter_mc * c::kRadToDeg;
+  pc.sigma_i_deg = std::hypot(pc.scatter_i_mc_deg, pc.di_dD_deg_per_km * sigma_d_s);
+  pc.sigma_i_uncorrected_deg = si.lin.sigma_y * c::kRadToDeg;
+  const Vector6d x_soi = s.nom.StateBefore(cfg.t_soi_days * kDay);
+  const double xi_inf = std::asin(x_soi.tail<3>().normalized().z());
+  pc.node_per_inclination_formula =
+      models::NodeShiftPerInclination(models::Inclination(xs), xi_inf);
+  // Regression of the node change on the inclination change, and the plane-change Delta V.
+  double sii = 0, sni = 0, mi = 0, mn = 0, ssdv = 0;
+  std::vector<double> di(cfg.samples), dn(cfg.samples);
+  const Vector3d h_n = xs.head<3>().cross(xs.tail<3>()).normalized();
+  for (int k = 0; k < cfg.samples; ++k) {
+    const Vector6d& xa = mc[g.pi][k][g.js];
+    di[k] = models::Inclination(xa) - models::Inclination(xs);
+    dn[k] = std::remainder(models::NodeLongitude(xa) - models::NodeLongitude(xs), 2 * c::kPi);
+    mi += di[k];
+    mn += dn[k];
+    const Vector3d h_a = xa.head<3>().cross(xa.tail<3>()).normalized();
+    const double phi = std::atan2(h_a.cross(h_n).norm(), h_a.dot(h_n));
+    const double dv = models::PlaneChangeDeltaV(xa.tail<3>().norm(), phi).dv;
+    ssdv += dv * dv;
+  }
+  mi /= cfg.samples;
+  mn /= cfg.samples;
+  for (int k = 0; k < cfg.samples; ++k) {
+    sii += (di[k] - mi) * (di[k] - mi);
+    sni += (dn[k] - mn) * (di[k] - mi);
+  }
+  pc.node_per_inclination_regression = sni / sii;
+  pc.dv_pc_rms_mps = std::sqrt(ssdv / cfg.samples) * kMpsPerKms;
+  return pc;
+}
+
+/// Samples for the figures at the sweep time (Table I direction, the plane direction, and Figs.
+/// 7-8: in the nominal plane perpendicular to r_n, and that rotated kFig8RotationDeg in it).
+std::vector<ScatterSample> MakeScatterSamples(const ApproachSetup& s, const ApproachMonteCarlo& mc,
+                                              const SweepGeometry& g) {
+  const MarsApproachConfig& cfg = s.cfg;
+  const Vector6d& xs = g.xs;
+  std::vector<ScatterSample> pts;
+  const Vector3d l_plane = DeviationDirection(xs, c::kPi / 2, c::kPi / 2);
+  const Vector3d l_rp =
+      DeviationDirection(xs, cfg.theta_n_deg * c::kDegToRad, cfg.delta_n_deg * c::kDegToRad);
+  const Vector3d l_perp_r = DeviationDirection(xs, c::kPi / 2, 0.0);
+  const Vector3d l_rotated =
+      DeviationDirection(xs, c::kPi / 2 + kFig8RotationDeg * c::kDegToRad, 0.0);
+  for (int k = 0; k < cfg.samples; ++k) {
+    const Vector6d& xa = mc[g.pi][k][g.js];
+    ScatterSample q;
+    q.d_km = models::DeviationFromPositions(l_rp, xa.head<3>(), xs.head<3>());
+    q.drp_km = PeriapsisRadiusT(xa, s.mu) - s.nom.rp_km;
+    q.di_deg = (models::Inclination(xa) - models::Inclination(xs)) * c::kRadToDeg;
+    q.d_plane_km = models::DeviationFromPositions(l_plane, xa.head<3>(), xs.head<3>());
+    q.dv_eq3_mps = ApproachDeltaVEq3(xa, s.lambda, s.nom.rp_km, s.mu).lesser * kMpsPerKms;
+    q.gamma_deg = models::FlightPathAngle(xa) * c::kRadToDeg;
+    q.d_perp_r_km = models::DeviationFromPositions(l_perp_r, xa.head<3>(), xs.head<3>());
+    q.d_rotated_km = models::DeviationFromPositions(l_rotated, xa.head<3>(), xs.head<3>());
+    pts.push_back(q);
+  }
+  return pts;
+}
+
+/// Figs. 13 and 18 at every evaluation time for pattern index pi: D perpendicular to r_n in the
+/// nominal plane (theta_n = 90 deg, delta_n = 0, the seed's Fig. 13) against dr_p of the
+/// osculating conic, and the plane change from the perturbed to the nominal orbit plane.
+void AddAtEvaluationTimes(const ApproachSetup& s, const ApproachMonteCarlo& mc, int pi,
+                          MarsApproachResults& res) {
+  const int n = s.cfg.samples;
+  std::vector<DeviationAtTime> by_time;
+  std::vector<PlaneChangeAtTime> plane_by_time;
+  for (std::size_t j = 0; j < s.eval.size(); ++j) {
+    const Vector6d xn = s.NominalAt(s.eval[j]);
+    const Vector3d l = DeviationDirection(xn, c::kPi / 2, 0.0);
+    const Vector3d hn = xn.head<3>().cross(xn.tail<3>()).normalized();
+    const double rp_n = PeriapsisRadiusT(xn, s.mu);
+    DeviationAtTime dt;
+    dt.t_p_days = s.eval[j] / kDay;
+    double ss_tilt = 0, ss_dv = 0;
+    for (int k = 0; k < n; ++k) {
+      const Vector6d& xa = mc[pi][k][j];
+      dt.d_km.push_back(models::DeviationFromPositions(l, xa.head<3>(), xn.head<3>()));
+      dt.drp_km.push_back(PeriapsisRadiusT(xa, s.mu) - rp_n);
+      const Vector3d ha = xa.head<3>().cross(xa.tail<3>()).normalized();
+      const double phi = std::atan2(ha.cross(hn).norm(), ha.dot(hn));
       const double dv = models::PlaneChangeDeltaV(xa.tail<3>().norm(), phi).dv;
-      ssdv += dv * dv;
+      ss_tilt += phi * phi;
+      ss_dv += dv * dv;
     }
-    mi /= cfg.samples;
-    mn /= cfg.samples;
-    for (int k = 0; k < cfg.samples; ++k) {
-      sii += (di[k] - mi) * (di[k] - mi);
-      sni += (dn[k] - mn) * (di[k] - mi);
-    }
-    pc.node_per_inclination_regression = sni / sii;
-    pc.dv_pc_rms_mps = std::sqrt(ssdv / cfg.samples) * kMpsPerKms;
-    res.plane.push_back(pc);
-
-    // Samples for the figures (Table I direction, the plane direction, and Figs. 7-8: in the
-    // nominal plane perpendicular to r_n, and that rotated kFig8RotationDeg in the plane).
-    std::vector<ScatterSample> pts;
-    const Vector3d l_rp =
-        DeviationDirection(xs, cfg.theta_n_deg * c::kDegToRad, cfg.delta_n_deg * c::kDegToRad);
-    const Vector3d l_perp_r = DeviationDirection(xs, c::kPi / 2, 0.0);
-    const Vector3d l_rotated =
-        DeviationDirection(xs, c::kPi / 2 + kFig8RotationDeg * c::kDegToRad, 0.0);
-    for (int k = 0; k < cfg.samples; ++k) {
-      const Vector6d& xa = mc[pi][k].x[js];
-      ScatterSample q;
-      q.d_km = models::DeviationFromPositions(l_rp, xa.head<3>(), xs.head<3>());
-      q.drp_km = PeriapsisRadiusT(xa, mu) - nom.rp_km;
-      q.di_deg = (models::Inclination(xa) - models::Inclination(xs)) * c::kRadToDeg;
-      q.d_plane_km = models::DeviationFromPositions(l_plane, xa.head<3>(), xs.head<3>());
-      q.dv_eq3_mps = ApproachDeltaVEq3(xa, lambda, nom.rp_km, mu).lesser * kMpsPerKms;
-      q.gamma_deg = models::FlightPathAngle(xa) * c::kRadToDeg;
-      q.d_perp_r_km = models::DeviationFromPositions(l_perp_r, xa.head<3>(), xs.head<3>());
-      q.d_rotated_km = models::DeviationFromPositions(l_rotated, xa.head<3>(), xs.head<3>());
-      pts.push_back(q);
-    }
-    res.samples.push_back(std::move(pts));
-
-    // Figs. 13 and 18 at every evaluation time: D perpendicular to r_n in the nominal plane
-    // (theta_n = 90 deg, delta_n = 0, the seed's Fig. 13) against dr_p of the osculating conic,
-    // and the plane change from the perturbed to the nominal orbit plane.
-    std::vector<DeviationAtTime> by_time;
-    std::vector<PlaneChangeAtTime> plane_by_time;
-    for (std::size_t j = 0; j < eval.size(); ++j) {
-      const Vector6d xn = nominal_at(eval[j]);
-      const Vector3d l = DeviationDirection(xn, c::kPi / 2, 0.0);
-      const Vector3d hn = xn.head<3>().cross(xn.tail<3>()).normalized();
-      const double rp_n = PeriapsisRadiusT(xn, mu);
-      DeviationAtTime dt;
-      dt.t_p_days = eval[j] / kDay;
-      double ss_tilt = 0, ss_dv = 0;
-      for (int k = 0; k < cfg.samples; ++k) {
-        const Vector6d& xa = mc[pi][k].x[j];
-        dt.d_km.push_back(models::DeviationFromPositions(l, xa.head<3>(), xn.head<3>()));
-        dt.drp_km.push_back(PeriapsisRadiusT(xa, mu) - rp_n);
-        const Vector3d ha = xa.head<3>().cross(xa.tail<3>()).normalized();
-        const double phi = std::atan2(ha.cross(hn).norm(), ha.dot(hn));
-        const double dv = models::PlaneChangeDeltaV(xa.tail<3>().norm(), phi).dv;
-        ss_tilt += phi * phi;
-        ss_dv += dv * dv;
-      }
-      by_time.push_back(std::move(dt));
-      plane_by_time.push_back({eval[j] / kDay, std::sqrt(ss_tilt / cfg.samples) * c::kRadToDeg,
-                               std::sqrt(ss_dv / cfg.samples) * kMpsPerKms});
-    }
-    res.deviation_at_times.push_back(std::move(by_time));
-    res.plane_change_at_times.push_back(std::move(plane_by_time));
+    by_time.push_back(std::move(dt));
+    plane_by_time.push_back({s.eval[j] / kDay, std::sqrt(ss_tilt / n) * c::kRadToDeg,
+                             std::sqrt(ss_dv / n) * kMpsPerKms});
   }
+  res.deviation_at_times.push_back(std::move(by_time));
+  res.plane_change_at_times.push_back(std::move(plane_by_time));
+}
 
-  // --- Figure 6 ---
+/// Sweeps (Table II), plane control, the figures' samples and Figs. 13/18 data, per pattern.
+void AddSweeps(const ApproachSetup& s, const ApproachMonteCarlo& mc, const RunContext& context,
+               MarsApproachResults& res) {
+  for (int pi = 0; pi < 2; ++pi) {
+    CheckCancel(context.cancel);
+    const SweepGeometry g = MakeSweepGeometry(s, pi);
+    res.sweeps.push_back(MakePatternSweeps(s, mc, g, context));
+    res.plane.push_back(MakePlaneControl(s, mc, g));
+    res.samples.push_back(MakeScatterSamples(s, mc, g));
+    AddAtEvaluationTimes(s, mc, pi, res);
+  }
+}
+
+/// Figure 6 (Delta V per km of r_p vs time) and Figure 18's curves (Delta V_pc on the nominal
+/// for fixed plane changes, on Fig. 6's time grid).
+void AddFig6AndFig18(const ApproachSetup& s, MarsApproachResults& res) {
+  const MarsApproachNominal& nom = s.nom;
   for (double t = kFig6FirstDays; t <= kFig6LastDays + 1e-9; t += kFig6StepDays) {
     res.fig6_t_days.push_back(t);
-    res.fig6_dv_per_km_mps.push_back(DvPerKm(nom.StateBefore(t * kDay), lambda, nom.rp_km, mu) *
+    res.fig6_dv_per_km_mps.push_back(DvPerKm(nom.StateBefore(t * kDay), s.lambda, nom.rp_km, s.mu) *
                                      kMpsPerKms);
   }
-
-  // --- Figure 18: Delta V_pc on the nominal for fixed plane changes, on Fig. 6's time grid ---
   res.fig18_phi_deg.assign(std::begin(kFig18PlaneChangeDeg), std::end(kFig18PlaneChangeDeg));
   for (double phi_deg : res.fig18_phi_deg) {
     std::vector<double> dv;
@@ -695,560 +845,72 @@ MarsApproachResults RunMarsApproach(const MarsApproachConfig& cfg) {
     }
     res.fig18_dv_pc_mps.push_back(std::move(dv));
   }
+}
 
-  // --- Range determination 5 days from Earth (transfer geometry) ---
-  if (cfg.orientation_source == "transfer") {
-    RangeDetermination& rd = res.range;
-    const double rp_e = c::kRadiusEarth + cfg.parking_altitude_km;
-    const double vinf = nom.v_inf_departure_kms;
-    const double t_out = cfg.days_from_earth * kDay;
-    auto g = [&](double r) {
-      return TimeFromRadiusToPeriapsis(r, rp_e, vinf, c::kGmEarth) - t_out;
-    };
-    std::uintmax_t it = 200;
-    const auto br = boost::math::tools::toms748_solve(
-        g, rp_e * (1 + 1e-9), vinf * t_out * 10.0,
-        [](double a, double b) { return std::abs(b - a) <= 1e-12 * b; }, it);
-    rd.r_e_km = 0.5 * (br.first + br.second);
-    const Vector3d r_e_vec = rd.r_e_km * nom.v_inf_departure_hat;  // along the asymptote
-    const double t5 = nom.t_departure + t_out;
-    const Vector3d moon = models::MoonStateErfa(t5).r;
-    const Vector3d sun = models::SunStateErfa(t5).r;
-    const double sa = cfg.sigma_a_arcsec * c::kArcsecToRad;
-    const double sbc = cfg.sigma_bc_arcsec * c::kArcsecToRad;
-    rd.r_em_km = moon.norm();
-    const double b_moon =
-        std::acos(std::clamp(r_e_vec.normalized().dot(moon.normalized()), -1.0, 1.0));
-    const models::RangeTriangle tm = models::SolveRangeTriangle(rd.r_e_km, rd.r_em_km, b_moon);
-    rd.b_moon_deg = b_moon * c::kRadToDeg;
-    rd.a_moon_deg = tm.a * c::kRadToDeg;
-    rd.c_moon_deg = tm.c * c::kRadToDeg;
-    rd.sigma_b_moon_km = models::RangeSigmaMeasuringB(tm.a, b_moon, tm.r_b, rd.r_em_km, sa, sbc);
-    rd.sigma_c_moon_km = models::RangeSigmaMeasuringC(tm.a, tm.c, rd.r_e_km, sa, sbc);
-    const double b_sun =
-        std::acos(std::clamp(r_e_vec.normalized().dot(sun.normalized()), -1.0, 1.0));
-    const models::RangeTriangle ts = models::SolveRangeTriangle(rd.r_e_km, sun.norm(), b_sun);
-    rd.a_sun_deg = ts.a * c::kRadToDeg;
-    rd.b_sun_deg = b_sun * c::kRadToDeg;
-    rd.c_sun_deg = ts.c * c::kRadToDeg;
-    rd.sigma_b_sun_km = models::RangeSigmaMeasuringB(ts.a, b_sun, ts.r_b, sun.norm(), sa, sbc);
-    rd.sigma_c_sun_km = models::RangeSigmaMeasuringC(ts.a, ts.c, rd.r_e_km, sa, sbc);
-    for (double b = kFig3FirstDeg; b <= kFig3LastDeg + 1e-9; b += kFig3StepDeg) {
-      const models::RangeTriangle t =
-          models::SolveRangeTriangle(rd.r_e_km, rd.r_em_km, b * c::kDegToRad);
-      rd.curve_b_deg.push_back(b);
-      rd.curve_sigma_eq1_km.push_back(
-          models::RangeSigmaMeasuringB(t.a, b * c::kDegToRad, t.r_b, rd.r_em_km, sa, sbc));
-      rd.curve_sigma_eq2_km.push_back(models::RangeSigmaMeasuringC(t.a, t.c, rd.r_e_km, sa, sbc));
-    }
+/// The vehicle-Earth range days_from_earth after departure on the geocentric escape hyperbola of
+/// the Lambert V_inf (parking orbit periapsis), km.
+double EscapeRangeKm(const MarsApproachConfig& cfg, const MarsApproachNominal& nom) {
+  const double rp_e = c::kRadiusEarth + cfg.parking_altitude_km;
+  const double vinf = nom.v_inf_departure_kms;
+  const double t_out = cfg.days_from_earth * kDay;
+  auto g = [&](double r) { return TimeFromRadiusToPeriapsis(r, rp_e, vinf, c::kGmEarth) - t_out; };
+  std::uintmax_t it = 200;
+  const auto br = boost::math::tools::toms748_solve(
+      g, rp_e * (1 + 1e-9), vinf * t_out * 10.0,
+      [](double a, double b) { return std::abs(b - a) <= 1e-12 * b; }, it);
+  return 0.5 * (br.first + br.second);
+}
+
+}  // namespace
+
+RangeDetermination MakeRangeDetermination(const MarsApproachConfig& cfg,
+                                          const MarsApproachNominal& nom) {
+  RangeDetermination rd;
+  rd.r_e_km = EscapeRangeKm(cfg, nom);
+  const Vector3d r_e_vec = rd.r_e_km * nom.v_inf_departure_hat;  // along the asymptote
+  const double t5 = nom.t_departure + cfg.days_from_earth * kDay;
+  const Vector3d moon = models::MoonStateErfa(t5).r;
+  const Vector3d sun = models::SunStateErfa(t5).r;
+  const double sa = cfg.sigma_a_arcsec * c::kArcsecToRad;
+  const double sbc = cfg.sigma_bc_arcsec * c::kArcsecToRad;
+  rd.r_em_km = moon.norm();
+  const double b_moon =
+      std::acos(std::clamp(r_e_vec.normalized().dot(moon.normalized()), -1.0, 1.0));
+  const models::RangeTriangle tm = models::SolveRangeTriangle(rd.r_e_km, rd.r_em_km, b_moon);
+  rd.b_moon_deg = b_moon * c::kRadToDeg;
+  rd.a_moon_deg = tm.a * c::kRadToDeg;
+  rd.c_moon_deg = tm.c * c::kRadToDeg;
+  rd.sigma_b_moon_km = models::RangeSigmaMeasuringB(tm.a, b_moon, tm.r_b, rd.r_em_km, sa, sbc);
+  rd.sigma_c_moon_km = models::RangeSigmaMeasuringC(tm.a, tm.c, rd.r_e_km, sa, sbc);
+  const double b_sun = std::acos(std::clamp(r_e_vec.normalized().dot(sun.normalized()), -1.0, 1.0));
+  const models::RangeTriangle ts = models::SolveRangeTriangle(rd.r_e_km, sun.norm(), b_sun);
+  rd.a_sun_deg = ts.a * c::kRadToDeg;
+  rd.b_sun_deg = b_sun * c::kRadToDeg;
+  rd.c_sun_deg = ts.c * c::kRadToDeg;
+  rd.sigma_b_sun_km = models::RangeSigmaMeasuringB(ts.a, b_sun, ts.r_b, sun.norm(), sa, sbc);
+  rd.sigma_c_sun_km = models::RangeSigmaMeasuringC(ts.a, ts.c, rd.r_e_km, sa, sbc);
+  for (double b = kFig3FirstDeg; b <= kFig3LastDeg + 1e-9; b += kFig3StepDeg) {
+    const models::RangeTriangle t =
+        models::SolveRangeTriangle(rd.r_e_km, rd.r_em_km, b * c::kDegToRad);
+    rd.curve_b_deg.push_back(b);
+    rd.curve_sigma_eq1_km.push_back(
+        models::RangeSigmaMeasuringB(t.a, b * c::kDegToRad, t.r_b, rd.r_em_km, sa, sbc));
+    rd.curve_sigma_eq2_km.push_back(models::RangeSigmaMeasuringC(t.a, t.c, rd.r_e_km, sa, sbc));
   }
+  return rd;
+}
+
+MarsApproachResults RunMarsApproach(const MarsApproachConfig& cfg, const RunContext& context) {
+  MarsApproachResults res;
+  res.nominal = BuildMarsApproachNominal(cfg);
+  const ApproachSetup setup(cfg, res.nominal);
+  const ApproachMonteCarlo mc = RunApproachMonteCarlo(setup, context);
+  res.table1 = MakeTable1(setup, mc, context);
+  AddSweeps(setup, mc, context, res);
+  AddFig6AndFig18(setup, res);
+  // Range determination 5 days from Earth (transfer geometry).
+  if (cfg.orientation_source == "transfer") res.range = MakeRangeDetermination(cfg, res.nominal);
   return res;
-}
-
-// ------------------------------------------------------------------------------------------
-// Reports
-
-namespace {
-
-using reports::Cell;
-using reports::Column;
-using reports::Table;
-
-std::vector<Table> MakeTables(const MarsApproachConfig& cfg, const MarsApproachResults& res) {
-  std::vector<Table> tables;
-  const MarsApproachNominal& n = res.nominal;
-
-  Table geo;
-  geo.id = "approach";
-  geo.title = "Nominal approach (seed 003: r_p 4388 km, T_p = 2.2 days at 570 000 km)";
-  geo.stub_header = "Quantity";
-  geo.columns = {{"Value", "", 4}};
-  const double e = 1.0 + n.rp_km * n.v_inf_kms * n.v_inf_kms / n.mu;
-  geo.AddRow("V_inf (derived), km/s", {n.v_inf_kms});
-  geo.AddRow("periapsis radius, km", {n.rp_km});
-  geo.AddRow("eccentricity", {e});
-  geo.AddRow("periapsis speed, km/s", {n.x_periapsis.tail<3>().norm()});
-  geo.AddRow("Sun out of orbit plane, deg", {n.sun_out_of_plane_rad * c::kRadToDeg});
-  geo.AddRow("inclination to equator, deg", {models::Inclination(n.x_periapsis) * c::kRadToDeg});
-  if (cfg.orientation_source == "transfer") {
-    geo.AddRow("transfer: V_inf at Earth (Lambert), km/s", {n.v_inf_departure_kms});
-    geo.AddRow("transfer: V_inf at Mars (Lambert, not used), km/s", {n.v_inf_arrival_lambert_kms});
-    geo.AddRow("transfer: time of flight, days", {(n.t_periapsis - n.t_departure) / kDay});
-  }
-  geo.notes.push_back(fmt::format(
-      "Orientation: {}; periapsis {} UTC. Dynamics: Mars (GM {} km^3/s^2){}.",
-      cfg.orientation_source == "transfer" ? "asymptote of the Lambert transfer from " +
-                                                 cfg.departure_utc + " UTC (eraEpv00, eraPlan94)"
-                                           : std::string("explicit"),
-      cfg.arrival_utc, n.mu,
-      cfg.sun_third_body ? " and the Sun as a third body (eraPlan94, indirect term); the nominal "
-                           "is the periapsis state propagated back with the Sun, the linear W "
-                           "uses its STM, r_p and eq. (3) the osculating conic at T_p"
-                         : " two-body; the Sun as a third body is off (dynamics.sun_third_body)"));
-  tables.push_back(geo);
-
-  Table t1;
-  t1.id = "table1";
-  t1.number = "I";
-  t1.title = "Approach-guidance accuracy, sigma of r_p (km)";
-  t1.stub_header = "Type of error";
-  std::vector<double> tps = cfg.t_p_days;
-  for (double tp : tps) {
-    const std::string g = fmt::format("T_p = {:g} days", tp);
-    for (const char* col : {"A", "B", "seed A", "seed (B)"})
-      t1.columns.push_back({col, "km", 1, g});
-  }
-  auto seed_of = [&](double tp) -> const SeedTable1* {
-    for (const auto& s : kSeedTable1) {
-      if (std::abs(s.t_p_days - tp) < 1e-9) return &s;
-    }
-    return nullptr;
-  };
-  auto row_of = [&](double tp, MidcoursePattern p) -> const Table1Row& {
-    for (const auto& r : res.table1) {
-      if (r.t_p_days == tp && r.pattern == p) return r;
-    }
-    throw std::logic_error("table1 row missing");
-  };
-  auto add = [&](const std::string& label, double Table1Row::*m, double SeedTable1::*sa,
-                 double SeedTable1::*sb) {
-    std::vector<Cell> cells(4 * tps.size());  // missing (monostate) unless set
-    for (std::size_t i = 0; i < tps.size(); ++i) {
-      cells[4 * i].emplace<double>(row_of(tps[i], MidcoursePattern::kAlongV).*m);
-      cells[4 * i + 1].emplace<double>(row_of(tps[i], MidcoursePattern::kNormalV).*m);
-      const SeedTable1* s = seed_of(tps[i]);
-      if (s && sa) cells[4 * i + 2].emplace<double>(s->*sa);
-      if (s && sb) cells[4 * i + 3].emplace<double>(s->*sb);
-    }
-    t1.AddRow(label, std::move(cells));
-  };
-  add("Measurement", &Table1Row::measurement_km, &SeedTable1::measurement_a,
-      &SeedTable1::measurement_b);
-  add("Scatter (linear, from W)", &Table1Row::scatter_km, &SeedTable1::scatter_a,
-      &SeedTable1::scatter_b);
-  add("Scatter (Monte Carlo, line)", &Table1Row::scatter_mc_km, nullptr, nullptr);
-  add("Scatter (Monte Carlo, parabola)", &Table1Row::scatter_mc_quadratic_km, nullptr, nullptr);
-  add("Velocity cut-off", &Table1Row::cutoff_km, &SeedTable1::cutoff, &SeedTable1::cutoff);
-  add("Total (linear)", &Table1Row::total_km, &SeedTable1::total_a, &SeedTable1::total_b);
-  add("Total (Monte Carlo scatter)", &Table1Row::total_mc_km, nullptr, nullptr);
-  t1.notes.push_back(fmt::format(
-      "theta_n = {:g} deg, delta_n = {:g} deg, lambda = {:g} deg, sigma_theta = {:g} arcsec, "
-      "cut-off {:g} m/s; final midcourse {:g} days before periapsis, 1 sigma {:g} m/s, pointing "
-      "{:g} / {:g} deg; A: errors along V, B: normal to V. Monte Carlo: {} samples, seed {}. The "
-      "seed's scatter row is read from its Figs. 10 and 12 (T_p = 1 day) for both columns.",
-      cfg.theta_n_deg, cfg.delta_n_deg, cfg.lambda_deg, cfg.sigma_theta_arcsec,
-      cfg.cutoff_sigma_mps, cfg.midcourse_days_before_periapsis, cfg.dv_sigma_mps,
-      cfg.pointing_in_plane_sigma_deg, cfg.pointing_out_of_plane_sigma_deg, cfg.samples, cfg.seed));
-  tables.push_back(t1);
-
-  Table det;
-  det.id = "table1_details";
-  det.title = "Table I ingredients";
-  det.stub_header = "T_p (days), pattern";
-  det.columns = {{"r", "km", 0},
-                 {"sigma_D", "km", 2},
-                 {"dr_p/dD", "", 3},
-                 {"dr_p/dD MC", "", 3},
-                 {"sigma r_p unc.", "km", 1},
-                 {"sigma dr", "km", 1},
-                 {"dV per km", "m/s", 4},
-                 {"RMS dV eq. (3)", "m/s", 3},
-                 {"theta perp V", "deg", 2},
-                 {"dr_p/dD perp V", "", 3},
-                 {"meas. perp V", "km", 1},
-                 {"scatter perp V", "km", 1}};
-  for (const auto& r : res.table1) {
-    det.AddRow(fmt::format("{:g}, {}", r.t_p_days, PatternName(r.pattern)),
-               {r.r_km, r.sigma_d_km, r.slope, r.slope_mc, r.sigma_rp_uncorrected_km,
-                r.sigma_r_along_km, r.dv_per_km_mps, r.dv_rms_mps, r.theta_perp_v_deg,
-                r.slope_perp_v, r.measurement_perp_v_km, r.scatter_perp_v_km});
-  }
-  det.notes.push_back(
-      "Seed: dr_p/dD ~ 0.93 for A at all T_p, 1.06 to 0.90 for B; uncorrected dr_p < 200 km "
-      "for A, an order of magnitude more for B; 1 sigma dr < 100 km at the SOI for B.");
-  det.notes.push_back(
-      "Pattern A at T_p = 0.5 day: D perpendicular to r (theta_n = 90 deg, the seed's Table I "
-      "direction) also sees the along-track (timing) dispersion sigma dr through cos(gamma) = "
-      "h/(rV); the slope falls to ~0.23 and the scatter rises. The 'perp V' columns take D "
-      "perpendicular to V instead: the slope is then the seed's ~0.93, but theta is no longer "
-      "90 deg and eq. (5) needs the range (subtended-angle sigma_r), so the measurement row "
-      "grows instead. The seed's 6.2 km (0.93 x r sigma_theta) needs both at once.");
-  tables.push_back(det);
-
-  Table t2;
-  t2.id = "table2";
-  t2.number = "II";
-  t2.title =
-      fmt::format("Allowable ranges for theta_n and delta_n (T_p = {:g} day)", cfg.sweep_t_p_days);
-  t2.stub_header = "Midcourse errors";
-  t2.columns = {{"theta_n", "deg", 0, "Periapsis radius"},
-                {"delta_n", "deg", 0, "Periapsis radius"},
-                {"theta_n", "deg", 0, "Plane orientation"},
-                {"delta_n", "deg", 0, "Plane orientation"}};
-  for (std::size_t pi = 0; pi < res.sweeps.size(); ++pi) {
-    const PatternSweeps& s = res.sweeps[pi];
-    auto txt = [](const AllowableRange& r) {
-      return fmt::format("{:.2f} to {:.2f}", r.lo_deg, r.hi_deg);
-    };
-    t2.AddRow(
-        std::string("ours, ") + PatternName(s.pattern),
-        {txt(s.rp_theta_range), txt(s.rp_delta_range), txt(s.i_theta_range), txt(s.i_delta_range)});
-    t2.AddRow(std::string("seed, ") + PatternName(s.pattern),
-              {kSeedTable2[pi][0], kSeedTable2[pi][1], kSeedTable2[pi][2], kSeedTable2[pi][3]});
-  }
-  t2.notes.push_back(fmt::format(
-      "Allowable: the Monte Carlo total error RSS(scatter, |slope| r sin(theta_n) sigma_theta) "
-      "within {:g} x its best value in the sweep (range taken as nominal, as the seed suggests). "
-      "Periapsis: theta_n swept at delta_n = 0, then delta_n at the best theta_n; plane: theta_n "
-      "at delta_n = 90, then delta_n about 90 at the best theta_n (delta_n > 90 mirrors "
-      "delta_n < 90).",
-      cfg.allowable_factor));
-  tables.push_back(t2);
-
-  Table pl;
-  pl.id = "plane";
-  pl.title = fmt::format(
-      "Plane orientation control (appendix), theta_n = delta_n = 90 deg, T_p = {:g} day",
-      cfg.sweep_t_p_days);
-  pl.stub_header = "Pattern";
-  pl.columns = {{"di/dD", "deg/km", 5}, {"scatter", "deg", 4},      {"scatter MC", "deg", 4},
-                {"sigma_i", "deg", 4},  {"sigma i unc.", "deg", 4}, {"dLN/di formula", "", 3},
-                {"dLN/di MC", "", 3},   {"RMS dV_pc", "m/s", 3}};
-  for (const auto& p : res.plane) {
-    pl.AddRow(PatternName(p.pattern),
-              {p.di_dD_deg_per_km, p.scatter_i_deg, p.scatter_i_mc_deg, p.sigma_i_deg,
-               p.sigma_i_uncorrected_deg, p.node_per_inclination_formula,
-               p.node_per_inclination_regression, p.dv_pc_rms_mps});
-  }
-  pl.notes.push_back(
-      "Seed (pattern B, T_p = 0.5 day): di/dD = 0.0073 deg/km, scatter 0.03 deg, sigma_i 0.043 "
-      "deg; dLambda_N ~ 0.67 di. The appendix's dLambda_N/di lacks the factor tan(xi_inf); the "
-      "formula column uses the derivative of its Lambda_N expression.");
-  tables.push_back(pl);
-
-  if (cfg.orientation_source == "transfer") {
-    const RangeDetermination& rd = res.range;
-    Table rt;
-    rt.id = "range_determination";
-    rt.title = fmt::format("Midcourse range determination {:g} days from Earth (eqs. (1)-(2))",
-                           cfg.days_from_earth);
-    rt.stub_header = "Triangle";
-    rt.columns = {
-        {"r_e", "km", 0},           {"A", "deg", 2},           {"B", "deg", 2}, {"C", "deg", 2},
-        {"sigma eq. (1)", "km", 0}, {"sigma eq. (2)", "km", 0}};
-    rt.AddRow("vehicle-Earth-Moon", {rd.r_e_km, rd.a_moon_deg, rd.b_moon_deg, rd.c_moon_deg,
-                                     rd.sigma_b_moon_km, rd.sigma_c_moon_km});
-    rt.AddRow("vehicle-Earth-Sun", {rd.r_e_km, rd.a_sun_deg, rd.b_sun_deg, rd.c_sun_deg,
-                                    rd.sigma_b_sun_km, rd.sigma_c_sun_km});
-    rt.notes.push_back(
-        "Seed: r_e ~ 1 460 000 km; Sun triangle A, B, C = 56.63, 122.91, 0.46 deg, sigma 18 000 "
-        "to 20 000 km; Moon triangle A up to ~16 deg, minimum sigma ~250 km. Here r_e is the "
-        "geocentric escape hyperbola of the Lambert V_inf, the direction its asymptote.");
-    tables.push_back(rt);
-  }
-  return tables;
-}
-
-/// The least-squares line through (d, y) drawn from min(d) to max(d) (the seed's lines "faired
-/// through the data points"); slope_out receives its slope.
-reports::Series FittedLineSeries(const std::vector<double>& d, const std::vector<double>& y,
-                                 const std::string& name, double* slope_out) {
-  const double k = FitLine(d, y).first;
-  double md = 0, my = 0;
-  for (std::size_t i = 0; i < d.size(); ++i) md += d[i] / d.size(), my += y[i] / d.size();
-  const double dmin = *std::min_element(d.begin(), d.end());
-  const double dmax = *std::max_element(d.begin(), d.end());
-  if (slope_out) *slope_out = k;
-  return {name,
-          {dmin, dmax},
-          {my + k * (dmin - md), my + k * (dmax - md)},
-          reports::SeriesStyle::kLines};
-}
-
-}  // namespace
-
-std::vector<reports::Figure> MakeMarsApproachFigures(const MarsApproachConfig& cfg,
-                                                     const MarsApproachResults& res) {
-  std::vector<reports::Figure> figs;
-  for (std::size_t pi = 0; pi < res.samples.size(); ++pi) {
-    const std::string p = PatternName(res.sweeps[pi].pattern);
-    const auto& pts = res.samples[pi];
-    std::vector<double> d, drp, di, dpl, dv;
-    for (const auto& q : pts) {
-      d.push_back(q.d_km);
-      drp.push_back(q.drp_km);
-      di.push_back(q.di_deg);
-      dpl.push_back(q.d_plane_km);
-      dv.push_back(q.dv_eq3_mps);
-    }
-    const auto [k, s] = FitLine(d, drp);
-    double md = 0, my = 0;
-    for (std::size_t i = 0; i < d.size(); ++i) md += d[i] / d.size(), my += drp[i] / d.size();
-    const double dmin = *std::min_element(d.begin(), d.end()),
-                 dmax = *std::max_element(d.begin(), d.end());
-    reports::Figure f;
-    f.name = "rp_vs_D_" + p;
-    f.title = fmt::format(
-        "Δr_p vs D, pattern {} (θn = {:g}°, δn = {:g}°, T_p = {:g} day); scatter {:.1f} km", p,
-        cfg.theta_n_deg, cfg.delta_n_deg, cfg.sweep_t_p_days, s);
-    f.x = {"D", "km"};
-    f.y = {"Δr_p", "km"};
-    f.series.push_back({"perturbed trajectories", d, drp, reports::SeriesStyle::kPoints});
-    f.series.push_back({fmt::format("fitted line, slope {:.3f}", k),
-                        {dmin, dmax},
-                        {my + k * (dmin - md), my + k * (dmax - md)},
-                        reports::SeriesStyle::kLines});
-    figs.push_back(f);
-    reports::Figure g;
-    g.name = "di_vs_D_" + p;
-    g.title =
-        fmt::format("Δi vs D, pattern {} (θn = δn = 90°, T_p = {:g} day)", p, cfg.sweep_t_p_days);
-    g.x = {"D", "km"};
-    g.y = {"Δi", "deg"};
-    g.series.push_back({"perturbed trajectories", dpl, di, reports::SeriesStyle::kPoints});
-    figs.push_back(g);
-    reports::Figure h;
-    h.name = "dv_vs_D_" + p;
-    h.title =
-        fmt::format("Eq. (3) ΔV (λ = {:g}°, lesser root) vs D, pattern {}", cfg.lambda_deg, p);
-    h.x = {"D", "km"};
-    h.y = {"ΔV", "m/s"};
-    h.series.push_back({"perturbed trajectories", d, dv, reports::SeriesStyle::kPoints});
-    figs.push_back(h);
-  }
-  reports::Figure f6;
-  f6.name = "fig6_dv_per_km";
-  f6.title = "Approach-guidance ΔV per km of r_p vs time to periapsis (λ = 90°)";
-  f6.x = {"Time to periapsis", "days"};
-  f6.y = {"ΔV per km of r_p", "m/s per km", true};
-  f6.series.push_back(
-      {"eq. (3)", res.fig6_t_days, res.fig6_dv_per_km_mps, reports::SeriesStyle::kLines});
-  figs.push_back(f6);
-  for (int which = 0; which < 2; ++which) {
-    reports::Figure f;
-    f.name = which == 0 ? "sweep_theta_rp" : "sweep_delta_rp";
-    f.title = which == 0 ? "Scatter of r_p vs θn (δn = 0)" : "Scatter of r_p vs δn (θn = 90°)";
-    f.x = {which == 0 ? "θn" : "δn", "deg"};
-    f.y = {"σ r_p", "km", true};
-    for (const auto& sw : res.sweeps) {
-      const auto& v = which == 0 ? sw.rp_theta : sw.rp_delta;
-      std::vector<double> x, y, y2;
-      for (const auto& p : v) {
-        x.push_back(which == 0 ? p.theta_n_deg : p.delta_n_deg);
-        y.push_back(p.scatter_mc_km);
-        y2.push_back(p.total_mc_km);
-      }
-      f.series.push_back({std::string("scatter MC, ") + PatternName(sw.pattern), x, y,
-                          reports::SeriesStyle::kLines});
-      f.series.push_back({std::string("total MC, ") + PatternName(sw.pattern), x, y2,
-                          reports::SeriesStyle::kLines});
-    }
-    figs.push_back(f);
-  }
-  if (cfg.orientation_source == "transfer" && !res.range.curve_b_deg.empty()) {
-    reports::Figure f3;
-    f3.name = "fig3_range_error";
-    f3.title =
-        fmt::format("Range error vs B, vehicle-Earth-Moon, r_e = {:.0f} km", res.range.r_e_km);
-    f3.x = {"B", "deg"};
-    f3.y = {"σ r_e", "km", true};
-    f3.series.push_back({"eq. (1), A and B measured", res.range.curve_b_deg,
-                         res.range.curve_sigma_eq1_km, reports::SeriesStyle::kLines});
-    f3.series.push_back({"eq. (2), A and C measured", res.range.curve_b_deg,
-                         res.range.curve_sigma_eq2_km, reports::SeriesStyle::kLines});
-    f3.markers.push_back({res.range.b_moon_deg, "B on the transfer"});
-    figs.push_back(f3);
-  }
-
-  // Figs. 7 and 8: gamma vs D for pattern A (the seed's Figs. 7-11 have the midcourse errors
-  // along V), D perpendicular to r_n in the nominal plane and that direction rotated.
-  for (std::size_t pi = 0; pi < res.samples.size(); ++pi) {
-    if (res.sweeps[pi].pattern != MidcoursePattern::kAlongV) continue;
-    for (int which = 0; which < 2; ++which) {
-      std::vector<double> d, gamma;
-      for (const auto& q : res.samples[pi]) {
-        d.push_back(which == 0 ? q.d_perp_r_km : q.d_rotated_km);
-        gamma.push_back(q.gamma_deg);
-      }
-      const double scatter = FitLine(d, gamma).second;
-      double k = 0;
-      reports::Series line = FittedLineSeries(d, gamma, "", &k);
-      line.name = fmt::format("fitted line, slope {:.4g} deg/km", k);
-      reports::Figure f;
-      f.name = which == 0 ? "fig7_gamma_vs_D" : "fig8_gamma_vs_D_rotated";
-      f.title = fmt::format(
-          "Seed 003 Fig. {}: γ vs D (θn = {:g}°, δn = 0°, T_p = {:g} day, A); scatter {:.4f}°",
-          which == 0 ? 7 : 8, which == 0 ? 90.0 : 90.0 + kFig8RotationDeg, cfg.sweep_t_p_days,
-          scatter);
-      f.x = {"D", "km"};
-      f.y = {"Flight-path angle γ", "deg"};
-      f.series.push_back({"perturbed trajectories", d, gamma, reports::SeriesStyle::kPoints});
-      f.series.push_back(line);
-      figs.push_back(f);
-    }
-  }
-
-  // Fig. 13: dr_p vs D (theta_n = 90 deg, delta_n = 0) at each measurement time.
-  for (std::size_t pi = 0; pi < res.deviation_at_times.size(); ++pi) {
-    const std::string p = PatternName(res.sweeps[pi].pattern);
-    reports::Figure f;
-    f.name = "fig13_rp_vs_D_times_" + p;
-    f.title = fmt::format(
-        "Seed 003 Fig. 13: effect of measurement time on D (θn = 90°, δn = 0°, pattern {})", p);
-    f.x = {"D", "km"};
-    f.y = {"Δr_p", "km"};
-    for (const DeviationAtTime& dt : res.deviation_at_times[pi]) {
-      f.series.push_back({fmt::format("T_p = {:g} days", dt.t_p_days), dt.d_km, dt.drp_km,
-                          reports::SeriesStyle::kPoints});
-    }
-    for (const DeviationAtTime& dt : res.deviation_at_times[pi]) {
-      double k = 0;
-      reports::Series line = FittedLineSeries(dt.d_km, dt.drp_km, "", &k);
-      line.name = fmt::format("fit, T_p = {:g} days, slope {:.3f}", dt.t_p_days, k);
-      f.series.push_back(line);
-    }
-    figs.push_back(f);
-  }
-
-  // Fig. 18: Delta V_pc vs time to periapsis, curves for fixed plane changes on the nominal and
-  // the Monte Carlo's RMS at the measurement times.
-  reports::Figure f18;
-  f18.name = "fig18_plane_change_dv";
-  f18.title = "Seed 003 Fig. 18: plane-change ΔV_pc = 2 V sin(φ/2) (appendix)";
-  f18.x = {"Time to periapsis", "days"};
-  f18.y = {"ΔV_pc", "m/s"};
-  for (std::size_t i = 0; i < res.fig18_phi_deg.size(); ++i) {
-    f18.series.push_back({fmt::format("φ = {:g}°, nominal V", res.fig18_phi_deg[i]),
-                          res.fig6_t_days, res.fig18_dv_pc_mps[i], reports::SeriesStyle::kLines});
-  }
-  for (std::size_t pi = 0; pi < res.plane_change_at_times.size(); ++pi) {
-    std::vector<double> t, dv;
-    for (const PlaneChangeAtTime& pc : res.plane_change_at_times[pi]) {
-      t.push_back(pc.t_p_days);
-      dv.push_back(pc.rms_dv_pc_mps);
-    }
-    f18.series.push_back(
-        {fmt::format("Monte Carlo RMS, pattern {}", PatternName(res.sweeps[pi].pattern)), t, dv,
-         reports::SeriesStyle::kLinesPoints});
-  }
-  figs.push_back(f18);
-  return figs;
-}
-
-namespace {
-
-nlohmann::json ResultsToJson(const MarsApproachConfig& cfg, const MarsApproachResults& res) {
-  nlohmann::json j;
-  j["scenario"] = "mars_approach";
-  j["name"] = cfg.name;
-  j["v_inf_kms"] = res.nominal.v_inf_kms;
-  j["sun_third_body"] = cfg.sun_third_body;
-  j["rp_km"] = res.nominal.rp_km;
-  j["sun_out_of_plane_deg"] = res.nominal.sun_out_of_plane_rad * c::kRadToDeg;
-  j["table1"] = nlohmann::json::array();
-  for (const auto& r : res.table1) {
-    j["table1"].push_back({{"t_p_days", r.t_p_days},
-                           {"pattern", PatternName(r.pattern)},
-                           {"measurement_km", r.measurement_km},
-                           {"scatter_km", r.scatter_km},
-                           {"scatter_mc_km", r.scatter_mc_km},
-                           {"cutoff_km", r.cutoff_km},
-                           {"total_km", r.total_km},
-                           {"total_mc_km", r.total_mc_km},
-                           {"scatter_mc_quadratic_km", r.scatter_mc_quadratic_km},
-                           {"slope", r.slope},
-                           {"slope_mc", r.slope_mc},
-                           {"sigma_d_km", r.sigma_d_km},
-                           {"range_km", r.r_km},
-                           {"dv_per_km_mps", r.dv_per_km_mps},
-                           {"dv_rms_mps", r.dv_rms_mps},
-                           {"sigma_rp_uncorrected_km", r.sigma_rp_uncorrected_km},
-                           {"theta_perp_v_deg", r.theta_perp_v_deg},
-                           {"slope_perp_v", r.slope_perp_v},
-                           {"measurement_perp_v_km", r.measurement_perp_v_km},
-                           {"scatter_perp_v_km", r.scatter_perp_v_km}});
-  }
-  j["table2"] = nlohmann::json::array();
-  for (const auto& s : res.sweeps) {
-    auto rj = [](const AllowableRange& r) {
-      return nlohmann::json{{"lo_deg", r.lo_deg},
-                            {"hi_deg", r.hi_deg},
-                            {"best_deg", r.best_deg},
-                            {"best_error", r.best_error}};
-    };
-    j["table2"].push_back({{"pattern", PatternName(s.pattern)},
-                           {"rp_theta_n", rj(s.rp_theta_range)},
-                           {"rp_delta_n", rj(s.rp_delta_range)},
-                           {"plane_theta_n", rj(s.i_theta_range)},
-                           {"plane_delta_n", rj(s.i_delta_range)}});
-  }
-  j["plane"] = nlohmann::json::array();
-  for (const auto& p : res.plane) {
-    j["plane"].push_back({{"pattern", PatternName(p.pattern)},
-                          {"di_dD_deg_per_km", p.di_dD_deg_per_km},
-                          {"scatter_i_deg", p.scatter_i_deg},
-                          {"scatter_i_mc_deg", p.scatter_i_mc_deg},
-                          {"sigma_i_deg", p.sigma_i_deg},
-                          {"node_per_inclination_formula", p.node_per_inclination_formula},
-                          {"node_per_inclination_regression", p.node_per_inclination_regression},
-                          {"dv_pc_rms_mps", p.dv_pc_rms_mps}});
-  }
-  if (cfg.orientation_source == "transfer") {
-    const RangeDetermination& rd = res.range;
-    j["range_determination"] = {{"r_e_km", rd.r_e_km},
-                                {"moon",
-                                 {{"a_deg", rd.a_moon_deg},
-                                  {"b_deg", rd.b_moon_deg},
-                                  {"c_deg", rd.c_moon_deg},
-                                  {"sigma_eq1_km", rd.sigma_b_moon_km},
-                                  {"sigma_eq2_km", rd.sigma_c_moon_km}}},
-                                {"sun",
-                                 {{"a_deg", rd.a_sun_deg},
-                                  {"b_deg", rd.b_sun_deg},
-                                  {"c_deg", rd.c_sun_deg},
-                                  {"sigma_eq1_km", rd.sigma_b_sun_km},
-                                  {"sigma_eq2_km", rd.sigma_c_sun_km}}}};
-  }
-  return j;
-}
-
-}  // namespace
-
-int RunMarsApproachCommand(const std::string& config_path,
-                           const std::vector<std::string>& overrides, const std::string& out_dir,
-                           const std::string& json_path) {
-  try {
-    const MarsApproachConfig cfg = LoadMarsApproachConfig(config_path, overrides);
-    const MarsApproachResults res = RunMarsApproach(cfg);
-    const std::vector<Table> tables = MakeTables(cfg, res);
-    std::cout << reports::ToMarkdown(tables);
-    const std::string json = DumpJson(ResultsToJson(cfg, res));
-    if (!out_dir.empty()) {
-      const std::vector<reports::Figure> figs = MakeMarsApproachFigures(cfg, res);
-      const bool have_gnuplot = reports::GnuplotAvailable();
-      reports::WriteReportDirectory(out_dir, [&](reports::ReportDirectory& dir) {
-        dir.Write("tables.md", reports::ToMarkdown(tables));
-        dir.Write("tables.csv", reports::ToCsv(tables));
-        dir.Write("tables.tex", reports::ToLatexDocument(tables));
-        dir.Write("results.json", json);
-        if (have_gnuplot) {
-          for (const auto& f : figs) dir.Write("figures/" + f.name + ".svg", reports::RenderSvg(f));
-        }
-      });
-      if (!have_gnuplot) std::fprintf(stderr, "lincov: gnuplot not found: figures not written\n");
-    }
-    if (!json_path.empty()) reports::WriteFileAtomically(json_path, json);
-    return 0;
-  } catch (const ConfigError& e) {
-    std::fprintf(stderr, "lincov: %s\n", e.what());
-    return 2;
-  } catch (const std::invalid_argument& e) {
-    std::fprintf(stderr, "lincov: %s: %s\n", config_path.c_str(), e.what());
-    return 2;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "lincov: numerical failure: %s\n", e.what());
-    return 1;
-  }
 }
 
 }  // namespace lincov

@@ -9,12 +9,17 @@
 // third body (dynamics.sun_third_body, models/mars_dynamics.h).
 //
 // Frames: Mars-centred, GCRS axes (J2000 mean equator); heliocentric states on the same axes.
+#include <nlohmann/json.hpp>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "lincov/mars_approach/mars_approach_config.h"
+#include "lincov/scenario/report_writer.h"
+#include "lincov/scenario/scenario.h"
 #include "models/types.h"
 #include "reports/figure.h"
+#include "reports/table.h"
 
 namespace lincov {
 
@@ -79,6 +84,10 @@ struct ConditionalFit {
   double sigma_y{0.0};
 };
 ConditionalFit ConditionalLinearFit(const Vector6d& a, const Vector6d& g, const Matrix6d& w);
+
+/// Least-squares line y = c0 + k d through the points (d[i], y[i]): {k, residual sigma with
+/// n - 2 degrees of freedom} (units of y per unit of d, units of y).
+std::pair<double, double> FitLine(const std::vector<double>& d, const std::vector<double>& y);
 
 /// One Table I column entry.
 struct Table1Row {
@@ -217,7 +226,16 @@ struct MarsApproachResults {
 /// 32 bits, seed high 32 bits, p, k}, three std::normal_distribution(0, 1) values in this order:
 /// the Delta V magnitude error, the in-plane and the out-of-plane pointing errors (so a sample
 /// does not depend on the number of samples, and tests can redraw it).
-MarsApproachResults RunMarsApproach(const MarsApproachConfig& config);
+/// The Monte Carlo samples and the sweep points run `context.threads` at a time (results do not
+/// depend on it); context.cancel is checked before every sample and sweep point (throws
+/// Interrupted); context.progress hears each stage.
+MarsApproachResults RunMarsApproach(const MarsApproachConfig& config,
+                                    const RunContext& context = {});
+
+/// Eqs. (1)-(2) and Figure 3, days_from_earth after departure on the transfer's geocentric
+/// escape hyperbola (orientation source "transfer").
+RangeDetermination MakeRangeDetermination(const MarsApproachConfig& config,
+                                          const MarsApproachNominal& nominal);
 
 /// The final-midcourse velocity error (3x1, km/s) of sample k of pattern index p (the draws
 /// above): magnitude N(0, dv_sigma) along the unit direction tilted from `along` towards
@@ -231,10 +249,27 @@ Vector3d MidcourseErrorSample(const MarsApproachConfig& config, int p, int k, co
 std::vector<reports::Figure> MakeMarsApproachFigures(const MarsApproachConfig& config,
                                                      const MarsApproachResults& results);
 
-/// `lincov run` for `scenario: mars_approach`: loads config_path with overrides, runs, prints a
-/// summary, writes the report directory out_dir (tables.md, tables.csv, results.json,
-/// figures/*.svg; skipped if out_dir is empty) and the JSON to json_path (if not empty).
-/// Returns 0 (ok), 2 (bad input: ConfigError, std::invalid_argument), 1 (numerical failure).
+/// The report's tables (what `lincov run` prints, and tables.md/csv/tex): the nominal approach,
+/// Table I, its ingredients, Table II, plane control, range determination (transfer only).
+std::vector<reports::Table> MarsApproachTables(const MarsApproachConfig& config,
+                                               const MarsApproachResults& results);
+
+/// The results.json document: "kind" and "scenario" ("mars_approach"), "name", the nominal's
+/// v_inf_kms, rp_km, sun_out_of_plane_deg, "table1", "table2", "plane", "range_determination".
+nlohmann::json MarsApproachResultsJson(const MarsApproachConfig& config,
+                                       const MarsApproachResults& results);
+
+/// Everything of the report directory in memory: tables, figures, results.json, index.html
+/// (figures optional: a machine without gnuplot gets the rest and a warning).
+ScenarioReport MarsApproachReport(const MarsApproachConfig& config,
+                                  const MarsApproachResults& results,
+                                  const ReportFormats& formats = {});
+
+/// `lincov run` for `scenario: mars_approach` (kept until the CLI dispatches through
+/// MarsApproachKind(), mars_approach_kind.h, on which it is built): loads config_path with
+/// overrides, runs, prints the tables, writes the report directory out_dir (skipped if empty)
+/// and the JSON to json_path (if not empty). Returns ExitStatus codes: 0 ok, 2 bad input,
+/// 1 numerical failure.
 int RunMarsApproachCommand(const std::string& config_path,
                            const std::vector<std::string>& overrides, const std::string& out_dir,
                            const std::string& json_path);

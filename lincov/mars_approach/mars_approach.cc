@@ -11,13 +11,13 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
-#include <random>
 #include <stdexcept>
 #include <tuple>
 
 #include "lincov/sampling/parallel_for.h"
 #include "lincov/sampling/progress_bar.h"
 #include "lincov/sampling/psd_check.h"
+#include "lincov/sampling/sample_stream.h"
 #include "lincov/scenario/report_writer.h"
 #include "models/approach_guidance.h"
 #include "models/constants.h"
@@ -298,14 +298,10 @@ Matrix3d MidcourseVelocityCovariance(const Vector6d& x, MidcoursePattern pattern
 
 Vector3d MidcourseErrorSample(const MarsApproachConfig& cfg, int p, int k, const Vector3d& along,
                               const Vector3d& across, const Vector3d& normal) {
-  std::seed_seq seq{static_cast<std::uint32_t>(cfg.seed & 0xffffffffu),
-                    static_cast<std::uint32_t>(cfg.seed >> 32), static_cast<std::uint32_t>(p),
-                    static_cast<std::uint32_t>(k)};
-  std::mt19937_64 rng(seq);
-  std::normal_distribution<double> normal01(0.0, 1.0);
-  const double e = normal01(rng) * cfg.dv_sigma_mps / kMpsPerKms;
-  const double ei = normal01(rng) * cfg.pointing_in_plane_sigma_deg * c::kDegToRad;
-  const double eo = normal01(rng) * cfg.pointing_out_of_plane_sigma_deg * c::kDegToRad;
+  SampleStream stream(cfg.seed, static_cast<std::uint64_t>(k), static_cast<std::uint32_t>(p));
+  const double e = stream.Normal() * cfg.dv_sigma_mps / kMpsPerKms;
+  const double ei = stream.Normal() * cfg.pointing_in_plane_sigma_deg * c::kDegToRad;
+  const double eo = stream.Normal() * cfg.pointing_out_of_plane_sigma_deg * c::kDegToRad;
   const Vector3d u =
       std::cos(eo) * (std::cos(ei) * along + std::sin(ei) * across) + std::sin(eo) * normal;
   return e * u;

@@ -222,10 +222,11 @@ struct MarsApproachResults {
 };
 
 /// Runs the whole analysis (Monte Carlo with config.samples, config.seed; deterministic). Sample
-/// k of pattern p (0 = A, 1 = B) draws, from std::mt19937_64 seeded with std::seed_seq{seed low
-/// 32 bits, seed high 32 bits, p, k}, three std::normal_distribution(0, 1) values in this order:
-/// the Delta V magnitude error, the in-plane and the out-of-plane pointing errors (so a sample
-/// does not depend on the number of samples, and tests can redraw it).
+/// k of pattern p (0 = A, 1 = B) draws from its own stream SampleStream(seed, k, p)
+/// (lincov/sampling/sample_stream.h: the same numbers on every standard library) three standard
+/// normal values in this order: the Delta V magnitude error, the in-plane and the out-of-plane
+/// pointing errors (so a sample depends neither on the number of samples nor on the threads,
+/// and tests can redraw it).
 /// The Monte Carlo samples and the sweep points run `context.threads` at a time (results do not
 /// depend on it); context.cancel is checked before every sample and sweep point (throws
 /// Interrupted); context.progress hears each stage.

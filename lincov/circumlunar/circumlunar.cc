@@ -8,7 +8,7 @@
 #include <utility>
 #include <variant>
 
-#include "lincov/lunar_return/results_json.h"
+#include "lincov/scenario/results_json.h"
 #include "models/constants.h"
 #include "models/kepler.h"
 #include "models/time_scales.h"

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "lincov/engine/central_difference.h"
+#include "lincov/engine/covariance_events.h"
 #include "lincov/sampling/psd_check.h"
 #include "models/constants.h"
 #include "models/star_horizon.h"
@@ -212,9 +213,7 @@ std::vector<Sighting> PlanSightings(const CircumlunarScenario& s, const InitialC
     if (best < 0) continue;
     const Sighting g{ts, use_moon, best};
     const models::StarHorizonMeasurement m = MeasureSighting(s, g, x);
-    const Vector6d K = P * m.H.transpose() / (m.H.dot(P * m.H.transpose()) + m.sigma * m.sigma);
-    const Matrix6d I_KH = Matrix6d::Identity() - K * m.H;
-    P = Symmetrize(I_KH * P * I_KH.transpose() + m.sigma * m.sigma * K * K.transpose());
+    ObserveJosephScalar(m.H, m.sigma * m.sigma, &P);
     plan.push_back(g);
   }
   return plan;
@@ -267,14 +266,13 @@ CircumlunarLinear AnalyseCircumlunarLinear(const CircumlunarScenario& s, const s
     if (e.sighting >= 0) {
       const models::StarHorizonMeasurement m = MeasureSighting(s, plan[e.sighting], x);
       const double var = m.sigma * m.sigma;
-      const Vector6d K = Pf * m.H.transpose() / (m.H.dot(Pf * m.H.transpose()) + var);
+      const Vector6d K = ObserveJosephScalar(m.H, var, &Pf);  // K from Pf before the sighting
       const Matrix6d I_KH = Matrix6d::Identity() - K * m.H;
       Matrix12d T = Matrix12d::Identity();
       T.bottomRightCorner<6, 6>() = I_KH;
       Vector12d k12 = Vector12d::Zero();
       k12.tail<6>() = K;
       Sigma = T * Sigma * T.transpose() + var * k12 * k12.transpose();
-      Pf = Symmetrize(I_KH * Pf * I_KH.transpose() + var * K * K.transpose());
     } else {
       const int k = e.correction;
       const Matrix36d G =

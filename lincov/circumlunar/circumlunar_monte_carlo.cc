@@ -6,11 +6,13 @@
 #include <cmath>
 #include <exception>
 
-#include "lincov/lunar_return/entry_phase.h"  // MeanSquareInterval, SamplingFactor
+#include "lincov/engine/covariance_events.h"
+#include "lincov/sampling/covariance_root.h"
 #include "lincov/sampling/parallel_for.h"
 #include "lincov/sampling/progress_bar.h"
 #include "lincov/sampling/psd_check.h"
 #include "lincov/sampling/sample_stream.h"
+#include "lincov/sampling/statistics.h"
 #include "models/constants.h"
 
 namespace lincov {
@@ -69,23 +71,12 @@ std::string FindImpact(const CircumlunarScenario& s, double t0, const Vector6d& 
 
 SampleStatistic Statistic(const std::vector<double>& d) {
   SampleStatistic out;
-  const double n = static_cast<double>(d.size());
   if (d.size() < 2) return out;
-  double ms = 0.0, mean = 0.0;
-  for (double x : d) {
-    ms += x * x;
-    mean += x;
-  }
-  ms /= n;
-  mean /= n;
-  double spread = 0.0;
-  for (double x : d) spread += std::pow(x * x - ms, 2);
-  const double se = std::sqrt(spread / (n - 1.0) / n);
-  const auto [lo, hi] = MeanSquareInterval(ms, se);
-  out.rms = std::sqrt(ms);
-  out.lo = lo;
-  out.hi = hi;
-  out.mean = mean;
+  const RmsStatistic r = RmsStatistics(d, kConfidence95);
+  out.rms = r.rms;
+  out.lo = r.ci_lo;
+  out.hi = r.ci_hi;
+  out.mean = r.mean;
   return out;
 }
 
@@ -103,8 +94,8 @@ CircumlunarSample FlyCircumlunarSample(const CircumlunarScenario& s, const std::
   Vector6d z1, z2;
   for (int k = 0; k < 6; ++k) z1(k) = rng.Normal();
   for (int k = 0; k < 6; ++k) z2(k) = rng.Normal();
-  Vector6d x = s.reference.tli_state + SamplingFactor(ic.W0) * z1;
-  Vector6d xh = x + SamplingFactor(ic.P0) * z2;
+  Vector6d x = s.reference.tli_state + CovarianceFactor<6>(ic.W0, "W0 of the Monte Carlo") * z1;
+  Vector6d xh = x + CovarianceFactor<6>(ic.P0, "P0 of the Monte Carlo") * z2;
   Matrix6d P = ic.P0;
   double t = s.reference.tli_time;
   try {
@@ -121,10 +112,8 @@ CircumlunarSample FlyCircumlunarSample(const CircumlunarScenario& s, const std::
         const double z = truth.theta + rng.Normal() * truth.sigma;
         const models::StarHorizonMeasurement m = MeasureSighting(s, g, xh);
         const double var = m.sigma * m.sigma;
-        const Vector6d K = P * m.H.transpose() / (m.H.dot(P * m.H.transpose()) + var);
+        const Vector6d K = ObserveJosephScalar(m.H, var, &P);
         xh += K * (z - m.theta);
-        const Matrix6d I_KH = Matrix6d::Identity() - K * m.H;
-        P = Symmetrize(I_KH * P * I_KH.transpose() + var * K * K.transpose());
       } else {
         const int k = e.correction;
         std::string law;

@@ -49,7 +49,7 @@ CircumlunarSample FlyCircumlunarSample(const CircumlunarScenario& s, const std::
                                        const CircumlunarLinear& nominal, std::uint64_t seed,
                                        std::uint64_t i);
 
-/// RMS with its 95 % interval (MeanSquareInterval of entry_phase.h) and the mean.
+/// RMS with its 95 % interval (RmsStatistics of lincov/sampling/statistics.h) and the mean.
 struct SampleStatistic {
   double rms{0.0}, lo{0.0}, hi{0.0}, mean{0.0};
 };

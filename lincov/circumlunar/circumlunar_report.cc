@@ -10,7 +10,7 @@
 #include <variant>
 
 #include "lincov/circumlunar/circumlunar_seed_tables.h"
-#include "lincov/lunar_return/results_json.h"
+#include "lincov/scenario/results_json.h"
 #include "lincov/sampling/sample_stream.h"
 #include "models/constants.h"
 #include "models/time_scales.h"
@@ -174,9 +174,8 @@ CircumlunarResults RunCircumlunar(const CircumlunarScenario& s, bool progress) {
 nlohmann::json CircumlunarResultsJson(const CircumlunarScenario& s, const CircumlunarResults& r) {
   const auto& ref = s.reference;
   const auto& cfg = s.config;
-  nlohmann::json j;
+  nlohmann::json j = ResultsEnvelope("circumlunar", cfg.name);
   j["scenario"] = "circumlunar";
-  j["name"] = cfg.name;
   j["reference"] = {
       {"tli_utc", models::TdbSecondsToIso(ref.tli_time)},
       {"tli_speed_kms", ref.tli_speed},

@@ -37,10 +37,14 @@ Eigen::Matrix<double, N, N> SquareRootFactor(const Eigen::Matrix<double, N, N>& 
   return eig.eigenvectors() * lambda.cwiseMax(0.0).cwiseSqrt().asDiagonal();
 }
 
-/// Cholesky factor of the innovation covariance H P H^T + Q (3x3).
-Eigen::LLT<Matrix3d> InnovationFactor(const Matrix36d& H, const Matrix3d& Q, const Matrix6d& P) {
-  const Matrix3d innovation = H * P * H.transpose() + Q;
-  Eigen::LLT<Matrix3d> llt(0.5 * (innovation + innovation.transpose()));
+/// Cholesky factor of the innovation covariance H P H^T + Q (MxM).
+template <int M>
+Eigen::LLT<Eigen::Matrix<double, M, M>> InnovationFactor(const Eigen::Matrix<double, M, 6>& H,
+                                                         const Eigen::Matrix<double, M, M>& Q,
+                                                         const Matrix6d& P) {
+  using MatM = Eigen::Matrix<double, M, M>;
+  const MatM innovation = H * P * H.transpose() + Q;
+  Eigen::LLT<MatM> llt(MatM(0.5 * (innovation + innovation.transpose())));
   if (llt.info() != Eigen::Success || !innovation.allFinite()) {
     throw NumericalError(
         "observation update: innovation covariance H P H^T + Q is not positive definite");
@@ -55,24 +59,36 @@ void PropagateCovariance(const Matrix6d& phi, Matrix6d* m) {
   *m = Symmetrize(phi * (*m) * phi.transpose());
 }
 
-Matrix63d ObserveJoseph(const Matrix36d& H, const Matrix3d& Q, Matrix6d* P) {
+template <int M>
+Eigen::Matrix<double, 6, M> ObserveJoseph(const Eigen::Matrix<double, M, 6>& H,
+                                          const Eigen::Matrix<double, M, M>& Q, Matrix6d* P) {
   RequireNotNull(P, "ObserveJoseph: P");
-  const Eigen::LLT<Matrix3d> llt = InnovationFactor(H, Q, *P);
+  const auto llt = InnovationFactor<M>(H, Q, *P);
   // K^T = (H P H^T + Q)^-1 H P (P symmetric), by two triangular solves.
-  const Matrix63d K = llt.solve(H * (*P)).transpose();
+  const Eigen::Matrix<double, 6, M> K = llt.solve(H * (*P)).transpose();
   const Matrix6d L_P = SquareRootFactor<6>(*P, "P before the observation update");
-  const Matrix3d L_Q = SquareRootFactor<3>(Q, "observation error covariance Q");
-  // (I - K H) P (I - K H)^T + K Q K^T = F F^T with F = [(I - K H) L_P, K L_Q] (6x9).
-  Eigen::Matrix<double, 6, 9> F;
-  F.leftCols<6>() = (Matrix6d::Identity() - K * H) * L_P;
-  F.rightCols<3>() = K * L_Q;
+  const Eigen::Matrix<double, M, M> L_Q = SquareRootFactor<M>(Q, "observation error covariance Q");
+  // (I - K H) P (I - K H)^T + K Q K^T = F F^T with F = [(I - K H) L_P, K L_Q] (6x(6+M)).
+  Eigen::Matrix<double, 6, 6 + M> F;
+  F.template leftCols<6>() = (Matrix6d::Identity() - K * H) * L_P;
+  F.template rightCols<M>() = K * L_Q;
   *P = Symmetrize(F * F.transpose());
   return K;
 }
 
+template Eigen::Matrix<double, 6, 1> ObserveJoseph<1>(const Eigen::Matrix<double, 1, 6>&,
+                                                      const Eigen::Matrix<double, 1, 1>&,
+                                                      Matrix6d*);
+template Matrix63d ObserveJoseph<3>(const Matrix36d&, const Matrix3d&, Matrix6d*);
+template Matrix6d ObserveJoseph<6>(const Matrix6d&, const Matrix6d&, Matrix6d*);
+
+Vector6d ObserveJosephScalar(const RowVector6d& H, double variance, Matrix6d* P) {
+  return ObserveJoseph<1>(H, Eigen::Matrix<double, 1, 1>::Constant(variance), P);
+}
+
 void ObserveStandard(const Matrix36d& H, const Matrix3d& Q, Matrix6d* P) {
   RequireNotNull(P, "ObserveStandard: P");
-  const Eigen::LLT<Matrix3d> llt = InnovationFactor(H, Q, *P);
+  const Eigen::LLT<Matrix3d> llt = InnovationFactor<3>(H, Q, *P);
   const Matrix63d PHt = (*P) * H.transpose();
   *P = *P - PHt * llt.solve(H * (*P));
 }

@@ -28,26 +28,46 @@ namespace lincov {
 /// Which W update the FLS law uses after a correction (seed 001 (C4) or (C5)).
 enum class WUpdate { kC4, kC5 };
 
-
 /// (C1) of 001: M <- Phi M Phi^T, symmetrised. Used for both W and P between events.
 /// phi: 6x6 state transition matrix Phi(t, t_o) of the reference (blocks as (C7)).
 /// m: 6x6 covariance at t_o on input, at t on output (units above). Must not be null.
 void PropagateCovariance(const Matrix6d& phi, Matrix6d* m);
 
-/// (C2) of 001, in Joseph form: the Kalman update of P by one observation of 3 angles,
+/// (C2) of 001, in Joseph form: the Kalman update of P by one observation of M quantities
+/// (M = 3 angles in the lunar return, M = 1 star-horizon angle in the circumlunar flight),
 ///   K = P H^T (H P H^T + Q)^-1,   P <- (I - K H) P (I - K H)^T + K Q K^T,
 /// which equals (C2)'s P - P H^T (H P H^T + Q)^-1 H P in exact arithmetic and, unlike it, is a
 /// sum of PSD terms. It is evaluated as a Gram matrix of square-root factors
 /// ([(I-KH)L_P, K L_Q][...]^T with P = L_P L_P^T, Q = L_Q L_Q^T), so that rounding cannot make
 /// the result indefinite by more than a few eps x its own largest eigenvalue, however
-/// ill-conditioned P is. The 3x3 innovation covariance is factored (LLT), never inverted.
-/// W is unchanged by an observation (text after (C2)).
-/// H: 3x6 partials of the observed angles w.r.t. [r; v] (rad/km, rad/(km/s)).
-/// Q: 3x3 covariance of the angle errors (rad^2), symmetric positive definite.
+/// ill-conditioned P is. The MxM innovation covariance is factored (LLT), never inverted.
+/// W is unchanged by an observation (text after (C2)). The one Joseph update of lincov.
+/// H: Mx6 partials of the observed quantities w.r.t. [r; v] (e.g. rad/km, rad/(km/s)).
+/// Q: MxM covariance of the measurement errors (e.g. rad^2), symmetric positive definite.
 /// P: 6x6 estimation error covariance before (in) and after (out) the observation.
-/// Returns K, the 6x3 Kalman gain (km/rad, km/s/rad).
+/// Returns K, the 6xM Kalman gain (e.g. km/rad, km/s/rad).
 /// @throws NumericalError if H P H^T + Q is not positive definite (e.g. Q singular).
-Matrix63d ObserveJoseph(const Matrix36d& H, const Matrix3d& Q, Matrix6d* P);
+template <int M>
+Eigen::Matrix<double, 6, M> ObserveJoseph(const Eigen::Matrix<double, M, 6>& H,
+                                          const Eigen::Matrix<double, M, M>& Q, Matrix6d* P);
+
+// The sizes lincov uses (1: a scalar sighting, 3: three angles, 6: a full-state fix) are
+// compiled once, in covariance_events.cc.
+extern template Eigen::Matrix<double, 6, 1> ObserveJoseph<1>(const Eigen::Matrix<double, 1, 6>&,
+                                                             const Eigen::Matrix<double, 1, 1>&,
+                                                             Matrix6d*);
+extern template Matrix63d ObserveJoseph<3>(const Matrix36d&, const Matrix3d&, Matrix6d*);
+extern template Matrix6d ObserveJoseph<6>(const Matrix6d&, const Matrix6d&, Matrix6d*);
+
+/// The three-angle form of seed 001 (M = 3): ObserveJoseph<3>, also for Q given as an Eigen
+/// expression (e.g. sigma^2 * Matrix3d::Identity()).
+inline Matrix63d ObserveJoseph(const Matrix36d& H, const Matrix3d& Q, Matrix6d* P) {
+  return ObserveJoseph<3>(H, Q, P);
+}
+
+/// The scalar form (M = 1) for a measurement of variance `variance` (units^2):
+/// ObserveJoseph<1>(H, [variance], P). Returns K (6x1).
+Vector6d ObserveJosephScalar(const RowVector6d& H, double variance, Matrix6d* P);
 
 /// (C2) of 001 exactly as printed: P <- P - P H^T (H P H^T + Q)^-1 H P, NOT symmetrised.
 /// Kept as a test oracle for ObserveJoseph and to show why the engine does not use it (on an

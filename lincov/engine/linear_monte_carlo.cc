@@ -1,26 +1,23 @@
 #include "lincov/engine/linear_monte_carlo.h"
 
-#include <Eigen/Cholesky>
-#include <Eigen/Eigenvalues>
 #include <cmath>
-#include <random>
 
+#include "lincov/sampling/covariance_root.h"
+#include "lincov/sampling/sample_stream.h"
+#include "lincov/sampling/statistics.h"
 #include "models/mechanization.h"
 
 namespace lincov {
 namespace {
 
-// A symmetric-PSD square root (eigen-decomposition; tolerant of singular W0).
-Matrix6d SqrtPsd(const Matrix6d& m) {
-  const Eigen::SelfAdjointEigenSolver<Matrix6d> es(m);
-  return es.eigenvectors() * es.eigenvalues().cwiseMax(0.0).cwiseSqrt().asDiagonal();
-}
+/// Distinguishes this Monte Carlo's streams from other Monte Carlos run with the same seed
+/// (ASCII "LNMC").
+constexpr std::uint32_t kStreamTag = 0x4c4e4d43u;
 
 template <int N>
-Eigen::Matrix<double, N, 1> Gaussian(std::mt19937_64& rng) {
-  std::normal_distribution<double> n01(0.0, 1.0);
+Eigen::Matrix<double, N, 1> Gaussian(SampleStream& rng) {
   Eigen::Matrix<double, N, 1> v;
-  for (int i = 0; i < N; ++i) v(i) = n01(rng);
+  for (int i = 0; i < N; ++i) v(i) = rng.Normal();
   return v;
 }
 
@@ -35,15 +32,12 @@ double LinearMonteCarloResult::RmsStandardError(std::size_t n) const {
 LinearMonteCarloResult RunLinearMonteCarlo(const EngineSetup& setup, const EngineResult& run,
                                            int samples, std::uint64_t seed) {
   const transition::StmTable& table = *setup.table;
-  const Matrix6d l0 = SqrtPsd(setup.W0);
-  const Matrix3d lm = SqrtPsd([&] {
-                        Matrix6d m = Matrix6d::Zero();
-                        m.bottomRightCorner<3, 3>() = setup.S_M;
-                        return m;
-                      }())
-                          .bottomRightCorner<3, 3>();
+  const Matrix6d l0 = CovarianceFactor<6>(setup.W0, "W0 of the linear Monte Carlo");
+  const Matrix3d lm = CovarianceFactor<3>(setup.S_M, "S_M of the linear Monte Carlo");
   std::vector<Eigen::Matrix3d> lq;
-  for (const auto& m : setup.measurements) lq.push_back(m.Q.llt().matrixL());
+  for (const auto& m : setup.measurements) {
+    lq.push_back(CovarianceFactor<3>(m.Q, "Q of the linear Monte Carlo"));
+  }
   // Phi between consecutive events, computed once.
   std::vector<Matrix6d> phis;
   double t = setup.t_start;
@@ -52,11 +46,10 @@ LinearMonteCarloResult RunLinearMonteCarlo(const EngineSetup& setup, const Engin
     t = e.t;
   }
   const std::size_t n_corr = run.corrections.size();
-  std::vector<double> sum(n_corr, 0.0), sum_sq(n_corr, 0.0);
+  // Per correction, |v_a| of every sample (km/s), in sample order.
+  std::vector<std::vector<double>> magnitude(n_corr);
   for (int i = 0; i < samples; ++i) {
-    std::seed_seq seq{static_cast<std::uint32_t>(seed), static_cast<std::uint32_t>(seed >> 32),
-                      static_cast<std::uint32_t>(i)};
-    std::mt19937_64 rng(seq);
+    SampleStream rng(seed, static_cast<std::uint64_t>(i), kStreamTag);
     Vector6d x = l0 * Gaussian<6>(rng);
     Vector6d xh = Vector6d::Zero();
     std::size_t c = 0;
@@ -73,23 +66,20 @@ LinearMonteCarloResult RunLinearMonteCarlo(const EngineSetup& setup, const Engin
       const CorrectionRecord& rec = run.corrections[c];
       const Vector3d v_d = rec.G * xh;
       const Vector3d v_a = setup.mechanization_errors
-                               ? models::ExecutedCorrection(v_d, setup.mechanization, rng)
+                               ? models::ExecutedCorrection(v_d, setup.mechanization, rng.Engine())
                                : v_d;
       x.tail<3>() += v_a;
       xh.tail<3>() += v_a + lm * Gaussian<3>(rng);
-      const double s2 = v_a.squaredNorm();
-      sum[c] += s2;
-      sum_sq[c] += s2 * s2;
+      magnitude[c].push_back(v_a.norm());
       ++c;
     }
   }
   LinearMonteCarloResult out;
   out.samples = samples;
   for (std::size_t c = 0; c < n_corr; ++c) {
-    const double mean = sum[c] / samples;
-    const double var = (sum_sq[c] / samples - mean * mean) * samples / (samples - 1.0);
-    out.mean_square.push_back(mean);
-    out.mean_square_se.push_back(std::sqrt(var / samples));
+    const RmsStatistic r = RmsStatistics(magnitude[c]);
+    out.mean_square.push_back(r.mean_square);
+    out.mean_square_se.push_back(r.mean_square_se);
   }
   return out;
 }

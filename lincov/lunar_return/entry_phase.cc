@@ -3,11 +3,9 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
-#include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <array>
 #include <atomic>
-#include <boost/math/distributions/normal.hpp>
-#include <boost/random/normal_distribution.hpp>
 #include <cmath>
 #include <cstdio>
 #include <mutex>
@@ -16,21 +14,19 @@
 #include <vector>
 
 #include "lincov/engine/central_difference.h"
+#include "lincov/sampling/covariance_root.h"
 #include "lincov/sampling/parallel_for.h"
 #include "lincov/sampling/progress_bar.h"
 #include "lincov/sampling/psd_check.h"
+#include "lincov/sampling/sample_stream.h"
+#include "lincov/sampling/statistics.h"
 #include "models/kepler.h"
 
 namespace lincov {
 namespace c = lincov::constants;
 namespace {
 
-constexpr double kConfidence = 0.95;
-
 double Rss(double a, double b) { return std::sqrt(a * a + b * b); }
-
-std::uint32_t Lo(std::uint64_t v) { return static_cast<std::uint32_t>(v & 0xffffffffULL); }
-std::uint32_t Hi(std::uint64_t v) { return static_cast<std::uint32_t>(v >> 32); }
 
 /// Landing deviations of x against a precomputed reference (App. D steps 1, 2, 4).
 LandingDeviations DeviationAgainst(double t, const Vector6d& x, const EntryLanding& ref,
@@ -152,30 +148,14 @@ Matrix46d EntryJacobian(double t, const Vector6d& x_ref, const models::EarthRota
   return JacobianAgainst(t, x_ref, ref, earth, site, h_r, h_v);
 }
 
-std::pair<double, double> MeanSquareInterval(double mean_square, double mean_square_se) {
-  const double z =
-      boost::math::quantile(boost::math::normal_distribution<double>(), 0.5 + 0.5 * kConfidence);
-  const double lo = std::max(0.0, mean_square - z * mean_square_se);
-  const double hi = mean_square + z * mean_square_se;
-  return {std::sqrt(lo), std::sqrt(hi)};
-}
-
 Matrix6d SamplingFactor(const Matrix6d& W) {
-  RequirePsd(W, "W for the entry-phase Monte Carlo");
-  Vector6d scale;
-  for (int i = 0; i < 6; ++i) scale(i) = W(i, i) > 0.0 ? std::sqrt(W(i, i)) : 1.0;
-  const Matrix6d unit = scale.cwiseInverse().asDiagonal() * W * scale.cwiseInverse().asDiagonal();
-  const Eigen::SelfAdjointEigenSolver<Matrix6d> eig(Symmetrize(unit));
-  const Vector6d root = eig.eigenvalues().cwiseMax(0.0).cwiseSqrt();
-  return scale.asDiagonal() * eig.eigenvectors() * root.asDiagonal();
+  return CovarianceFactor<6>(W, "W for the entry-phase Monte Carlo");
 }
 
 Vector6d DrawSample(const Matrix6d& F, std::uint64_t seed, std::uint64_t i) {
-  std::seed_seq seq{Lo(seed), Hi(seed), Lo(i), Hi(i)};
-  std::mt19937_64 engine(seq);
-  boost::random::normal_distribution<double> normal(0.0, 1.0);
+  SampleStream rng = SampleStream::Untagged(seed, i);
   Vector6d z;
-  for (int k = 0; k < 6; ++k) z(k) = normal(engine);
+  for (int k = 0; k < 6; ++k) z(k) = rng.Normal();
   return F * z;
 }
 
@@ -201,11 +181,10 @@ EntryStatistics RunEntryMonteCarlo(const LunarReturnScenario& scenario, double t
     bar.Tick();
   });
 
-  // Reduction in index order (two passes: mean square, then the spread of the squares).
+  // Reduction in index order (RmsStatistics: two passes, mean square then spread of squares).
   EntryStatistics out;
   out.samples = samples;
-  Vector4d sum = Vector4d::Zero(), sum_sq = Vector4d::Zero();
-  int n = 0;
+  std::array<std::vector<double>, 4> deviations;
   for (const LandingDeviations& d : results) {
     if (!d.ok) {
       if (out.failed == 0) out.first_failure = d.failure;
@@ -213,9 +192,7 @@ EntryStatistics RunEntryMonteCarlo(const LunarReturnScenario& scenario, double t
       continue;
     }
     const Vector4d v = d.AsVector();
-    sum += v;
-    sum_sq += v.cwiseAbs2();
-    ++n;
+    for (int k = 0; k < 4; ++k) deviations[k].push_back(v(k));
   }
   out.J = JacobianAgainst(t_final, x_ref, ref, earth, site, kEntryJacobianStepKm,
                           kEntryJacobianStepKms);
@@ -223,22 +200,16 @@ EntryStatistics RunEntryMonteCarlo(const LunarReturnScenario& scenario, double t
   EntryStatistic* stats[4] = {&out.perigee_altitude_km, &out.crossrange_km,
                               &out.entry_range_deviation_km, &out.landing_time_deviation_s};
   for (int k = 0; k < 4; ++k) stats[k]->linear = std::sqrt(std::max(linear_var(k), 0.0));
-  if (n < 2) return out;  // every sample failed: rms stays 0; out.failed says why
-  const Vector4d mean_square = sum_sq / n;
-  Vector4d spread = Vector4d::Zero();
-  for (const LandingDeviations& d : results) {
-    if (!d.ok) continue;
-    spread += (d.AsVector().cwiseAbs2() - mean_square).cwiseAbs2();
-  }
-  const Vector4d se = (spread / (n - 1)).cwiseSqrt() / std::sqrt(static_cast<double>(n));
+  if (deviations[0].size() < 2)
+    return out;  // every sample failed: rms stays 0; out.failed says why
   for (int k = 0; k < 4; ++k) {
+    const RmsStatistic r = RmsStatistics(deviations[k], kConfidence95);
     EntryStatistic& s = *stats[k];
-    s.rms = std::sqrt(mean_square(k));
-    s.mean = sum(k) / n;
-    s.mean_square_se = se(k);
-    const auto [lo, hi] = MeanSquareInterval(mean_square(k), se(k));
-    s.ci95_lo = lo;
-    s.ci95_hi = hi;
+    s.rms = r.rms;
+    s.mean = r.mean;
+    s.mean_square_se = r.mean_square_se;
+    s.ci95_lo = r.ci_lo;
+    s.ci95_hi = r.ci_hi;
   }
   return out;
 }

@@ -122,26 +122,19 @@ struct EntryStatistics {
   Matrix46d J{Matrix46d::Zero()};           ///< EntryJacobian at the reference state
 };
 
-/// 95 % interval of an RMS from the squares of N deviations: the normal approximation on the mean
-/// of squares, ms +- z_{0.975} s_{d^2}/sqrt(N) (z from Boost.Math's normal quantile), with s_{d^2}
-/// the sample standard deviation of the d_i^2, clamped at 0, then square roots. Chosen over the
-/// chi-square interval on N ms / sigma^2 because that one is exact only for zero-mean Gaussian d_i,
-/// while the case where Monte Carlo and linear theory differ is exactly the non-Gaussian one (the
-/// seed's nonlinear crossrange); for Gaussian d_i, s_{d^2}^2 -> 2 sigma^4 and both intervals agree
-/// to O(1/sqrt(N)) (N = 1000: to ~3 % of their width). Returns [lo, hi] of the RMS. Needs N >= 2.
-std::pair<double, double> MeanSquareInterval(double mean_square, double mean_square_se);
+/// MeanSquareInterval (the 95 % interval of every rms here) is in lincov/sampling/statistics.h.
 
 /// The factor F (6x6) of a PSD covariance W = F F^T (6x6, km^2 .. km^2/s^2) used for sampling:
-/// eigen-decomposition of W scaled to unit diagonal (so km and km/s blocks are commensurate),
-/// negative rounding eigenvalues clamped to 0, so a singular W (e.g. (C5) with no mechanization
-/// error: rank 6 but nearly singular; or exactly singular) is sampled correctly.
+/// CovarianceFactor<6> (lincov/sampling/covariance_root.h: unit-diagonal eigen-decomposition,
+/// rounding eigenvalues clamped to 0), so a singular W (e.g. (C5) with no mechanization error:
+/// rank 6 but nearly singular; or exactly singular) is sampled correctly.
 /// @throws NumericalError if W is not finite or not PSD within kPsdRelativeTolerance.
 Matrix6d SamplingFactor(const Matrix6d& W);
 
-/// The random stream of sample i of a Monte Carlo seeded with `seed`: std::mt19937_64 seeded by
-/// std::seed_seq{seed_lo, seed_hi, i_lo, i_hi} (32-bit halves), independent of threads.
-/// Returns dx = F z with z ~ N(0, I6) drawn by boost::random::normal_distribution (an algorithm
-/// fixed across standard libraries).
+/// The random stream of sample i of a Monte Carlo seeded with `seed`: SampleStream::Untagged
+/// (std::mt19937_64 seeded by std::seed_seq{seed_lo, seed_hi, i_lo, i_hi}), independent of
+/// threads. Returns dx = F z with z ~ N(0, I6) (SampleStream::Normal, fixed across standard
+/// libraries).
 Vector6d DrawSample(const Matrix6d& F, std::uint64_t seed, std::uint64_t i);
 
 /// App. D: `samples` draws x = x_ref(t_final) + dx, dx ~ N(0, W), landing deviations of each from

@@ -11,6 +11,9 @@ namespace lincov {
 namespace c = lincov::constants;
 namespace {
 
+/// The scenario kind of results.json (the config's `scenario:` key).
+constexpr const char* kLunarReturnKind = "lunar_return";
+
 double Jd(double t_tdb) { return c::kJ2000Jd + t_tdb / c::kSecondsPerDay; }
 
 nlohmann::json Optional(const std::optional<double>& v) {
@@ -122,7 +125,7 @@ nlohmann::json TrajectoryJson(const LunarReturnScenario& s) {
 }
 
 nlohmann::json ResultsJson(const LunarReturnScenario& s, const LunarReturnResults& res) {
-  nlohmann::json j;
+  nlohmann::json j = ResultsEnvelope(kLunarReturnKind, s.config.name);
   j["scenario"] = s.config.name;
   j["reference"] = TrajectoryJson(s);
   nlohmann::json cases = nlohmann::json::array();
@@ -145,7 +148,5 @@ nlohmann::json ResultsJson(const LunarReturnScenario& s, const LunarReturnResult
   j["figure1"] = fig;
   return j;
 }
-
-std::string DumpJson(const nlohmann::json& j) { return j.dump(2) + "\n"; }
 
 }  // namespace lincov

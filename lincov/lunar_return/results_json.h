@@ -5,17 +5,15 @@
 
 #include "lincov/lunar_return/lunar_return.h"
 #include "lincov/lunar_return/lunar_return_run.h"
+#include "lincov/scenario/results_json.h"  // DumpJson, ResultsEnvelope
 
 namespace lincov {
 
 /// Reference summary (issue 2, item 5).
 nlohmann::json TrajectoryJson(const LunarReturnScenario& scenario);
 
-/// Per-case results (issue 3, item 7).
+/// Per-case results (issue 3, item 7), in the envelope {"kind": "lunar_return", "name": the
+/// config's name} (ResultsEnvelope); "scenario" (also the config's name) is kept for old readers.
 nlohmann::json ResultsJson(const LunarReturnScenario& scenario, const LunarReturnResults& results);
-
-/// JSON text with a fixed number format (17 significant digits, shortest round trip) so equal
-/// results give byte-identical files.
-std::string DumpJson(const nlohmann::json& j);
 
 }  // namespace lincov

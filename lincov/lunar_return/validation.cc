@@ -6,9 +6,7 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <algorithm>
-#include <boost/math/distributions/chi_squared.hpp>
 #include <boost/math/distributions/normal.hpp>
-#include <boost/random/normal_distribution.hpp>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -22,11 +20,15 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "lincov/lunar_return/config_loader.h"
+#include "lincov/engine/covariance_events.h"
 #include "lincov/engine/guidance_law.h"
+#include "lincov/lunar_return/config_loader.h"
+#include "lincov/sampling/covariance_root.h"
 #include "lincov/sampling/parallel_for.h"
 #include "lincov/sampling/progress_bar.h"
 #include "lincov/sampling/psd_check.h"
+#include "lincov/sampling/sample_stream.h"
+#include "lincov/sampling/statistics.h"
 #include "models/constants.h"
 #include "models/ephemeris.h"
 #include "models/mechanization.h"
@@ -46,44 +48,19 @@ constexpr int kExitOk = 0;
 constexpr int kExitNumerical = 1;
 constexpr int kExitBadInput = 2;
 constexpr int kExitCancelled = 130;
-/// Relative round-off allowed below zero in the eigenvalues of P0 / S_M before they count as
-/// not PSD (the eigen-solver's resolution is ~1e-15 of the largest; 1e-12 leaves margin).
-constexpr double kPsdTolerance = 1e-12;
-
-std::uint32_t Lo(std::uint64_t v) { return static_cast<std::uint32_t>(v & 0xffffffffULL); }
-std::uint32_t Hi(std::uint64_t v) { return static_cast<std::uint32_t>(v >> 32); }
-
-/// F with F F^T = M for a symmetric PSD M (n x n): eigen-decomposition of M scaled to unit
-/// diagonal (km and km/s blocks commensurate), rounding eigenvalues clamped at 0.
-template <int N>
-Eigen::Matrix<double, N, N> PsdFactor(const Eigen::Matrix<double, N, N>& m, const char* what) {
-  using Mat = Eigen::Matrix<double, N, N>;
-  using Vec = Eigen::Matrix<double, N, 1>;
-  if (!m.allFinite()) throw NumericalError(fmt::format("validation: {} is not finite", what));
-  Vec scale;
-  for (int i = 0; i < N; ++i) scale(i) = m(i, i) > 0.0 ? std::sqrt(m(i, i)) : 1.0;
-  const Mat unit = scale.cwiseInverse().asDiagonal() * m * scale.cwiseInverse().asDiagonal();
-  const Eigen::SelfAdjointEigenSolver<Mat> eig(0.5 * (unit + unit.transpose()));
-  const double top = std::max(eig.eigenvalues().cwiseAbs().maxCoeff(), 1e-300);
-  if (eig.eigenvalues().minCoeff() < -kPsdTolerance * top) {
-    throw NumericalError(
-        fmt::format("validation: {} is not positive semi-definite (min "
-                    "eigenvalue {:.3e} of the unit-diagonal form)",
-                    what, eig.eigenvalues().minCoeff()));
-  }
-  const Vec root = eig.eigenvalues().cwiseMax(0.0).cwiseSqrt();
-  return scale.asDiagonal() * eig.eigenvectors() * root.asDiagonal();
-}
-
-Vector3d Normal3(std::mt19937_64& rng) {
-  boost::random::normal_distribution<double> normal(0.0, 1.0);
-  return Vector3d(normal(rng), normal(rng), normal(rng));
+/// Three standard normal deviates, drawn in the order z, y, x (named draws: the order of a
+/// constructor's arguments is unspecified; this is the order the validation has always used).
+Vector3d Normal3(SampleStream& rng) {
+  const double z = rng.Normal();
+  const double y = rng.Normal();
+  const double x = rng.Normal();
+  return Vector3d(x, y, z);
 }
 
 /// One flight of one law (steps 2-5 of the header), from the true initial state x0.
 ValidationLawSample Fly(const LunarReturnScenario& sc, const ValidationSetup& setup,
                         const std::vector<Matrix36d>& gains, bool fls, Vector6d x,
-                        std::mt19937_64 rng) {
+                        SampleStream rng) {
   ValidationLawSample out;
   const transition::Propagator& prop = *sc.dynamics.propagator;
   double t = sc.t_tei();
@@ -109,7 +86,7 @@ ValidationLawSample Fly(const LunarReturnScenario& sc, const ValidationSetup& se
         const Matrix36d& G = gains[e.number - 1];
         const Vector3d v_d = G * xhat;
         const Vector3d v_a = setup.case_config.mechanization_errors
-                                 ? models::ExecutedCorrection(v_d, sc.mechanization, rng)
+                                 ? models::ExecutedCorrection(v_d, sc.mechanization, rng.Engine())
                                  : v_d;
         out.correction_kms.push_back(v_a.norm());
         if (k == setup.final_event) {
@@ -148,33 +125,13 @@ ValidationLawSample Fly(const LunarReturnScenario& sc, const ValidationSetup& se
   return out;
 }
 
-/// Statistics of one RMS figure from its per-sample values.
-struct RmsStatistic {
-  int n{0};
-  double mean{0.0};
-  double mean_square{0.0};
-  double var_square{0.0};  ///< sample variance of the d_i^2
-  double nu{0.0};
-};
-
-RmsStatistic Statistic(const std::vector<double>& d) {
-  RmsStatistic s;
-  s.n = static_cast<int>(d.size());
-  if (s.n < 2) return s;
-  double sum = 0.0, sum_sq = 0.0;
-  for (double v : d) {
-    sum += v;
-    sum_sq += v * v;
-  }
-  s.mean = sum / s.n;
-  s.mean_square = sum_sq / s.n;
-  double spread = 0.0;
-  for (double v : d) spread += (v * v - s.mean_square) * (v * v - s.mean_square);
-  s.var_square = spread / (s.n - 1);
-  // nu_1 = 2 ms^2 / var(d^2); a constant |d| (var 0) has no sampling error: a huge nu.
-  const double nu1 = s.var_square > 0.0 ? 2.0 * s.mean_square * s.mean_square / s.var_square : 1e12;
-  s.nu = s.n * nu1;
-  return s;
+/// nu = N nu_1 with nu_1 = 2 ms^2 / var(d^2) (Satterthwaite's effective degrees of freedom of
+/// the mean square); a constant |d| (var 0) has no sampling error: a huge nu.
+double DegreesOfFreedom(const RmsStatistic& s) {
+  constexpr double kNoSamplingError = 1e12;
+  const double nu1 =
+      s.var_square > 0.0 ? 2.0 * s.mean_square * s.mean_square / s.var_square : kNoSamplingError;
+  return s.n * nu1;
 }
 
 ValidationFigure MakeFigure(const std::string& name, const std::string& law,
@@ -186,14 +143,16 @@ ValidationFigure MakeFigure(const std::string& name, const std::string& law,
   f.unit = unit;
   f.linear = linear;
   f.app_d = app_d;
-  const RmsStatistic s = Statistic(values);
+  RmsStatistic s = RmsStatistics(values, confidence);
+  s.n = static_cast<int>(values.size());
+  const double nu = s.n >= 2 ? DegreesOfFreedom(s) : 0.0;
   f.n = s.n;
   f.mean = s.mean;
   f.mean_square = s.mean_square;
-  f.dof = s.nu;
+  f.dof = nu;
   f.monte_carlo = std::sqrt(s.mean_square);
   if (s.n >= 2 && s.mean_square > 0.0) {
-    std::tie(f.ci_lo, f.ci_hi) = RmsChiSquareInterval(s.mean_square, s.nu, confidence);
+    std::tie(f.ci_lo, f.ci_hi) = RmsChiSquareInterval(s.mean_square, nu, confidence);
   } else {
     f.ci_lo = f.ci_hi = f.monte_carlo;
   }
@@ -341,20 +300,6 @@ void LawFigures(const LawResult& lin, const std::vector<const ValidationLawSampl
 
 }  // namespace
 
-std::pair<double, double> RmsChiSquareInterval(double mean_square, double nu, double confidence) {
-  if (!(nu > 0.0) || !(confidence > 0.0 && confidence < 1.0) || mean_square < 0.0) {
-    throw std::invalid_argument(fmt::format(
-        "RmsChiSquareInterval: need nu > 0, 0 < confidence < 1, mean square >= 0; got nu = {}, "
-        "confidence = {}, mean square = {}",
-        nu, confidence, mean_square));
-  }
-  const boost::math::chi_squared_distribution<double> chi2(nu);
-  const double alpha = 1.0 - confidence;
-  const double q_hi = boost::math::quantile(chi2, 1.0 - 0.5 * alpha);
-  const double q_lo = boost::math::quantile(chi2, 0.5 * alpha);
-  return {std::sqrt(nu * mean_square / q_hi), std::sqrt(nu * mean_square / q_lo)};
-}
-
 ValidationSetup BuildValidationSetup(const LunarReturnScenario& sc, const std::string& case_id) {
   ValidationSetup s;
   const auto it = std::find_if(sc.config.cases.begin(), sc.config.cases.end(),
@@ -367,8 +312,8 @@ ValidationSetup BuildValidationSetup(const LunarReturnScenario& sc, const std::s
   }
   s.case_config = *it;
   s.P0 = sc.InjectionCovariance(s.case_config);
-  s.P0_factor = PsdFactor<6>(s.P0, "the injection covariance");
-  s.S_M_factor = PsdFactor<3>(sc.S_M, "S_M");
+  s.P0_factor = CovarianceFactor<6>(s.P0, "validation: the injection covariance");
+  s.S_M_factor = CovarianceFactor<3>(sc.S_M, "validation: S_M");
   for (int k = 0; k < static_cast<int>(sc.events.size()); ++k) {
     if (sc.events[k].kind == EventKind::kCorrection) s.final_event = k;
   }
@@ -390,10 +335,7 @@ ValidationSetup BuildValidationSetup(const LunarReturnScenario& sc, const std::s
     Matrix63d K = Matrix63d::Zero();
     if (e.kind == EventKind::kObservation) {
       const models::AngleMeasurement& m = sc.measurements[e.number - 1];
-      const Matrix3d innovation_cov = m.H * Pf * m.H.transpose() + m.Q;
-      K = innovation_cov.ldlt().solve(m.H * Pf).transpose();  // Pf H^T (H Pf H^T + Q)^-1
-      const Matrix6d I_KH = Matrix6d::Identity() - K * m.H;
-      Pf = I_KH * Pf * I_KH.transpose() + K * m.Q * K.transpose();
+      K = ObserveJoseph(m.H, m.Q, &Pf);  // Pf H^T (H Pf H^T + Q)^-1, Joseph update of Pf
     } else {
       Pf.bottomRightCorner<3, 3>() += sc.S_M;
       s.gain_fta.push_back(fta.Gain(e.t));
@@ -407,11 +349,9 @@ ValidationSetup BuildValidationSetup(const LunarReturnScenario& sc, const std::s
 
 ValidationSample RunValidationSample(const LunarReturnScenario& sc, const ValidationSetup& setup,
                                      std::uint64_t seed, std::uint64_t i) {
-  std::seed_seq seq{Lo(seed), Hi(seed), Lo(i), Hi(i), kStreamTag};
-  std::mt19937_64 rng(seq);
-  boost::random::normal_distribution<double> normal(0.0, 1.0);
+  SampleStream rng(seed, i, kStreamTag);
   Vector6d z;
-  for (int k = 0; k < 6; ++k) z(k) = normal(rng);
+  for (int k = 0; k < 6; ++k) z(k) = rng.Normal();
   const Vector6d x0 = sc.reference.tei_state + setup.P0_factor * z;
   ValidationSample out;
   out.fta = Fly(sc, setup, setup.gain_fta, false, x0, rng);

@@ -86,6 +86,7 @@
 #include "lincov/lunar_return/entry_phase.h"
 #include "lincov/lunar_return/lunar_return.h"
 #include "lincov/lunar_return/lunar_return_run.h"
+#include "lincov/sampling/statistics.h"
 #include "models/types.h"
 
 namespace lincov {
@@ -185,9 +186,8 @@ ValidationSample RunValidationSample(const LunarReturnScenario& scenario,
                                      const ValidationSetup& setup, std::uint64_t seed,
                                      std::uint64_t i);
 
-/// Interval [lo, hi] of an RMS whose mean square ms has nu degrees of freedom (see the file
-/// comment), at `confidence`. nu must be > 0.
-std::pair<double, double> RmsChiSquareInterval(double mean_square, double nu, double confidence);
+// RmsChiSquareInterval (the interval of every figure here, with nu degrees of freedom as in the
+// file comment) is in lincov/sampling/statistics.h.
 
 /// The Monte Carlo of case options.case_id against `linear` (RunLunarReturn of the same scenario;
 /// if null, RunLunarReturn(scenario) is run here). @throws std::invalid_argument on bad options.

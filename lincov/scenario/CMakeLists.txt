@@ -1,6 +1,6 @@
 # The scenario interface (what the CLI and the Python module call), the one report writer and
 # the one exit-status mapping.
-add_library(lincov_scenario STATIC scenario.cc report_writer.cc exit_status.cc)
+add_library(lincov_scenario STATIC scenario.cc report_writer.cc exit_status.cc results_json.cc)
 add_library(lincov::scenario ALIAS lincov_scenario)
 target_link_libraries(lincov_scenario PUBLIC lincov::config lincov::sampling lincov::reports
                                       nlohmann_json::nlohmann_json yaml-cpp fmt::fmt

@@ -15,12 +15,12 @@
 #include <random>
 #include <string>
 
-#include "lincov/lunar_return/config_loader.h"
 #include "lincov/engine/covariance_events.h"
+#include "lincov/lunar_return/config_loader.h"
 #include "lincov/lunar_return/lunar_return.h"
 #include "lincov/lunar_return/lunar_return_run.h"
-#include "lincov/sampling/psd_check.h"
 #include "lincov/lunar_return/results_json.h"
+#include "lincov/sampling/psd_check.h"
 #include "models/constants.h"
 #include "models/kepler.h"
 #include "tests/test_util.h"
@@ -92,51 +92,7 @@ TEST(DrawSample, IsAFunctionOfSeedAndIndexAndHasCovarianceW) {
   }
 }
 
-// The normal-approximation interval of MeanSquareInterval against the exact chi-square interval
-// for Gaussian deviations (Boost.Math quantiles), and its coverage by simulation.
-TEST(MeanSquareInterval, AgreesWithChiSquareForGaussianAndCovers) {
-  constexpr int kN = 1000;
-  const double sigma = 2.0;
-  // Gaussian: E[d^2] = sigma^2, sd(d^2) = sqrt(2) sigma^2.
-  const double ms = sigma * sigma;
-  const double se = std::sqrt(2.0) * sigma * sigma / std::sqrt(double(kN));
-  const auto [lo, hi] = MeanSquareInterval(ms, se);
-  const boost::math::chi_squared chi(kN);
-  const double chi_lo = std::sqrt(kN * ms / boost::math::quantile(chi, 0.975));
-  const double chi_hi = std::sqrt(kN * ms / boost::math::quantile(chi, 0.025));
-  // Both are 95 % intervals for sigma; they differ at O(1/sqrt(N)) of their width (skewness of
-  // chi-square): 5 % of the width is that bound for N = 1000 (measured difference ~2.5 %).
-  const double width = chi_hi - chi_lo;
-  EXPECT_NEAR(lo, chi_lo, 0.05 * width);
-  EXPECT_NEAR(hi, chi_hi, 0.05 * width);
-
-  // Coverage: 400 experiments of N = 1000 Gaussian deviations (the run's sample size) with a
-  // known sigma. The count covering sigma is Binomial(400, p): sd 0.011 in p; the band
-  // 0.91 .. 0.99 is 3.5 sd below and 3.5 above 0.95, and leaves room for the normal
-  // approximation's small O(1/sqrt(N)) undercoverage (with N = 200 it measured 0.91).
-  constexpr int kExperiments = 400, kSamples = kN;
-  std::mt19937_64 gen(99);
-  std::normal_distribution<double> normal(0.0, sigma);
-  int covered = 0;
-  for (int e = 0; e < kExperiments; ++e) {
-    std::vector<double> sq(kSamples);
-    double m = 0.0;
-    for (double& s : sq) {
-      const double x = normal(gen);
-      s = x * x;
-      m += s;
-    }
-    m /= kSamples;
-    double var = 0.0;
-    for (double s : sq) var += (s - m) * (s - m);
-    var /= kSamples - 1;
-    const auto [l, h] = MeanSquareInterval(m, std::sqrt(var / kSamples));
-    if (l <= sigma && sigma <= h) ++covered;
-  }
-  const double coverage = double(covered) / kExperiments;
-  EXPECT_GT(coverage, 0.91);
-  EXPECT_LT(coverage, 0.99);
-}
+// MeanSquareInterval and its coverage: tests/lincov/sampling/statistics_test.cc.
 
 TEST(MakeEntryTables, TotalsAreDeviationsForFtaAndRootSumSquaresForFls) {
   EntryStatistics s;

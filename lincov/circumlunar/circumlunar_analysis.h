@@ -38,6 +38,7 @@
 #include <vector>
 
 #include "lincov/circumlunar/circumlunar.h"
+#include "models/constants.h"
 #include "models/star_horizon.h"
 
 namespace lincov {
@@ -160,6 +161,6 @@ inline constexpr double kGuidanceStepKms = 1e-5;
 
 /// The indicated perigee is searched from the last sighting (1 h before the nominal perigee) over
 /// half a day: the seed's perigee times move by < 0.4 h (Tables 6-9).
-inline constexpr double kIndicatedPerigeeWindowS = 12.0 * 3600.0;
+inline constexpr double kIndicatedPerigeeWindowS = 12.0 * constants::kSecondsPerHour;
 
 }  // namespace lincov

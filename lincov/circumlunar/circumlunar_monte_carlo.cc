@@ -40,7 +40,7 @@ Vector3d ErrorOf(const Vector3d& dv, double magnitude, double angle, SampleStrea
 // body), scanned in steps short against the fall through the last radius (10 s at > 2 km/s: < 20
 // km). Returns e.g. "impacts the Moon at T h after TLI", or "" if it finds no impact.
 constexpr double kImpactScanStepS = 10.0;
-constexpr double kImpactScanSpanS = 86400.0;
+constexpr double kImpactScanSpanS = c::kSecondsPerDay;
 std::string FindImpact(const CircumlunarScenario& s, double t0, const Vector6d& x0) {
   const transition::Propagator& prop = *s.dynamics.propagator;
   if (!x0.allFinite()) return "";

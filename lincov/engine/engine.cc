@@ -5,6 +5,7 @@
 
 #include "lincov/engine/covariance_events.h"
 #include "lincov/sampling/psd_check.h"
+#include "models/constants.h"
 
 namespace lincov {
 namespace {
@@ -44,7 +45,7 @@ EngineResult RunLinearCovariance(const EngineSetup& setup, const GuidanceLaw& la
   Matrix6d W = setup.W0, W4 = setup.W0, P = setup.P0;
   double t = setup.t_start;
   const double t_tei = setup.t_start;
-  auto hours = [&](double tt) { return (tt - t_tei) / 3600.0; };
+  auto hours = [&](double tt) { return (tt - t_tei) / constants::kSecondsPerHour; };
   int obs = 0;
   out.history.push_back(Snapshot(t, 0.0, "injection", 0, W4, P));
   std::optional<Matrix3d> previous_S;

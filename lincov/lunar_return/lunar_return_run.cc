@@ -12,7 +12,7 @@ namespace lincov {
 namespace c = lincov::constants;
 namespace {
 
-constexpr double kKmsToMps = 1e3;
+constexpr double kKmsToMps = c::kMetersPerKm;
 
 LawResult Summarize(const LunarReturnScenario& sc, const GuidanceLaw& law, const EngineSetup& setup,
                     EngineResult engine) {

@@ -77,9 +77,9 @@ nlohmann::json LawJson(const LawResult& r) {
                        {"event", h.event},
                        {"obs_index", h.obs_index},
                        {"est_pos_rms_km", h.est_pos_rms_km},
-                       {"est_vel_rms_mps", h.est_vel_rms_kms * 1e3},
+                       {"est_vel_rms_mps", h.est_vel_rms_kms * c::kMetersPerKm},
                        {"disp_pos_rms_km", h.disp_pos_rms_km},
-                       {"disp_vel_rms_mps", h.disp_vel_rms_kms * 1e3}});
+                       {"disp_vel_rms_mps", h.disp_vel_rms_kms * c::kMetersPerKm}});
   }
   j["history"] = history;
   j["psd_warnings"] = r.engine.psd_warnings;

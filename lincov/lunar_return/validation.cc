@@ -39,7 +39,7 @@ namespace lincov {
 namespace c = lincov::constants;
 namespace {
 
-constexpr double kKmsToMps = 1e3;
+constexpr double kKmsToMps = c::kMetersPerKm;
 /// Distinguishes this Monte Carlo's streams from other Monte Carlos run with the same seed
 /// (ASCII "VALI").
 constexpr std::uint32_t kStreamTag = 0x56414c49u;

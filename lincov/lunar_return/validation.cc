@@ -20,7 +20,6 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "lincov/engine/covariance_events.h"
 #include "lincov/engine/guidance_law.h"
 #include "lincov/lunar_return/config_loader.h"
 #include "lincov/sampling/covariance_root.h"
@@ -335,7 +334,13 @@ ValidationSetup BuildValidationSetup(const LunarReturnScenario& sc, const std::s
     Matrix63d K = Matrix63d::Zero();
     if (e.kind == EventKind::kObservation) {
       const models::AngleMeasurement& m = sc.measurements[e.number - 1];
-      K = ObserveJoseph(m.H, m.Q, &Pf);  // Pf H^T (H Pf H^T + Q)^-1, Joseph update of Pf
+      // Kept apart from ObserveJoseph (the engine's square-root Gram form) on purpose: the
+      // validation's Pf is the filter of the simulated flights, and the engine's form rounds
+      // differently (validate.json moved by ~3e-13 relative when it was tried).
+      const Matrix3d innovation_cov = m.H * Pf * m.H.transpose() + m.Q;
+      K = innovation_cov.ldlt().solve(m.H * Pf).transpose();  // Pf H^T (H Pf H^T + Q)^-1
+      const Matrix6d I_KH = Matrix6d::Identity() - K * m.H;
+      Pf = I_KH * Pf * I_KH.transpose() + K * m.Q * K.transpose();
     } else {
       Pf.bottomRightCorner<3, 3>() += sc.S_M;
       s.gain_fta.push_back(fta.Gain(e.t));

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
+
 #include "lincov/lunar_return/lunar_return_run.h"
 #include "tests/lincov/lunar_return/scenario_fixture.h"
 
@@ -37,6 +39,9 @@ TEST(LinearMonteCarlo, EngineRmsCorrectionsAgreeWithinFourStandardErrors) {
       const LinearMonteCarloResult mc = RunLinearMonteCarlo(setup, run, kSamples, seed++);
       for (std::size_t n = 0; n < run.corrections.size(); ++n) {
         const double linear = run.corrections[n].rms_kms;
+        std::printf("%s %s correction %zu: MC %.4f m/s (SE %.4f), linear %.4f m/s\n", id,
+                    law->id().c_str(), n + 1, mc.Rms(n) * 1e3, mc.RmsStandardError(n) * 1e3,
+                    linear * 1e3);
         EXPECT_NEAR(mc.Rms(n), linear, kStandardErrors * mc.RmsStandardError(n))
             << id << " " << law->id() << " correction " << n + 1 << ": MC " << mc.Rms(n) * 1e3
             << " m/s, linear " << linear * 1e3 << " m/s, SE " << mc.RmsStandardError(n) * 1e3;

@@ -7,7 +7,6 @@
 #include <stdexcept>
 
 #include "lincov/engine/central_difference.h"
-#include "lincov/engine/covariance_events.h"
 #include "lincov/sampling/psd_check.h"
 #include "models/constants.h"
 #include "models/star_horizon.h"
@@ -213,7 +212,9 @@ std::vector<Sighting> PlanSightings(const CircumlunarScenario& s, const InitialC
     if (best < 0) continue;
     const Sighting g{ts, use_moon, best};
     const models::StarHorizonMeasurement m = MeasureSighting(s, g, x);
-    ObserveJosephScalar(m.H, m.sigma * m.sigma, &P);
+    const Vector6d K = P * m.H.transpose() / (m.H.dot(P * m.H.transpose()) + m.sigma * m.sigma);
+    const Matrix6d I_KH = Matrix6d::Identity() - K * m.H;
+    P = Symmetrize(I_KH * P * I_KH.transpose() + m.sigma * m.sigma * K * K.transpose());
     plan.push_back(g);
   }
   return plan;
@@ -266,13 +267,14 @@ CircumlunarLinear AnalyseCircumlunarLinear(const CircumlunarScenario& s, const s
     if (e.sighting >= 0) {
       const models::StarHorizonMeasurement m = MeasureSighting(s, plan[e.sighting], x);
       const double var = m.sigma * m.sigma;
-      const Vector6d K = ObserveJosephScalar(m.H, var, &Pf);  // K from Pf before the sighting
+      const Vector6d K = Pf * m.H.transpose() / (m.H.dot(Pf * m.H.transpose()) + var);
       const Matrix6d I_KH = Matrix6d::Identity() - K * m.H;
       Matrix12d T = Matrix12d::Identity();
       T.bottomRightCorner<6, 6>() = I_KH;
       Vector12d k12 = Vector12d::Zero();
       k12.tail<6>() = K;
       Sigma = T * Sigma * T.transpose() + var * k12 * k12.transpose();
+      Pf = Symmetrize(I_KH * Pf * I_KH.transpose() + var * K * K.transpose());
     } else {
       const int k = e.correction;
       const Matrix36d G =

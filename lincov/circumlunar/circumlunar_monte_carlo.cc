@@ -6,7 +6,6 @@
 #include <cmath>
 #include <exception>
 
-#include "lincov/engine/covariance_events.h"
 #include "lincov/sampling/covariance_root.h"
 #include "lincov/sampling/parallel_for.h"
 #include "lincov/sampling/progress_bar.h"
@@ -112,8 +111,10 @@ CircumlunarSample FlyCircumlunarSample(const CircumlunarScenario& s, const std::
         const double z = truth.theta + rng.Normal() * truth.sigma;
         const models::StarHorizonMeasurement m = MeasureSighting(s, g, xh);
         const double var = m.sigma * m.sigma;
-        const Vector6d K = ObserveJosephScalar(m.H, var, &P);
+        const Vector6d K = P * m.H.transpose() / (m.H.dot(P * m.H.transpose()) + var);
         xh += K * (z - m.theta);
+        const Matrix6d I_KH = Matrix6d::Identity() - K * m.H;
+        P = Symmetrize(I_KH * P * I_KH.transpose() + var * K * K.transpose());
       } else {
         const int k = e.correction;
         std::string law;

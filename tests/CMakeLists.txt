@@ -56,6 +56,9 @@ lincov_add_test(lincov/circumlunar circumlunar_analysis)
 lincov_add_test(lincov/circumlunar circumlunar_report)
 lincov_add_test(lincov/circumlunar circumlunar_kind)
 lincov_add_test(lincov/lunar_return numerical_stress)
+lincov_add_test(lincov/sampling covariance_root)
+lincov_add_test(lincov/sampling statistics)
+lincov_add_test(lincov/sampling sample_stream)
 
 # Includes point downward only (DESIGN.md): a checker with its own self-test. Debian's python3
 # (a pyenv shim first on PATH may lack what other tests need; this one needs only the stdlib).

@@ -4,14 +4,16 @@
 
 #include <string>
 
-#include "lincov/config/config_error.h"
 #include "lincov/circumlunar/circumlunar_kind.h"
+#include "lincov/config/config_error.h"
 #include "lincov/lunar_return/lunar_return_kind.h"
+#include "lincov/mars_approach/mars_approach_kind.h"
 
 namespace lincov {
 
 const std::vector<const Scenario*>& AllScenarios() {
-  static const std::vector<const Scenario*> kAll = {&LunarReturnKind(), &CircumlunarKind()};
+  static const std::vector<const Scenario*> kAll = {&LunarReturnKind(), &CircumlunarKind(),
+                                                    &MarsApproachKind()};
   return kAll;
 }
 

@@ -1,9 +1,13 @@
 # libFuzzer targets (issue 7). Built only with -DLINCOV_BUILD_FUZZERS=ON and clang; the top-level
 # CMakeLists.txt then adds -fsanitize=fuzzer-no-link to every target, and LINCOV_SANITIZE=ON adds
 # ASan and UBSan. Run them with scripts/fuzz.sh (seed corpus, time limit, crash = failure).
-# The fuzzer compiles only what the config loader needs (its two sources), not lincov::core: the
-# instrumented build of the whole tree cost CI ~3 minutes for code the fuzzer never calls.
+# The fuzzer compiles only what the config loader needs (its source and the config toolkit's),
+# not lincov::core: the instrumented build of the whole tree cost CI ~3 minutes for code the
+# fuzzer never calls.
 add_executable(config_loader_fuzzer config_loader_fuzzer.cc
+                                    ${PROJECT_SOURCE_DIR}/lincov/config/config_text.cc
+                                    ${PROJECT_SOURCE_DIR}/lincov/config/yaml_source.cc
+                                    ${PROJECT_SOURCE_DIR}/lincov/config/schema.cc
                                     ${PROJECT_SOURCE_DIR}/lincov/lunar_return/config_loader.cc
                                     ${PROJECT_SOURCE_DIR}/lincov/config/config_error.cc
                                     ${PROJECT_SOURCE_DIR}/models/time_scales.cc)

@@ -3,8 +3,9 @@
 // (scenario_config.h). Validation lives in one place, config_loader.cc: every key known, every
 // value typed and range-checked with its unit, cross-field rules (times increasing, corrections
 // before entry, unique case ids, a positive semi-definite injection covariance, an epoch inside
-// ERFA's validity). Command-line overrides (`--set KEY=VALUE`) are applied to the YAML tree
-// before validation, so they meet exactly the same checks as the file.
+// ERFA's validity), written with the toolkit of lincov/config/ (schema.h). Command-line
+// overrides (`--set KEY=VALUE`) are applied to the YAML tree before validation, so they meet
+// exactly the same checks as the file.
 //
 // Every failure is a ConfigError whose what() is one line:
 //   FILE:LINE:COLUMN: KEY.PATH: expected WHAT, found WHAT
@@ -26,13 +27,11 @@
 // correction's time_h); cases (non-empty; each case's id and k_sigma). Everything else may be
 // omitted and then keeps the in-class default of scenario_config.h (App. B's error models,
 // the integrator tolerances, etc.).
-#include <cstddef>
-#include <stdexcept>
 #include <string>
-#include <utility>
 #include <vector>
 
 #include "lincov/config/config_error.h"
+#include "lincov/config/yaml_source.h"  // SplitOverride, ParseConfigPath, IsValidConfigPath
 #include "lincov/lunar_return/scenario_config.h"
 
 namespace lincov {
@@ -51,25 +50,6 @@ ScenarioConfig LoadScenarioConfigFromString(const std::string& yaml_text,
 /// Writes `config` as YAML in the schema of configs/mclean1966.yaml, numbers in their shortest
 /// exact decimal form, so that LoadScenarioConfigFromString(DumpScenarioConfig(c)) == c.
 std::string DumpScenarioConfig(const ScenarioConfig& config);
-
-/// Splits "KEY=VALUE" at the first '='. VALUE may be empty (YAML null).
-/// @throws ConfigError ("--set TEXT: expected KEY=VALUE, ...") if there is no '=' or no KEY.
-std::pair<std::string, std::string> SplitOverride(const std::string& key_equals_value);
-
-/// One step of a YAML path: a mapping key followed by zero or more list indices, as in
-/// "corrections[2]" or "standard_upper[1][0]".
-struct ConfigPathElement {
-  std::string key;
-  std::vector<std::size_t> indices;
-};
-
-/// Parses a dotted YAML path "a.b[2].c" (keys [A-Za-z_][A-Za-z0-9_]*, indices decimal).
-/// Syntax only: whether the keys exist is checked when the override is applied.
-/// @throws ConfigError ("--set PATH: expected a YAML path ..., found ...") on bad syntax.
-std::vector<ConfigPathElement> ParseConfigPath(const std::string& path);
-
-/// True if ParseConfigPath(path) would succeed; the reason goes to *why otherwise.
-bool IsValidConfigPath(const std::string& path, std::string* why = nullptr);
 
 /// Observation times of a schedule, hours after TEI, in schedule order
 /// (block b contributes start_h + k step_h, k = 0 .. count-1).

@@ -8,6 +8,6 @@ add_library(lincov_circumlunar STATIC
   circumlunar_report.cc
 )
 add_library(lincov::circumlunar ALIAS lincov_circumlunar)
-target_link_libraries(lincov_circumlunar PUBLIC lincov::engine lincov::scenario lincov::reports lincov::lunar_return
+target_link_libraries(lincov_circumlunar PUBLIC lincov::engine lincov::scenario lincov::config lincov::reports lincov::lunar_return
                                          yaml-cpp fmt::fmt nlohmann_json::nlohmann_json
                                          PRIVATE lincov_warnings)

@@ -1,14 +1,16 @@
 #pragma once
 // The `scenario: circumlunar` configuration (configs/levine1963.yaml, seed 000): plain structs
 // with in-class defaults (the seed's values or ours, as commented in the YAML), one strict loader.
-// Errors are lincov::ConfigError with the one-line message of config_loader.h:
-//   FILE:LINE:COLUMN: KEY.PATH: expected WHAT, found WHAT
-// Overrides "KEY.PATH=VALUE" are applied to the YAML tree before validation.
+// The schema is written with the toolkit of lincov/config/ (schema.h), so errors are the same
+// one-line lincov::ConfigError as every scenario's:
+//   FILE:LINE:COLUMN: KEY.PATH: expected WHAT, found WHAT     (--set KEY: ... for an override)
+// Unknown keys get "did you mean", duplicate keys are refused. Overrides "KEY.PATH=VALUE" are
+// applied to the YAML tree before validation. Every key is optional except `scenario`.
 #include <cstdint>
 #include <string>
 #include <vector>
 
-#include "lincov/lunar_return/config_loader.h"  // ConfigError, SplitOverride, ParseConfigPath
+#include "lincov/config/config_error.h"
 
 namespace lincov {
 

@@ -225,6 +225,13 @@ std::string String(const Context& c, const YAML::Node& n, const std::string& pat
   return n.Scalar();
 }
 
+std::string CheckFailureText(const std::string& expected, const std::string& text,
+                             const std::string& reason) {
+  const std::string why = OneLine(reason);
+  if (why.rfind("expected", 0) == 0) return why;
+  return fmt::format("expected {}, found {} ({})", expected, Quote(text), why);
+}
+
 void ReadString(const Context& c, const Section& sec, const std::string& key, const char* what,
                 bool required, std::string* out) {
   const YAML::Node n = Child(c, sec, key, required);

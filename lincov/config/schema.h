@@ -17,6 +17,7 @@
 #include <Eigen/Core>
 #include <cstddef>
 #include <limits>
+#include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
@@ -106,6 +107,26 @@ unsigned long long Unsigned(const Context& c, const YAML::Node& n, const std::st
 /// A string scalar (quoted or not, not null) in UTF-8; `what` e.g. "a name string".
 std::string String(const Context& c, const YAML::Node& n, const std::string& path,
                    const char* what);
+
+/// The message of a string that a scenario's check refused with `reason`: the reason itself if
+/// it is already phrased "expected ..., found ...", else "expected EXPECTED, found 'TEXT'
+/// (REASON)".
+std::string CheckFailureText(const std::string& expected, const std::string& text,
+                             const std::string& reason);
+
+/// A String that check(text) accepts; check throws std::invalid_argument to refuse it (e.g. an
+/// epoch outside the ephemeris: the scenario passes its time-scale conversion).
+template <typename Check>
+std::string CheckedString(const Context& c, const YAML::Node& n, const std::string& path,
+                          const char* what, const std::string& expected, Check check) {
+  const std::string s = String(c, n, path, what);
+  try {
+    check(s);
+  } catch (const std::invalid_argument& e) {
+    c.Fail(path, n.Mark(), CheckFailureText(expected, s, e.what()));
+  }
+  return s;
+}
 
 /// *out = the string at sec.key if present.
 void ReadString(const Context& c, const Section& sec, const std::string& key, const char* what,

@@ -100,18 +100,11 @@ ReferenceConfig ReadReference(const Context& c, const Section& sec) {
   {
     const YAML::Node n = Child(c, sec, "epoch_utc", true);
     const std::string path = Join(sec.path, "epoch_utc");
-    r.epoch_utc = String(c, n, path, "an ISO 8601 UTC epoch string");
-    try {
-      (void)models::UtcIsoToTdbSeconds(r.epoch_utc);
-    } catch (const std::invalid_argument& e) {
-      // time_scales phrases a malformed epoch as "expected ..., found ..." already.
-      const std::string why = OneLine(e.what());
-      if (why.rfind("expected", 0) == 0) c.Fail(path, n.Mark(), why);
-      c.Fail(path, n.Mark(),
-             fmt::format("expected a UTC epoch YYYY-MM-DDTHH:MM:SS within ERFA's ephemeris "
-                         "validity, found {} ({})",
-                         Quote(r.epoch_utc), why));
-    }
+    r.epoch_utc =
+        CheckedString(c, n, path, "an ISO 8601 UTC epoch string",
+                      "a UTC epoch YYYY-MM-DDTHH:MM:SS within ERFA's ephemeris validity",
+                      // time_scales phrases a malformed epoch as "expected ..., found ..." already.
+                      [](const std::string& utc) { (void)models::UtcIsoToTdbSeconds(utc); });
   }
   ReadNumber(c, sec, "parking_orbit_altitude_km", Positive("km"), true,
              &r.parking_orbit_altitude_km);

@@ -4,7 +4,7 @@ add_library(lincov_mars_approach STATIC
   mars_approach.cc
 )
 add_library(lincov::mars_approach ALIAS lincov_mars_approach)
-target_link_libraries(lincov_mars_approach PUBLIC lincov::engine lincov::scenario lincov::reports
+target_link_libraries(lincov_mars_approach PUBLIC lincov::engine lincov::scenario lincov::config lincov::reports
                                            lincov::lunar_return yaml-cpp fmt::fmt
                                            nlohmann_json::nlohmann_json
                                            PRIVATE lincov_warnings)

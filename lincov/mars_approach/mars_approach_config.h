@@ -1,15 +1,16 @@
 #pragma once
 // The `scenario: mars_approach` configuration (seed 003, Hamer & Johnson 1972; configs/
-// hamer1972.yaml) and its loader. Same error style as lincov/config_loader.h: every failure is a
-// ConfigError with one line "FILE:LINE:COL: KEY: expected X, found Y" (or "--set KEY: ..." for
-// a value from an override); unknown keys are errors (with the nearest known key suggested).
+// hamer1972.yaml) and its loader, written with the toolkit of lincov/config/ (schema.h): every
+// failure is a ConfigError with one line "FILE:LINE:COL: KEY: expected X, found Y" (or "--set
+// KEY: ..." for a value from an override); unknown keys are errors (with the nearest known key
+// suggested), and so are duplicate keys.
 // All keys are optional except `scenario`; omitted keys keep the in-class defaults below, which
 // are the seed's values. Units are in the key names (edge units: deg, arcsec, m/s, days, km).
 #include <cstdint>
 #include <string>
 #include <vector>
 
-#include "lincov/lunar_return/config_loader.h"  // ConfigError
+#include "lincov/config/config_error.h"
 
 namespace lincov {
 

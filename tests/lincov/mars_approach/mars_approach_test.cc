@@ -67,18 +67,19 @@ TEST(MarsApproachConfigTest, OneLineErrorsWithPositions) {
     return std::string("no error");
   };
   EXPECT_EQ(message("scenario: mars_approach\nguidance:\n  theta_deg: 90\n"),
-            "f.yaml:3:3: guidance.theta_deg: expected a known key, found unknown key "
-            "'theta_deg' (did you mean 'theta_n_deg'?)");
+            "f.yaml:3:3: guidance.theta_deg: unknown key 'theta_deg' (did you mean "
+            "'theta_n_deg'?)");
   EXPECT_EQ(message("scenario: mars_approach\nmidcourse:\n  dv_sigma_mps: -2\n"),
-            "f.yaml:3:17: midcourse.dv_sigma_mps: expected a number >= 0 m/s, found '-2'");
+            "f.yaml:3:17: midcourse.dv_sigma_mps: expected a number >= 0 m/s, found -2 m/s");
   EXPECT_EQ(message("scenario: lunar_return\n"),
-            "f.yaml:1:11: scenario: expected one of 'mars_approach', found 'lunar_return'");
+            "f.yaml:1:11: scenario: expected a scenario, one of mars_approach, found "
+            "'lunar_return'");
   EXPECT_EQ(message("scenario: mars_approach\n", {"guidance.lambda_deg=abc"}),
             "--set guidance.lambda_deg: expected a number in [-180, 180] deg, found 'abc'");
   EXPECT_EQ(message("scenario: mars_approach\nguidance:\n  t_p_days: [2.2, 12]\n"),
             "f.yaml:3:19: guidance.t_p_days[1]: expected a time before periapsis < "
-            "midcourse.days_before_periapsis (10 days), found 12");
-  EXPECT_NE(message("scenario: mars_approach\n", {"nosuch.key=1"}).find("expected a known key"),
+            "midcourse.days_before_periapsis (10 days), found 12 days");
+  EXPECT_NE(message("scenario: mars_approach\n", {"nosuch.key=1"}).find("unknown key 'nosuch'"),
             std::string::npos);
   // An override takes effect.
   const MarsApproachConfig cfg =

@@ -17,9 +17,9 @@
 #include <string>
 
 #include "lincov/circumlunar/circumlunar_monte_carlo.h"
-#include "lincov/lunar_return/config_loader.h"
 #include "lincov/engine/engine.h"
 #include "lincov/engine/guidance_law.h"
+#include "lincov/lunar_return/config_loader.h"
 #include "lincov/lunar_return/lunar_return.h"
 #include "lincov/lunar_return/lunar_return_run.h"
 #include "lincov/lunar_return/validation.h"
@@ -177,9 +177,11 @@ BENCHMARK(BM_CircumlunarSample)->Unit(benchmark::kMillisecond);
 
 void BM_CircumlunarMonteCarlo1000(benchmark::State& state) {
   const CircumlunarBench& b = Circumlunar();
+  RunContext context;
+  context.threads = static_cast<int>(state.range(0));
   for (auto _ : state) {
-    benchmark::DoNotOptimize(RunCircumlunarMonteCarlo(b.s, "3", b.ic, b.plan, b.linear, 1000, 1963,
-                                                      static_cast<int>(state.range(0)), false));
+    benchmark::DoNotOptimize(
+        RunCircumlunarMonteCarlo(b.s, "3", b.ic, b.plan, b.linear, 1000, 1963, context));
   }
 }
 BENCHMARK(BM_CircumlunarMonteCarlo1000)

@@ -9,6 +9,6 @@ add_library(lincov_circumlunar STATIC
   circumlunar_kind.cc
 )
 add_library(lincov::circumlunar ALIAS lincov_circumlunar)
-target_link_libraries(lincov_circumlunar PUBLIC lincov::engine lincov::scenario lincov::reports lincov::lunar_return
+target_link_libraries(lincov_circumlunar PUBLIC lincov::engine lincov::scenario lincov::config lincov::reports
                                          yaml-cpp fmt::fmt nlohmann_json::nlohmann_json
                                          PRIVATE lincov_warnings)

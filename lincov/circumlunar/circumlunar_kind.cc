@@ -6,7 +6,7 @@
 #include "lincov/circumlunar/circumlunar.h"
 #include "lincov/circumlunar/circumlunar_config.h"
 #include "lincov/circumlunar/circumlunar_report.h"
-#include "lincov/lunar_return/results_json.h"  // DumpJson
+#include "lincov/scenario/results_json.h"  // DumpJson
 #include "reports/html_report.h"
 
 namespace lincov {

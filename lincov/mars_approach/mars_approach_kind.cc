@@ -1,5 +1,7 @@
 #include "lincov/mars_approach/mars_approach_kind.h"
 
+#include "lincov/scenario/results_json.h"
+
 #include <cstdio>
 #include <iostream>
 #include <memory>
@@ -88,7 +90,7 @@ int RunMarsApproachCommand(const std::string& config_path,
     std::cout << out->Summary();
     const ReportWriteOptions options;
     if (!out_dir.empty()) WriteScenarioReport(out_dir, out->Report(options.formats), options);
-    if (!json_path.empty()) reports::WriteFileAtomically(json_path, out->Json().dump(2) + "\n");
+    if (!json_path.empty()) reports::WriteFileAtomically(json_path, DumpJson(out->Json()));
     return kExitOk;
   } catch (...) {
     const Failure f = DescribeFailure(std::current_exception(), false, config_path);

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "lincov/mars_approach/mars_approach.h"
+#include "lincov/scenario/results_json.h"
 #include "models/approach_guidance.h"
 #include "models/constants.h"
 #include "models/kepler.h"
@@ -471,10 +472,8 @@ std::vector<reports::Figure> MakeMarsApproachFigures(const MarsApproachConfig& c
 
 nlohmann::json MarsApproachResultsJson(const MarsApproachConfig& cfg,
                                        const MarsApproachResults& res) {
-  nlohmann::json j;
-  j["kind"] = "mars_approach";
+  nlohmann::json j = ResultsEnvelope("mars_approach", cfg.name);
   j["scenario"] = "mars_approach";
-  j["name"] = cfg.name;
   j["v_inf_kms"] = res.nominal.v_inf_kms;
   j["sun_third_body"] = cfg.sun_third_body;
   j["rp_km"] = res.nominal.rp_km;
@@ -580,7 +579,7 @@ ScenarioReport MarsApproachReport(const MarsApproachConfig& cfg, const MarsAppro
   ScenarioReport r;
   r.tables = MarsApproachTables(cfg, res);
   r.figures = MakeMarsApproachFigures(cfg, res);
-  r.results_json = MarsApproachResultsJson(cfg, res).dump(2) + "\n";  // as lincov DumpJson
+  r.results_json = DumpJson(MarsApproachResultsJson(cfg, res));
   r.index_html = reports::RenderHtml(MarsApproachHtml(cfg, r.tables, r.figures, formats));
   r.figures_optional = true;  // a machine without gnuplot gets the tables and a warning
   return r;

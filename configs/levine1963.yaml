@@ -95,8 +95,6 @@ navigation:
 monte_carlo:
   samples: 1000
   seed: 1963
-  # 0: all hardware threads; the results do not depend on it.
-  threads: 0
 
 report:
   # imperial: mph and statute miles as the seed prints them; si: m/s and km.

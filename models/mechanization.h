@@ -14,8 +14,9 @@
 //
 // Example (S feeds the correction event (C3)-(C5) together with S_M):
 //   const Matrix3d S = MechanizationCovariance(G * (W - P) * G.transpose(), MechanizationErrors{});
+#include <boost/random/normal_distribution.hpp>
+#include <boost/random/uniform_real_distribution.hpp>
 #include <cmath>
-#include <random>
 
 #include "models/constants.h"
 #include "models/types.h"
@@ -53,7 +54,7 @@ Matrix3d MechanizationCovariance(const Matrix3d& C_d, const MechanizationErrors&
 /// Draws a unit vector uniformly distributed on the sphere (normalised N(0, I) draw).
 template <typename Rng>
 Vector3d UniformUnitVector(Rng& rng) {
-  std::normal_distribution<double> normal(0.0, 1.0);
+  boost::random::normal_distribution<double> normal(0.0, 1.0);
   Vector3d u;
   do {
     u << normal(rng), normal(rng), normal(rng);
@@ -69,13 +70,13 @@ Vector3d UniformUnitVector(Rng& rng) {
 ///
 /// Randomness: Rng is any UniformRandomBitGenerator; lincov uses std::mt19937_64, one engine per
 /// Monte Carlo sample seeded from (seed, sample index), so that results do not depend on the
-/// number of threads (DESIGN.md "Randomness"). Draws use std::normal_distribution and
-/// std::uniform_real_distribution, whose algorithms are implementation-defined: a given seed
-/// reproduces a sequence with the same standard library only. The number of engine calls per
-/// draw is not fixed (std::normal_distribution may reject).
+/// number of threads (DESIGN.md "Randomness"). Draws use boost::random's normal (ziggurat) and
+/// uniform_real distributions, whose algorithms are fixed (unlike std::normal_distribution's,
+/// which are implementation-defined), so a seed reproduces the same flights with any standard
+/// library. The number of engine calls per draw is not fixed (the ziggurat may reject).
 template <typename Rng>
 Vector3d ExecutedCorrection(const Vector3d& v_d, const MechanizationErrors& errors, Rng& rng) {
-  std::normal_distribution<double> normal(0.0, 1.0);
+  boost::random::normal_distribution<double> normal(0.0, 1.0);
   const double vd_norm = v_d.norm();
   if (vd_norm == 0.0) {
     const Vector3d u = UniformUnitVector(rng);
@@ -83,7 +84,7 @@ Vector3d ExecutedCorrection(const Vector3d& v_d, const MechanizationErrors& erro
   }
   const Vector3d u = v_d / vd_norm;
   const double eps = errors.pointing_sigma_rad * normal(rng);
-  std::uniform_real_distribution<double> uniform_theta(0.0, constants::kPi);
+  boost::random::uniform_real_distribution<double> uniform_theta(0.0, constants::kPi);
   const double theta = uniform_theta(rng);
   const Vector3d e1 = u.unitOrthogonal();
   const Vector3d e2 = u.cross(e1);

@@ -1,5 +1,5 @@
 # One test per concept, named as the file pair it tests (tests/DIR/NAME_test.cc).
-add_library(lincov_test_util STATIC test_util.cc)
+add_library(lincov_test_util STATIC test_util.cc scenario_runner.cc)
 target_link_libraries(lincov_test_util PUBLIC lincov::core GTest::gtest)
 target_include_directories(lincov_test_util PUBLIC ${PROJECT_SOURCE_DIR})
 
@@ -33,6 +33,7 @@ lincov_add_test(models arrival_map)
 lincov_add_test(models guidance)
 lincov_add_test(lincov/lunar_return lunar_return)
 lincov_add_test(lincov/engine error_budget)
+lincov_add_test(lincov/engine joint_covariance)
 lincov_add_test(lincov/lunar_return lunar_return_run)
 lincov_add_test(lincov/engine engine)
 lincov_add_test(lincov/lunar_return oem_export)

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "lincov/engine/central_difference.h"
+#include "lincov/engine/joint_covariance.h"
 #include "lincov/sampling/psd_check.h"
 #include "models/constants.h"
 #include "models/star_horizon.h"
@@ -259,8 +260,7 @@ CircumlunarLinear AnalyseCircumlunarLinear(const CircumlunarScenario& s, const s
     const transition::StateAndStm sp = prop.PropagateWithStm(t, x, e.t);
     t = e.t;
     x = sp.x;
-    const Matrix12d J = BlockDiag(sp.phi, sp.phi);
-    Sigma = J * Sigma * J.transpose();
+    PropagateJoint(sp.phi, &Sigma);
     Pf = Symmetrize(sp.phi * Pf * sp.phi.transpose());
     out.event_times.push_back(t);
     out.event_phi.push_back(sp.phi);
@@ -269,20 +269,14 @@ CircumlunarLinear AnalyseCircumlunarLinear(const CircumlunarScenario& s, const s
       const double var = m.sigma * m.sigma;
       const Vector6d K = Pf * m.H.transpose() / (m.H.dot(Pf * m.H.transpose()) + var);
       const Matrix6d I_KH = Matrix6d::Identity() - K * m.H;
-      Matrix12d T = Matrix12d::Identity();
-      T.bottomRightCorner<6, 6>() = I_KH;
-      Vector12d k12 = Vector12d::Zero();
-      k12.tail<6>() = K;
-      Sigma = T * Sigma * T.transpose() + var * k12 * k12.transpose();
+      ObserveJoint<1>(K, m.H, Eigen::Matrix<double, 1, 1>::Constant(var), &Sigma);
       Pf = Symmetrize(I_KH * Pf * I_KH.transpose() + var * K * K.transpose());
     } else {
       const int k = e.correction;
       const Matrix36d G =
           CircumlunarGuidanceMatrix(s, id, k, t, x, kGuidanceStepKm, kGuidanceStepKms);
       out.G[k] = G;
-      Eigen::Matrix<double, 6, 12> sum;
-      sum << Matrix6d::Identity(), Matrix6d::Identity();
-      const Matrix6d Sx = sum * Sigma * sum.transpose();
+      const Matrix6d Sx = EstimateCovariance(Sigma);
       const Matrix3d Cg = G * Sx * G.transpose();
       out.C[k] = Cg;
       out.w_position_before_mi[k] =
@@ -296,12 +290,7 @@ CircumlunarLinear AnalyseCircumlunarLinear(const CircumlunarScenario& s, const s
           CorrectionErrorCovariance(M, nav.correction_magnitude, nav.correction_angle_rad);
       const Matrix3d S_meas =
           CorrectionErrorCovariance(M, nav.measurement_magnitude, nav.measurement_angle_rad);
-      Matrix12d A = Matrix12d::Identity();
-      A.block<3, 6>(3, 0) += G;
-      A.block<3, 6>(3, 6) += G;
-      Sigma = A * Sigma * A.transpose();
-      Sigma.block<3, 3>(3, 3) += S_exec;
-      Sigma.block<3, 3>(9, 9) += S_meas;
+      CorrectJoint(G, S_exec, S_meas, &Sigma);
       Pf.bottomRightCorner<3, 3>() += S_meas;
       x.tail<3>() += dv;
     }
@@ -336,7 +325,7 @@ CircumlunarLinear AnalyseCircumlunarLinear(const CircumlunarScenario& s, const s
   const Vector6d x_l = x;
   auto F = [&](const Vector12d& z) {
     const Vector6d x_true = x_l + z.head<6>();
-    const Vector6d x_est = x_true + z.tail<6>();
+    const Vector6d x_est = x_true - z.tail<6>();  // e = x - x_hat
     const auto t_ip = prop.FindEvent(t_l, x_est, t_l + kIndicatedPerigeeWindowS, RadialRate);
     if (!t_ip) throw std::runtime_error("circumlunar: no indicated perigee within 12 h");
     return TerminalConditions(s, *t_ip, prop.Propagate(t_l, x_true, *t_ip));

@@ -5,17 +5,18 @@
 //  * Nominal flight of a procedure: the reference from TLI with the procedure's laws applied to
 //    the true state (perfect injection and measurements, RunPerfect): each correction has a
 //    mean, the nominal dv_k (the seed's "perfect" corrections).
-//  * Joint state z = [dx; e] (12x1): dx = x - x_nom (actual minus nominal, km, km/s, GCRS),
-//    e = x_hat - x (estimate minus actual). Its covariance Sigma (12x12) starts as
-//    diag(W0, P0) (Table 1, independent deviations and uncertainties) and moves by
+//  * Joint state z = [dx; e] (12x1), the engine's convention (lincov/engine/joint_covariance.h):
+//    dx = x - x_nom (actual minus nominal, km, km/s, GCRS), e = dx - dx_hat (actual minus
+//    estimate). Its covariance Sigma (12x12) starts as diag(W0, P0) (Table 1, independent
+//    deviations and uncertainties) and moves by
 //      propagation   z <- diag(Phi, Phi) z                       (Phi of the nominal flight; (C1))
-//      sighting      e <- (I - K H) e + K n,   K = P H^T / (H P H^T + sigma^2)   ((C2), scalar)
-//      correction k  dx <- dx + B G_k (dx + e) + B eps,  e <- e + B nu
+//      sighting      e <- (I - K H) e - K n,   K = P H^T / (H P H^T + sigma^2)   ((C2), scalar)
+//      correction k  dx <- dx + B G_k (dx - e) + B eps,  e <- e - B nu
 //    with B = [0; I] (6x3), G_k = d g_k / d x_hat (3x6) by central differences of the law at the
 //    nominal state, eps the execution error and nu the error in measuring the correction made:
 //      cov(eps) = s_m^2 M + s_a^2 (tr(M) I - M),  M = E[dv dv^T] = dv_k dv_k^T + G_k Sx G_k^T
 //    (magnitude error s_m |dv| along dv, pointing error theta x dv with theta ~ N(0, s_a^2 I)),
-//    Sx = cov(dx + e) the covariance of the estimate's deviation; cov(nu) likewise with the
+//    Sx = cov(dx - e) the covariance of the estimate's deviation; cov(nu) likewise with the
 //    measurement fractions. The onboard filter's P is Sigma's ee block (the filter's model is
 //    the truth's: a test checks they agree).
 //  * RMS correction k = sqrt(|dv_k|^2 + tr(G_k Sx G_k^T)) (mph at the report edge).

@@ -54,7 +54,6 @@ constexpr double kMaxSunAngleDeg = 90.0;
 constexpr double kMaxCorrectionError = 0.5;  ///< fraction or rad
 constexpr long long kMaxSamples = 1000000;
 constexpr long long kMaxSeed = 4294967295LL;  ///< 2^32 - 1
-constexpr long long kMaxThreads = 256;
 constexpr double kMinTolerance = 1e-15;
 constexpr double kMaxTolerance = 1e-3;
 /// Initial errors are given per axis: altitude, range, track.
@@ -84,7 +83,7 @@ const KeyTable& KnownKeys() {
         "first_sighting_h", "quiet_after_correction_h", "last_sighting_before_perigee_h",
         "min_star_horizon_deg", "max_star_horizon_deg", "min_sun_angle_deg", "correction_magnitude",
         "correction_angle_rad", "measurement_magnitude", "measurement_angle_rad"}},
-      {"monte_carlo", {"samples", "seed", "threads"}},
+      {"monte_carlo", {"samples", "seed"}},
       {"report", {"units"}},
       {"dynamics", {"rel_tol", "abs_tol"}},
   };
@@ -215,7 +214,6 @@ void ReadNavigation(const Context& ctx, const Section& sec, CircumlunarNavigatio
 void ReadMonteCarlo(const Context& ctx, const Section& sec, CircumlunarMonteCarloConfig* x) {
   ReadInteger(ctx, sec, "samples", 0, kMaxSamples, false, &x->samples);
   ReadInteger(ctx, sec, "seed", 0, kMaxSeed, false, &x->seed);
-  ReadInteger(ctx, sec, "threads", 0, kMaxThreads, false, &x->threads);
 }
 
 CircumlunarConfig Validate(const Context& ctx, const YAML::Node& root) {

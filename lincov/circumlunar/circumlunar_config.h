@@ -80,7 +80,6 @@ struct CircumlunarNavigationConfig {
 struct CircumlunarMonteCarloConfig {
   int samples{1000};
   std::uint64_t seed{1963};
-  int threads{0};  ///< 0: all hardware threads (results do not depend on it)
 };
 
 struct CircumlunarConfig {

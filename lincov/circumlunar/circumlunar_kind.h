@@ -7,12 +7,11 @@
 //   Check(): loads and validates the config (ConfigError), computes nothing;
 //   Run(): loads, targets the reference, runs the linear analyses and the whole-flight Monte
 //     Carlo of every configured procedure (lincov/circumlunar/circumlunar_report.h) on
-//     context.threads workers (the config's monte_carlo.threads is for the old command only;
-//     the results do not depend on either), checking context.cancel between stages and before
-//     each Monte Carlo sample (Interrupted), reporting each sample to context.progress and to a
-//     bar on stderr when context.progress_bar. Not interruptible: the reference's targeting at
-//     the start (transition::TargetCircumlunar, ~2-5 s, no cancel hook); the flag is checked
-//     right after it.
+//     context.threads workers (the results do not depend on it), checking context.cancel between
+//     stages and before each Monte Carlo sample (Interrupted), reporting each sample to
+//     context.progress and to a bar on stderr when context.progress_bar. Not interruptible: the
+//     reference's targeting at the start (transition::TargetCircumlunar, ~2-5 s, no cancel hook);
+//     the flag is checked right after it.
 // The output:
 //   Summary(): "" (with a report directory, `lincov run` shows nothing on the terminal for this
 //     scenario: the tables are in the report);

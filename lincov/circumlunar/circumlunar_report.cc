@@ -9,8 +9,8 @@
 #include <variant>
 
 #include "lincov/circumlunar/circumlunar_seed_tables.h"
-#include "lincov/scenario/results_json.h"
 #include "lincov/sampling/sample_stream.h"
+#include "lincov/scenario/results_json.h"
 #include "models/constants.h"
 #include "models/time_scales.h"
 #include "reports/atomic_file.h"
@@ -610,51 +610,6 @@ std::vector<reports::Figure> CircumlunarFigures(const CircumlunarScenario& s,
     figs.push_back(f);
   }
   return figs;
-}
-
-int RunCircumlunarCommand(const std::string& config_path, const std::vector<std::string>& overrides,
-                          const std::string& out_dir, const std::string& json_path) {
-  CircumlunarConfig cfg;
-  try {
-    cfg = LoadCircumlunarConfig(config_path, overrides);
-  } catch (const ConfigError& e) {
-    std::cerr << e.what() << "\n";
-    return 2;
-  }
-  try {
-    const CircumlunarScenario s = BuildCircumlunarScenario(cfg);
-    RunContext context;
-    context.threads = cfg.monte_carlo.threads;
-    context.progress_bar = true;  // drawn only when stderr is a terminal
-    const CircumlunarResults res = RunCircumlunar(s, context);
-    const nlohmann::json j = CircumlunarResultsJson(s, res);
-    const std::vector<reports::Table> tables = CircumlunarTables(s, res);
-    if (!out_dir.empty()) {
-      const std::vector<reports::Figure> figs = CircumlunarFigures(s, res);
-      const bool have_gnuplot = reports::GnuplotAvailable();
-      reports::WriteReportDirectory(out_dir, [&](reports::ReportDirectory& dir) {
-        dir.Write("tables.md", reports::ToMarkdown(tables));
-        dir.Write("tables.csv", reports::ToCsv(tables));
-        dir.Write("tables.tex", reports::ToLatexDocument(tables));
-        dir.Write("results.json", DumpJson(j));
-        if (have_gnuplot) {
-          for (const auto& f : figs) dir.Write("figures/" + f.name + ".svg", reports::RenderSvg(f));
-        }
-      });
-      if (!have_gnuplot) std::cerr << "lincov: gnuplot not found: figures not written\n";
-    }
-    if (json_path == "-") {
-      std::cout << DumpJson(j);
-    } else if (!json_path.empty()) {
-      reports::WriteFileAtomically(json_path, DumpJson(j));
-    } else if (out_dir.empty()) {
-      std::cout << reports::ToMarkdown(tables);
-    }
-    return 0;
-  } catch (const std::exception& e) {
-    std::cerr << "circumlunar: " << e.what() << "\n";
-    return 1;
-  }
 }
 
 }  // namespace lincov

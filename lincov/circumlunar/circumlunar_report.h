@@ -68,11 +68,4 @@ std::vector<reports::Table> CircumlunarTables(const CircumlunarScenario& s,
 std::vector<reports::Figure> CircumlunarFigures(const CircumlunarScenario& s,
                                                 const CircumlunarResults& r);
 
-/// `lincov run CONFIG` for `scenario: circumlunar`: loads, runs, writes report files (Markdown,
-/// CSV, LaTeX, JSON, SVG figures when gnuplot is present) to out_dir (if not empty, atomically)
-/// and JSON to json_path (if not empty; "-" for stdout); else prints the Markdown tables.
-/// Returns 0, 2 on bad input, 1 on failure.
-int RunCircumlunarCommand(const std::string& config_path, const std::vector<std::string>& overrides,
-                          const std::string& out_dir, const std::string& json_path);
-
 }  // namespace lincov

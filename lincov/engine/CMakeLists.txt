@@ -3,6 +3,7 @@ add_library(lincov_engine STATIC
   covariance_events.cc
   engine.cc
   error_budget.cc
+  joint_covariance.cc
   linear_monte_carlo.cc
   schedule.cc
 )

@@ -2,17 +2,10 @@
 
 #include <functional>
 
+#include "lincov/engine/joint_covariance.h"
+
 namespace lincov {
 namespace {
-
-using Matrix12d = Eigen::Matrix<double, 12, 12>;
-
-Matrix12d BlockDiag(const Matrix6d& phi) {
-  Matrix12d f = Matrix12d::Zero();
-  f.topLeftCorner<6, 6>() = phi;
-  f.bottomRightCorner<6, 6>() = phi;
-  return f;
-}
 
 // Which noise a source switches on.
 struct SourceMask {
@@ -36,37 +29,27 @@ BudgetSource Run(const EngineSetup& setup, const EngineResult& run, const Source
     sigma.bottomLeftCorner<6, 6>() = setup.P0;
     sigma.bottomRightCorner<6, 6>() = setup.P0;
   }
+  const Matrix3d zero = Matrix3d::Zero();  // a source switched off
   double t = setup.t_start;
   std::size_t corr = 0;
   for (const Event& e : setup.events) {
-    const Matrix12d f = BlockDiag(table.Phi(e.t, t));
-    sigma = f * sigma * f.transpose();
+    PropagateJoint(table.Phi(e.t, t), &sigma);
     t = e.t;
     if (e.kind == EventKind::kObservation) {
       const models::AngleMeasurement& m = setup.measurements.at(e.number - 1);
-      const Matrix63d& k = run.kalman_gains.at(e.number - 1);
-      Matrix12d a = Matrix12d::Identity();
-      a.bottomRightCorner<6, 6>() -= k * m.H;
-      sigma = a * sigma * a.transpose();
-      if (mask.observations) sigma.bottomRightCorner<6, 6>() += k * m.Q * k.transpose();
+      ObserveJoint<3>(run.kalman_gains.at(e.number - 1), m.H, mask.observations ? m.Q : zero,
+                      &sigma);
       continue;
     }
     const CorrectionRecord& rec = run.corrections.at(corr++);
     // dv = G (x - e) + eta.
-    Eigen::Matrix<double, 3, 12> d;
-    d.leftCols<6>() = rec.G;
-    d.rightCols<6>() = -rec.G;
-    Matrix3d share = d * sigma * d.transpose();
-    if (mask.Mechanization(rec.number)) share += rec.S;
+    Matrix3d share = CommandedCovariance(rec.G, sigma);
+    const Matrix3d S = mask.Mechanization(rec.number) ? rec.S : zero;
+    share += S;
     out.C.push_back(0.5 * (share + share.transpose()));
-    Matrix12d a = Matrix12d::Identity();
-    a.block<3, 12>(3, 0) += d;
-    sigma = a * sigma * a.transpose();
-    if (mask.Mechanization(rec.number)) sigma.block<3, 3>(3, 3) += rec.S;
-    if (mask.measurement) sigma.block<3, 3>(9, 9) += setup.S_M;
+    CorrectJoint(rec.G, S, mask.measurement ? setup.S_M : zero, &sigma);
   }
-  const Matrix12d f = BlockDiag(table.Phi(setup.t_end, t));
-  sigma = f * sigma * f.transpose();
+  PropagateJoint(table.Phi(setup.t_end, t), &sigma);
   out.W_end = sigma.topLeftCorner<6, 6>();
   out.P_end = sigma.bottomRightCorner<6, 6>();
   *cross_end += sigma.topRightCorner<6, 6>();

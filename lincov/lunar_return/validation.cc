@@ -160,6 +160,44 @@ void Judge(ValidationFigure* f) {
               std::abs(f->rel_diff) <= kValidationModelAllowance;
 }
 
+/// Table II's total (sum of the RMS corrections) with its interval by the delta method:
+/// Var(sum_n sqrt(ms_n)) = sum_jk Cov(d_j^2, d_k^2) / (4 N rms_j rms_k). dv[n]: the sampled
+/// |v_a| of correction n, m/s; total_mc: the sum of their RMS.
+ValidationFigure TotalFigure(const std::string& law, double linear, double total_mc,
+                             const std::vector<std::vector<double>>& dv, int samples,
+                             double confidence) {
+  const std::size_t ncorr = dv.size();
+  ValidationFigure f;
+  f.name = "total_rms_mps";
+  f.law = law;
+  f.unit = "m/s";
+  f.linear = f.app_d = linear;
+  f.monte_carlo = total_mc;
+  f.n = samples;
+  f.mean_square = total_mc * total_mc;
+  std::vector<double> ms(ncorr, 0.0);
+  for (std::size_t j = 0; j < ncorr; ++j) {
+    for (double v : dv[j]) ms[j] += v * v / f.n;
+  }
+  double var = 0.0;
+  for (std::size_t j = 0; j < ncorr && f.n >= 2; ++j) {
+    for (std::size_t k = 0; k < ncorr; ++k) {
+      double cov = 0.0;
+      for (int i = 0; i < f.n; ++i) {
+        cov += (dv[j][i] * dv[j][i] - ms[j]) * (dv[k][i] * dv[k][i] - ms[k]);
+      }
+      cov /= (f.n - 1);
+      var += cov / (4.0 * f.n * std::sqrt(ms[j] * ms[k]));
+    }
+  }
+  const double z =
+      boost::math::quantile(boost::math::normal_distribution<double>(), 0.5 + 0.5 * confidence);
+  f.ci_lo = std::max(0.0, total_mc - z * std::sqrt(var));
+  f.ci_hi = total_mc + z * std::sqrt(var);
+  Judge(&f);
+  return f;
+}
+
 /// The figures of one law from the samples that succeeded with it.
 void LawFigures(const LawResult& lin, const std::vector<const ValidationLawSample*>& ok,
                 double confidence, std::vector<ValidationFigure>* out) {
@@ -181,38 +219,8 @@ void LawFigures(const LawResult& lin, const std::vector<const ValidationLawSampl
     Judge(&f);
     out->push_back(f);
   }
-  {
-    // Delta method: Var(sum_n sqrt(ms_n)) = sum_jk Cov(d_j^2, d_k^2) / (4 N rms_j rms_k).
-    ValidationFigure f;
-    f.name = "total_rms_mps";
-    f.law = law;
-    f.unit = "m/s";
-    f.linear = f.app_d = lin.total_rms_mps;
-    f.monte_carlo = total_mc;
-    f.n = static_cast<int>(ok.size());
-    f.mean_square = total_mc * total_mc;
-    std::vector<double> ms(ncorr, 0.0);
-    for (std::size_t j = 0; j < ncorr; ++j) {
-      for (double v : dv[j]) ms[j] += v * v / f.n;
-    }
-    double var = 0.0;
-    for (std::size_t j = 0; j < ncorr && f.n >= 2; ++j) {
-      for (std::size_t k = 0; k < ncorr; ++k) {
-        double cov = 0.0;
-        for (int i = 0; i < f.n; ++i) {
-          cov += (dv[j][i] * dv[j][i] - ms[j]) * (dv[k][i] * dv[k][i] - ms[k]);
-        }
-        cov /= (f.n - 1);
-        var += cov / (4.0 * f.n * std::sqrt(ms[j] * ms[k]));
-      }
-    }
-    const double z =
-        boost::math::quantile(boost::math::normal_distribution<double>(), 0.5 + 0.5 * confidence);
-    f.ci_lo = std::max(0.0, total_mc - z * std::sqrt(var));
-    f.ci_hi = total_mc + z * std::sqrt(var);
-    Judge(&f);
-    out->push_back(f);
-  }
+  out->push_back(
+      TotalFigure(law, lin.total_rms_mps, total_mc, dv, static_cast<int>(ok.size()), confidence));
 
   // Tables IV-VII.
   const EntryTables& e = lin.entry;

@@ -266,13 +266,5 @@ ScenarioReport MarsApproachReport(const MarsApproachConfig& config,
                                   const MarsApproachResults& results,
                                   const ReportFormats& formats = {});
 
-/// `lincov run` for `scenario: mars_approach` (kept until the CLI dispatches through
-/// MarsApproachKind(), mars_approach_kind.h, on which it is built): loads config_path with
-/// overrides, runs, prints the tables, writes the report directory out_dir (skipped if empty)
-/// and the JSON to json_path (if not empty). Returns ExitStatus codes: 0 ok, 2 bad input,
-/// 1 numerical failure.
-int RunMarsApproachCommand(const std::string& config_path,
-                           const std::vector<std::string>& overrides, const std::string& out_dir,
-                           const std::string& json_path);
 
 }  // namespace lincov

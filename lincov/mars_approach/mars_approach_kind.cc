@@ -80,23 +80,4 @@ const Scenario& MarsApproachKind() {
   return kScenario;
 }
 
-int RunMarsApproachCommand(const std::string& config_path,
-                           const std::vector<std::string>& overrides, const std::string& out_dir,
-                           const std::string& json_path) {
-  try {
-    RunRequest request;
-    request.config = {config_path, std::nullopt, overrides};
-    const std::unique_ptr<ScenarioOutput> out = MarsApproachKind().Run(request, RunContext{});
-    std::cout << out->Summary();
-    const ReportWriteOptions options;
-    if (!out_dir.empty()) WriteScenarioReport(out_dir, out->Report(options.formats), options);
-    if (!json_path.empty()) reports::WriteFileAtomically(json_path, DumpJson(out->Json()));
-    return kExitOk;
-  } catch (...) {
-    const Failure f = DescribeFailure(std::current_exception(), false, config_path);
-    std::fprintf(stderr, "lincov: %s\n", f.message.c_str());
-    return f.status;
-  }
-}
-
 }  // namespace lincov

@@ -1,4 +1,5 @@
 #include "lincov/circumlunar/circumlunar_report.h"
+#include "tests/scenario_runner.h"
 
 #include <gtest/gtest.h>
 
@@ -34,17 +35,16 @@ class CircumlunarReportTest : public ::testing::Test {
   }
   void TearDown() override { fs::remove_all(tmp_); }
   // Few samples and two procedures keep the test short; the statistics are tested elsewhere.
-  std::vector<std::string> Small(const std::string& threads) const {
-    return {"monte_carlo.samples=16", "monte_carlo.threads=" + threads,
-            "guidance.procedures=[\"3\", \"rule\"]"};
+  std::vector<std::string> Small() const {
+    return {"monte_carlo.samples=16", "guidance.procedures=[\"3\", \"rule\"]"};
   }
   fs::path tmp_;
 };
 
 TEST_F(CircumlunarReportTest, WritesTheIssueKeysAndIsThreadIndependent) {
   const fs::path a = tmp_ / "a", b = tmp_ / "b";
-  ASSERT_EQ(RunCircumlunarCommand("configs/levine1963.yaml", Small("1"), a.string(), ""), 0);
-  ASSERT_EQ(RunCircumlunarCommand("configs/levine1963.yaml", Small("2"), b.string(), ""), 0);
+  ASSERT_EQ(testing::RunScenario("configs/levine1963.yaml", Small(), a.string(), 1), 0);
+  ASSERT_EQ(testing::RunScenario("configs/levine1963.yaml", Small(), b.string(), 2), 0);
   for (const char* f : {"results.json", "tables.md", "tables.csv", "tables.tex"}) {
     ASSERT_TRUE(fs::exists(a / f)) << f;
     EXPECT_EQ(Slurp(a / f), Slurp(b / f)) << f << " differs between 1 and 2 threads";
@@ -84,9 +84,9 @@ TEST_F(CircumlunarReportTest, WritesTheIssueKeysAndIsThreadIndependent) {
 TEST_F(CircumlunarReportTest, SiUnitsConvertTheTables) {
   const fs::path a = tmp_ / "imp", b = tmp_ / "si";
   std::vector<std::string> o = {"monte_carlo.samples=0", "guidance.procedures=[\"1\"]"};
-  ASSERT_EQ(RunCircumlunarCommand("configs/levine1963.yaml", o, a.string(), ""), 0);
+  ASSERT_EQ(testing::RunScenario("configs/levine1963.yaml", o, a.string()), 0);
   o.push_back("report.units=si");
-  ASSERT_EQ(RunCircumlunarCommand("configs/levine1963.yaml", o, b.string(), ""), 0);
+  ASSERT_EQ(testing::RunScenario("configs/levine1963.yaml", o, b.string()), 0);
   const nlohmann::json j = nlohmann::json::parse(Slurp(b / "results.json"));
   const double mph = j["procedures"][0]["corrections_rms_mph"][0].get<double>();
   // Table 2, point 1, linear RMS printed with 2 decimals: in m/s it is mph * 0.44704 (exact:
@@ -100,9 +100,8 @@ TEST_F(CircumlunarReportTest, SiUnitsConvertTheTables) {
 
 TEST_F(CircumlunarReportTest, BadInputExitsTwoAndWritesNothing) {
   const fs::path d = tmp_ / "bad";
-  EXPECT_EQ(
-      RunCircumlunarCommand("configs/levine1963.yaml", {"report.units=furlongs"}, d.string(), ""),
-      2);
+  EXPECT_EQ(testing::RunScenario("configs/levine1963.yaml", {"report.units=furlongs"}, d.string()),
+            2);
   EXPECT_FALSE(fs::exists(d));
 }
 

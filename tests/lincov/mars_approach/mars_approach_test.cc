@@ -1,4 +1,5 @@
 #include "lincov/mars_approach/mars_approach.h"
+#include "tests/scenario_runner.h"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -635,8 +636,8 @@ TEST(MarsApproachTest, CommandWritesReportAndJson) {
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   const std::string json_path = (dir / "out.json").string();
-  const int status = RunMarsApproachCommand(kConfig, {"monte_carlo.samples=50"},
-                                            (dir / "report").string(), json_path);
+  const int status = testing::RunScenario(kConfig, {"monte_carlo.samples=50"},
+                                          (dir / "report").string(), 1, json_path);
   ASSERT_EQ(status, 0);
   std::ifstream in(json_path);
   const nlohmann::json j = nlohmann::json::parse(in);
@@ -667,7 +668,7 @@ TEST(MarsApproachTest, CommandWritesReportAndJson) {
           << name;
     }
   }
-  EXPECT_EQ(RunMarsApproachCommand(kConfig, {"guidance.theta_n_deg=200"}, "", ""), 2);
+  EXPECT_EQ(testing::RunScenario(kConfig, {"guidance.theta_n_deg=200"}, ""), 2);
   std::filesystem::remove_all(dir);
 }
 

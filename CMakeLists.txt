@@ -26,6 +26,14 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Boost 1.74 REQUIRED)
 find_package(Threads REQUIRED)
+# MPI (Open MPI from Debian): sweeps and Monte Carlo over ranks (lincov/sampling/ranks.h). On
+# when found; without it everything builds and runs as one process.
+find_package(MPI COMPONENTS CXX QUIET)
+option(LINCOV_WITH_MPI "Distribute sweeps and Monte Carlo samples over MPI ranks" ${MPI_CXX_FOUND})
+if(LINCOV_WITH_MPI AND NOT MPI_CXX_FOUND)
+  message(FATAL_ERROR "LINCOV_WITH_MPI is ON but MPI (C++) was not found: install "
+                      "libopenmpi-dev (scripts/setup.sh) or configure with -DLINCOV_WITH_MPI=OFF")
+endif()
 find_library(ERFA_LIBRARY NAMES erfa REQUIRED)
 find_path(ERFA_INCLUDE_DIR erfa.h REQUIRED)
 add_library(erfa::erfa UNKNOWN IMPORTED)

@@ -9,6 +9,8 @@ packages=(
   gnuplot-nox
   # Headless browser for the index.html test (measured: 136 MB download, ~2 min).
   chromium
+  # MPI (issue 17): `mpirun -n N lincov sweep|run|validate` and the MPI CTests.
+  libopenmpi-dev openmpi-bin
 )
 # shellcheck source=scripts/apt_install.sh
 source "$(dirname "${BASH_SOURCE[0]}")/apt_install.sh"

@@ -8,9 +8,10 @@
 #include <exception>
 
 #include "lincov/sampling/covariance_root.h"
-#include "lincov/sampling/parallel_for.h"
+#include "lincov/sampling/distributed_for.h"
 #include "lincov/sampling/progress_bar.h"
 #include "lincov/sampling/psd_check.h"
+#include "lincov/sampling/ranks.h"
 #include "lincov/sampling/sample_stream.h"
 #include "lincov/sampling/statistics.h"
 #include "models/constants.h"
@@ -78,6 +79,32 @@ SampleStatistic Statistic(const std::vector<double>& d) {
   out.hi = r.ci_hi;
   out.mean = r.mean;
   return out;
+}
+
+/// A sample as the bytes DistributedFor gathers; DecodeSample gives it back bit for bit.
+std::string EncodeSample(const CircumlunarSample& r) {
+  ranks::ByteWriter w;
+  w.Put(r.ok);
+  w.PutString(r.failure);
+  w.PutString(r.impact);
+  w.Put(r.dv_mph);
+  w.Put(r.position_law);
+  for (int q = 0; q < kTerminalQuantities; ++q) w.Put(r.terminal(q));
+  for (int k = 0; k < r.z_last.size(); ++k) w.Put(r.z_last(k));
+  return w.Take();
+}
+
+CircumlunarSample DecodeSample(const std::string& bytes) {
+  ranks::ByteReader in(bytes);
+  CircumlunarSample r;
+  r.ok = in.Get<bool>();
+  r.failure = in.GetString();
+  r.impact = in.GetString();
+  r.dv_mph = in.Get<decltype(r.dv_mph)>();
+  r.position_law = in.Get<decltype(r.position_law)>();
+  for (int q = 0; q < kTerminalQuantities; ++q) r.terminal(q) = in.Get<double>();
+  for (int k = 0; k < r.z_last.size(); ++k) r.z_last(k) = in.Get<double>();
+  return r;
 }
 
 }  // namespace
@@ -153,19 +180,24 @@ CircumlunarMonteCarlo RunCircumlunarMonteCarlo(const CircumlunarScenario& s, con
     throw NumericalError(fmt::format(
         "circumlunar Monte Carlo: need at least 2 samples for an interval, got {}", samples));
   }
-  std::vector<CircumlunarSample> runs(samples);
   const std::string stage = fmt::format("circumlunar Monte Carlo, procedure {}", id);
   ProgressBar bar(stage, context.progress_bar, samples);
   std::atomic<long long> done{0};
-  ParallelFor(samples, context.threads, [&](int i) {
-    // A sample takes ~0.03 s: checking before each one stops a cancelled run well within 1 s.
-    if (context.cancel != nullptr && context.cancel->load()) return;
-    runs[i] = FlyCircumlunarSample(s, id, ic, plan, nominal, seed, static_cast<std::uint64_t>(i));
-    bar.Tick();
-    if (context.progress) context.progress(stage, ++done, samples);
-  });
+  // Samples over ranks and threads (DistributedFor), each sample's result as bytes.
+  const DistributedResults gathered = DistributedFor(
+      samples, context.threads, "sample", false, context.cancel, [&](int i) -> std::string {
+        // A sample takes ~0.03 s: checking before each one stops a cancelled run within 1 s.
+        if (context.cancel != nullptr && context.cancel->load()) return "";
+        const CircumlunarSample r =
+            FlyCircumlunarSample(s, id, ic, plan, nominal, seed, static_cast<std::uint64_t>(i));
+        bar.Tick();
+        if (context.progress) context.progress(stage, ++done, samples);
+        return EncodeSample(r);
+      });
   bar.Finish();
-  CheckCancel(context.cancel);
+  if (gathered.cancelled) throw Interrupted();
+  std::vector<CircumlunarSample> runs(samples);
+  for (int i = 0; i < samples; ++i) runs[i] = DecodeSample(gathered.results[i]);
   CircumlunarMonteCarlo out;
   out.id = id;
   out.samples = samples;

@@ -30,6 +30,7 @@
 #include "lincov/lunar_return/sweep.h"
 #include "lincov/lunar_return/validation.h"
 #include "lincov/registry/registry.h"
+#include "lincov/sampling/ranks.h"
 #include "lincov/scenario/exit_status.h"
 #include "lincov/scenario/report_writer.h"
 #include "lincov/scenario/scenario.h"
@@ -58,7 +59,7 @@ class UsageError : public std::runtime_error {
 
 [[noreturn]] void ExitInterrupted() {
   std::fflush(stdout);
-  std::fputs("lincov: interrupted\n", stderr);
+  if (ranks::IsRoot()) std::fputs("lincov: interrupted\n", stderr);
   std::_Exit(kExitInterrupted);
 }
 
@@ -145,6 +146,7 @@ int DoTrajectory(const Options& o) {
   RequireLunarReturn(input, "trajectory");
   const LunarReturnScenario scenario =
       Interruptible([&] { return BuildLunarReturn(LoadScenarioConfig(o.config, o.set)); });
+  if (!ranks::IsRoot()) return kExitOk;  // MPI: rank 0 prints and writes
   fmt::print("{}", TrajectorySummary(scenario));
   if (!o.json.empty()) {
     reports::WriteFileAtomically(o.json, DumpJson(TrajectoryJson(scenario)));
@@ -172,6 +174,7 @@ int DoRun(const Options& o) {
   const RunContext context = MakeContext(o.threads);
   const std::unique_ptr<ScenarioOutput> out =
       Interruptible([&] { return scenario.Run(request, context); });
+  if (!ranks::IsRoot()) return kExitOk;  // MPI: rank 0 prints and writes (main.cc: its status)
   fmt::print("{}", out->Summary());
   std::fflush(stdout);
   ReportWriteOptions wo;
@@ -201,6 +204,7 @@ int DoValidate(const Options& o) {
   v.cancel = &g_interrupted;
   const LunarReturnScenario scenario = BuildLunarReturn(SingleCaseConfig(input, v.case_id));
   const ValidationReport rep = RunValidation(scenario, v);
+  if (!ranks::IsRoot()) return kExitOk;  // MPI: rank 0 prints and writes (main.cc: its status)
   fmt::print("{}", ValidationTable(rep));
   std::fflush(stdout);
   if (!o.json.empty()) {
@@ -224,6 +228,7 @@ int DoSweep(const Options& o) {
   if (o.seed) request.seed = *o.seed;
   const std::vector<std::string> overrides = LunarReturnOverrides(request);
   const SweepResults res = Interruptible([&] { return RunSweep(o.config, overrides, vary, so); });
+  if (!ranks::IsRoot()) return kExitOk;  // MPI: rank 0 prints and writes (main.cc: its status)
   ReportOptions ro;
   ro.formats = formats;
   ro.cancel = &g_interrupted;
@@ -387,11 +392,11 @@ int Guarded(const std::function<int()>& command, const std::string& config_path)
   try {
     return command();
   } catch (const UsageError& e) {
-    std::fprintf(stderr, "lincov: %s\n", OneLine(e.what()).c_str());
+    if (ranks::IsRoot()) std::fprintf(stderr, "lincov: %s\n", OneLine(e.what()).c_str());
     return kExitBadInput;
   } catch (...) {
     const Failure f = DescribeFailure(std::current_exception(), g_interrupted.load(), config_path);
-    std::fprintf(stderr, "lincov: %s\n", f.message.c_str());
+    if (ranks::IsRoot()) std::fprintf(stderr, "lincov: %s\n", f.message.c_str());
     return f.status;
   }
 }

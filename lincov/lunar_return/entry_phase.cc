@@ -15,9 +15,10 @@
 
 #include "lincov/engine/central_difference.h"
 #include "lincov/sampling/covariance_root.h"
-#include "lincov/sampling/parallel_for.h"
+#include "lincov/sampling/distributed_for.h"
 #include "lincov/sampling/progress_bar.h"
 #include "lincov/sampling/psd_check.h"
+#include "lincov/sampling/ranks.h"
 #include "lincov/sampling/sample_stream.h"
 #include "lincov/sampling/statistics.h"
 #include "models/kepler.h"
@@ -172,14 +173,34 @@ EntryStatistics RunEntryMonteCarlo(const LunarReturnScenario& scenario, double t
   const EntryLanding ref = RequireReference(t_final, x_ref, earth, site);
   const Matrix6d F = SamplingFactor(W);
 
-  // Per-sample result slots; each sample's stream depends only on (seed, i).
-  std::vector<LandingDeviations> results(samples);
+  // Samples over ranks and threads (DistributedFor); each sample's stream depends only on
+  // (seed, i), its deviations travel as bytes.
   ProgressBar bar("entry Monte Carlo", progress, samples);
-  ParallelFor(samples, std::max(threads, 1), [&](int i) {
-    const Vector6d x = x_ref + DrawSample(F, seed, static_cast<std::uint64_t>(i));
-    results[i] = DeviationAgainst(t_final, x, ref, earth, site);
-    bar.Tick();
-  });
+  const DistributedResults gathered = DistributedFor(
+      samples, std::max(threads, 1), "entry sample", false, nullptr, [&](int i) -> std::string {
+        const Vector6d x = x_ref + DrawSample(F, seed, static_cast<std::uint64_t>(i));
+        const LandingDeviations d = DeviationAgainst(t_final, x, ref, earth, site);
+        bar.Tick();
+        ranks::ByteWriter w;
+        w.Put(d.ok);
+        w.PutString(d.failure);
+        for (double v :
+             {d.perigee_altitude_km, d.crossrange_km, d.entry_range_km, d.landing_time_s}) {
+          w.Put(v);
+        }
+        return w.Take();
+      });
+  std::vector<LandingDeviations> results(samples);
+  for (int i = 0; i < samples; ++i) {
+    ranks::ByteReader r(gathered.results[i]);
+    LandingDeviations& d = results[i];
+    d.ok = r.Get<bool>();
+    d.failure = r.GetString();
+    for (double* v :
+         {&d.perigee_altitude_km, &d.crossrange_km, &d.entry_range_km, &d.landing_time_s}) {
+      *v = r.Get<double>();
+    }
+  }
 
   // Reduction in index order (RmsStatistics: two passes, mean square then spread of squares).
   EntryStatistics out;

@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "lincov/lunar_return/entry_phase.h"
 #include "lincov/engine/error_budget.h"
+#include "lincov/lunar_return/entry_phase.h"
 #include "lincov/sampling/parallel_for.h"
 #include "models/constants.h"
 
@@ -77,23 +77,27 @@ LawResult Summarize(const LunarReturnScenario& sc, const GuidanceLaw& law, const
         c::kRadiusEarth * std::sqrt(std::max(z_hat(0, 0), 0.0));
     r.landing_time_adjustment_estimate_rms_s = std::sqrt(std::max(z_hat(2, 2), 0.0));
   }
-  // Tables IV-VII: entry-phase Monte Carlo (App. D) from W just after the final correction. One
-  // thread each: the cases already run in parallel, and the result does not depend on it.
-  if (!r.engine.corrections.empty()) {
-    const CorrectionRecord& last = r.engine.corrections.back();
-    const EntryConfig& ec = sc.config.entry;
-    r.entry =
-        MakeEntryTables(RunEntryMonteCarlo(sc, last.t, last.W_after, ec.samples, ec.seed, 1, false),
-                        r.entry_range_adjustment_rms_km, r.landing_time_adjustment_rms_s);
-    if (law.id() == "fls") {
-      // The full (C4) W contains the accepted part W1 that the adjustments describe, so its
-      // deviations are already totals: no adjustment is added (it would be counted twice).
-      r.entry_c4 = MakeEntryTables(
-          RunEntryMonteCarlo(sc, last.t, last.W_c4_after, ec.samples, ec.seed, 1, false),
-          std::nullopt, std::nullopt);
-    }
-  }
   return r;
+}
+
+/// Tables IV-VII: entry-phase Monte Carlo (App. D) from W just after the final correction. Run
+/// after the cases' parallel loop, one Monte Carlo at a time on the calling thread, so that
+/// each is distributed over the ranks of an MPI run (DistributedFor: its collectives must come
+/// in the same order on every rank) and over `threads`; the result does not depend on either.
+void AddEntryTables(const LunarReturnScenario& sc, int threads, LawResult* r) {
+  if (r->engine.corrections.empty()) return;
+  const CorrectionRecord& last = r->engine.corrections.back();
+  const EntryConfig& ec = sc.config.entry;
+  r->entry = MakeEntryTables(
+      RunEntryMonteCarlo(sc, last.t, last.W_after, ec.samples, ec.seed, threads, false),
+      r->entry_range_adjustment_rms_km, r->landing_time_adjustment_rms_s);
+  if (r->law == "fls") {
+    // The full (C4) W contains the accepted part W1 that the adjustments describe, so its
+    // deviations are already totals: no adjustment is added (it would be counted twice).
+    r->entry_c4 = MakeEntryTables(
+        RunEntryMonteCarlo(sc, last.t, last.W_c4_after, ec.samples, ec.seed, threads, false),
+        std::nullopt, std::nullopt);
+  }
 }
 
 }  // namespace
@@ -128,11 +132,15 @@ LunarReturnResults RunLunarReturn(const LunarReturnScenario& sc, int threads) {
     cr.fta = Summarize(sc, fta, fta_setup, RunLinearCovariance(fta_setup, fta));
     const EngineSetup fls_setup = MakeEngineSetup(sc, cs, sc.config.guidance.fls_w_update);
     cr.fls = Summarize(sc, fls, fls_setup, RunLinearCovariance(fls_setup, fls));
-    cr.fls_to_fta_total_ratio = cr.fls.total_rms_mps / cr.fta.total_rms_mps;
   };
   // Static partition of cases over threads: each case writes only its own slot, so the result
   // is the same for any thread count.
   ParallelFor(static_cast<int>(out.cases.size()), std::max(threads, 1), run_case);
+  for (CaseResult& cr : out.cases) {
+    AddEntryTables(sc, threads, &cr.fta);
+    AddEntryTables(sc, threads, &cr.fls);
+    cr.fls_to_fta_total_ratio = cr.fls.total_rms_mps / cr.fta.total_rms_mps;
+  }
 
   // Figure 1: RMS position estimation error, case 3a over 1a, after each observation.
   const CaseResult* c1a = nullptr;

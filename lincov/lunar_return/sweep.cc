@@ -12,8 +12,9 @@
 #include "lincov/lunar_return/config_loader.h"
 #include "lincov/lunar_return/lunar_return.h"
 #include "lincov/lunar_return/lunar_return_run.h"
-#include "lincov/sampling/parallel_for.h"
 #include "lincov/lunar_return/results_json.h"
+#include "lincov/sampling/distributed_for.h"
+#include "lincov/sampling/ranks.h"
 #include "reports/atomic_file.h"
 #include "reports/html_report.h"
 
@@ -80,6 +81,54 @@ SweepCaseSummary Summarize(const CaseResult& cr) {
   s.fta_perigee_altitude_rms_km = cr.fta.entry.perigee_altitude_rms_km;
   s.fls_perigee_altitude_rms_km = cr.fls.entry.perigee_altitude_rms_km;
   return s;
+}
+
+/// One grid point's run: its cases' summaries, or its numerical failure in `error`.
+/// @throws std::invalid_argument if BuildLunarReturn rejects the point's schedule.
+SweepPointResult RunPoint(const ScenarioConfig& config) {
+  SweepPointResult slot;
+  try {
+    const LunarReturnScenario sc = BuildLunarReturn(config);
+    const LunarReturnResults res = RunLunarReturn(sc, 1);
+    for (const CaseResult& cr : res.cases) slot.cases.push_back(Summarize(cr));
+  } catch (const std::invalid_argument&) {
+    throw;
+  } catch (const std::exception& e) {
+    slot.error = e.what();
+  }
+  return slot;
+}
+
+/// A point's result as the bytes DistributedFor gathers (the point itself is known everywhere).
+std::string EncodePoint(const SweepPointResult& p) {
+  ranks::ByteWriter w;
+  w.PutString(p.error);
+  w.Put<std::uint64_t>(p.cases.size());
+  for (const SweepCaseSummary& s : p.cases) {
+    w.PutString(s.id);
+    for (double v :
+         {s.fta_total_rms_mps, s.fls_total_rms_mps, s.fta_final_rms_mps, s.fls_final_rms_mps,
+          s.fta_perigee_altitude_rms_km, s.fls_perigee_altitude_rms_km}) {
+      w.Put(v);
+    }
+  }
+  return w.Take();
+}
+
+void DecodePoint(const std::string& bytes, SweepPointResult* p) {
+  ranks::ByteReader r(bytes);
+  p->error = r.GetString();
+  const auto n = r.Get<std::uint64_t>();
+  for (std::uint64_t k = 0; k < n; ++k) {
+    SweepCaseSummary s;
+    s.id = r.GetString();
+    for (double* v :
+         {&s.fta_total_rms_mps, &s.fls_total_rms_mps, &s.fta_final_rms_mps, &s.fls_final_rms_mps,
+          &s.fta_perigee_altitude_rms_km, &s.fls_perigee_altitude_rms_km}) {
+      *v = r.Get<double>();
+    }
+    p->cases.push_back(std::move(s));
+  }
 }
 
 const SweepCaseSummary* FindSummary(const SweepPointResult& p, const std::string& id) {
@@ -229,29 +278,21 @@ SweepResults RunSweep(const std::string& config_path,
     }
   }
 
-  out.points.resize(grid.size());
-  std::vector<std::exception_ptr> bad_input(grid.size());
-  auto run_point = [&](std::size_t i) {
-    SweepPointResult& slot = out.points[i];
-    slot.point = grid[i];
-    try {
-      const LunarReturnScenario sc = BuildLunarReturn(configs[i]);
-      const LunarReturnResults res = RunLunarReturn(sc, 1);
-      for (const CaseResult& cr : res.cases) slot.cases.push_back(Summarize(cr));
-    } catch (const std::invalid_argument&) {
-      bad_input[i] = std::current_exception();
-    } catch (const std::exception& e) {
-      slot.error = e.what();
-    }
-  };
+  // Points over ranks and threads (DistributedFor: contiguous blocks per rank, static stride
+  // per thread), each point's summaries as bytes; a cancelled sweep skips the rest. A point's
+  // bad input (std::invalid_argument from BuildLunarReturn) is rethrown, the lowest point first.
   auto cancelled = [&] { return options.cancel != nullptr && options.cancel->load(); };
-  // Static partition (ParallelFor), each point its own slot; a cancelled sweep skips the rest.
-  ParallelFor(static_cast<int>(grid.size()), std::max(options.threads, 1), [&](int i) {
-    if (!cancelled()) run_point(static_cast<std::size_t>(i));
-  });
-  if (cancelled()) throw Interrupted();
-  for (const auto& e : bad_input) {
-    if (e) std::rethrow_exception(e);
+  const DistributedResults gathered =
+      DistributedFor(static_cast<int>(grid.size()), std::max(options.threads, 1), "sweep point",
+                     true, options.cancel, [&](int i) -> std::string {
+                       if (cancelled()) return "";
+                       return EncodePoint(RunPoint(configs[static_cast<std::size_t>(i)]));
+                     });
+  if (gathered.cancelled) throw Interrupted();
+  out.points.resize(grid.size());
+  for (std::size_t i = 0; i < grid.size(); ++i) {
+    DecodePoint(gathered.results[i], &out.points[i]);
+    out.points[i].point = grid[i];
   }
   return out;
 }

@@ -23,9 +23,10 @@
 #include "lincov/engine/guidance_law.h"
 #include "lincov/lunar_return/config_loader.h"
 #include "lincov/sampling/covariance_root.h"
-#include "lincov/sampling/parallel_for.h"
+#include "lincov/sampling/distributed_for.h"
 #include "lincov/sampling/progress_bar.h"
 #include "lincov/sampling/psd_check.h"
+#include "lincov/sampling/ranks.h"
 #include "lincov/sampling/sample_stream.h"
 #include "lincov/sampling/statistics.h"
 #include "models/constants.h"
@@ -158,6 +159,46 @@ void Judge(ValidationFigure* f) {
                                  : (f->monte_carlo == 0.0 ? 0.0 : 1.0);
   f->within = (f->linear >= f->ci_lo && f->linear <= f->ci_hi) ||
               std::abs(f->rel_diff) <= kValidationModelAllowance;
+}
+
+void EncodeDeviations(const LandingDeviations& d, ranks::ByteWriter* w) {
+  w->Put(d.ok);
+  w->PutString(d.failure);
+  for (double v : {d.perigee_altitude_km, d.crossrange_km, d.entry_range_km, d.landing_time_s}) {
+    w->Put(v);
+  }
+}
+
+LandingDeviations DecodeDeviations(ranks::ByteReader* r) {
+  LandingDeviations d;
+  d.ok = r->Get<bool>();
+  d.failure = r->GetString();
+  for (double* v :
+       {&d.perigee_altitude_km, &d.crossrange_km, &d.entry_range_km, &d.landing_time_s}) {
+    *v = r->Get<double>();
+  }
+  return d;
+}
+
+/// One law's flight as the bytes DistributedFor gathers; DecodeLaw gives it back bit for bit.
+void EncodeLaw(const ValidationLawSample& s, ranks::ByteWriter* w) {
+  w->Put(s.ok);
+  w->PutString(s.failure);
+  w->PutDoubles(s.correction_kms);
+  EncodeDeviations(s.total, w);
+  EncodeDeviations(s.deviation, w);
+  EncodeDeviations(s.adjustment, w);
+}
+
+ValidationLawSample DecodeLaw(ranks::ByteReader* r) {
+  ValidationLawSample s;
+  s.ok = r->Get<bool>();
+  s.failure = r->GetString();
+  s.correction_kms = r->GetDoubles();
+  s.total = DecodeDeviations(r);
+  s.deviation = DecodeDeviations(r);
+  s.adjustment = DecodeDeviations(r);
+  return s;
 }
 
 /// The figures of one law from the samples that succeeded with it.
@@ -391,18 +432,31 @@ ValidationReport RunValidation(const LunarReturnScenario& sc, const ValidationOp
         fmt::format("validation: the linear results have no case '{}'", opt.case_id));
   }
 
-  // Samples: static partition, one slot per sample.
+  // Samples over ranks and threads (DistributedFor), each as bytes; a cancelled sample stays
+  // undone (an empty string).
   const int n = opt.samples;
+  ProgressBar bar("validation Monte Carlo", opt.progress, n);
+  const DistributedResults gathered = DistributedFor(
+      n, std::max(opt.threads, 1), "sample", false, opt.cancel, [&](int i) -> std::string {
+        if (opt.cancel != nullptr && opt.cancel->load()) return "";
+        const ValidationSample v =
+            RunValidationSample(sc, setup, opt.seed, static_cast<std::uint64_t>(i));
+        bar.Tick();
+        ranks::ByteWriter w;
+        EncodeLaw(v.fta, &w);
+        EncodeLaw(v.fls, &w);
+        return w.Take();
+      });
+  bar.Finish();
   std::vector<ValidationSample> slots(n);
   std::vector<char> done(n, 0);
-  ProgressBar bar("validation Monte Carlo", opt.progress, n);
-  ParallelFor(n, std::max(opt.threads, 1), [&](int i) {
-    if (opt.cancel != nullptr && opt.cancel->load()) return;  // cancelled: the slot stays undone
-    slots[i] = RunValidationSample(sc, setup, opt.seed, static_cast<std::uint64_t>(i));
+  for (int i = 0; i < n; ++i) {
+    if (gathered.results[i].empty()) continue;
+    ranks::ByteReader r(gathered.results[i]);
+    slots[i].fta = DecodeLaw(&r);
+    slots[i].fls = DecodeLaw(&r);
     done[i] = 1;
-    bar.Tick();
-  });
-  bar.Finish();
+  }
 
   // Reduction in index order.
   ValidationReport rep;

@@ -1,6 +1,7 @@
 #pragma once
 // A text progress bar on stderr for the Monte Carlo runs, drawn only when stderr is a terminal
-// (so logs and CI output stay clean). Tick() may be called from any thread.
+// (so logs and CI output stay clean), and only on rank 0 of an MPI run (ranks.h). Tick() may be
+// called from any thread.
 #include <unistd.h>
 
 #include <algorithm>
@@ -8,6 +9,8 @@
 #include <cstdio>
 #include <mutex>
 #include <string>
+
+#include "lincov/sampling/ranks.h"
 
 namespace lincov {
 
@@ -19,7 +22,7 @@ class ProgressBar {
   /// label: e.g. "entry Monte Carlo"; total: number of Tick() calls expected.
   ProgressBar(std::string label, bool enabled, int total)
       : label_(std::move(label)),
-        enabled_(enabled && total > 0 && isatty(fileno(stderr)) == 1),
+        enabled_(enabled && total > 0 && isatty(fileno(stderr)) == 1 && ranks::IsRoot()),
         total_(total) {}
 
   void Tick() {

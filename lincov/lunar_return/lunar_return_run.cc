@@ -14,8 +14,8 @@ namespace {
 
 constexpr double kKmsToMps = c::kMetersPerKm;
 
-LawResult Summarize(const LunarReturnScenario& sc, const GuidanceLaw& law, const EngineSetup& setup,
-                    EngineResult engine) {
+LawResult Summarize(const LunarReturnScenario& /*sc*/, const GuidanceLaw& law,
+                    const EngineSetup& setup, EngineResult engine) {
   LawResult r;
   r.law = law.id();
   r.engine = std::move(engine);

@@ -71,3 +71,16 @@ find_program(LINCOV_SYSTEM_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRE
 add_test(NAME architecture/include_direction
          COMMAND ${LINCOV_SYSTEM_PYTHON} ${CMAKE_SOURCE_DIR}/tests/architecture/include_direction.py
                  ${CMAKE_SOURCE_DIR})
+
+# MPI (issue 17): mpirun runs of the built program against one process (tests/lincov/mpi).
+if(LINCOV_WITH_MPI)
+  find_program(LINCOV_MPIRUN mpirun REQUIRED)
+  foreach(mpi_case sweep circumlunar validate fault interrupt)
+    add_test(NAME lincov/mpi/${mpi_case}
+             COMMAND ${LINCOV_SYSTEM_PYTHON} ${CMAKE_SOURCE_DIR}/tests/lincov/mpi/mpi_test.py
+                     $<TARGET_FILE:lincov> ${CMAKE_SOURCE_DIR} ${mpi_case}
+             WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+    # A hung rank fails the test instead of hanging CI (the script bounds each step too).
+    set_tests_properties(lincov/mpi/${mpi_case} PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
+  endforeach()
+endif()

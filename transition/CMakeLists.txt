@@ -7,9 +7,10 @@ add_library(lincov_transition STATIC
   circumlunar_reference.cc
   shooting.cc
   site_crossing.cc
+  return_geometry.cc
 )
 add_library(lincov::transition ALIAS lincov_transition)
-target_link_libraries(lincov_transition PUBLIC lincov::models PRIVATE lincov_warnings)
+target_link_libraries(lincov_transition PUBLIC lincov::models PRIVATE fmt::fmt lincov_warnings)
 # GCC 12 reports a false -Wmaybe-uninitialized inside Boost.Odeint's RKF78 copy constructor
 # (odeint's own members, inlined into make_controlled); silence it for this one file only.
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")

@@ -87,6 +87,17 @@ class Shooter {
  public:
   Shooter(const LunarReturnSpec& spec, const LunarReturnDynamics& dyn) : spec_(spec), dyn_(dyn) {}
 
+  // Geometry given: the fourth unknown is the site's east longitude and phi is the spec's.
+  bool GeometryGiven() const { return spec_.entry_range_angle_rad.has_value(); }
+  double Phi(const double* u) const {
+    return GeometryGiven() ? *spec_.entry_range_angle_rad : u[3];
+  }
+  models::LandingSite Site(const double* u) const {
+    return GeometryGiven()
+               ? models::LandingSite::FromGeodetic(spec_.site.geodetic_latitude_rad, u[3])
+               : spec_.site;
+  }
+
   Vector6d Tei(const double* u) const {
     return TeiState(*dyn_.ephemeris, Epoch(u[0]), u[1], u[2], spec_.parking_radius_km);
   }
@@ -122,9 +133,9 @@ class Shooter {
     const Vector3d r = out.entry_state.head<3>();
     const Vector3d v = out.entry_state.tail<3>();
     out.r[1] = models::PerigeeRadius(out.entry_state, c::kGmEarth) - spec_.perigee_radius_km;
-    const double phi = u[3];
+    const double phi = Phi(u);
     out.landing_time = out.entry_time + models::FlightTimeFromEntry(phi);
-    const Vector3d u_l = dyn_.earth->SiteUnitGcrs(spec_.site, out.landing_time);
+    const Vector3d u_l = dyn_.earth->SiteUnitGcrs(Site(u), out.landing_time);
     const Vector3d n = r.cross(v).normalized();
     out.r[2] = c::kRadiusEarth * n.dot(u_l);
     out.r[3] = c::kRadiusEarth * (SignedPlaneAngle(r.normalized(), u_l, n) - phi);
@@ -186,6 +197,116 @@ std::optional<std::array<double, 2>> PatchedConic(const LunarReturnSpec& spec,
                                models::PerigeeRadius(x1, c::kGmEarth) - spec.perigee_radius_km};
 }
 
+constexpr char kPhiName[] = "entry range angle phi";
+
+EpochWindow SearchWindow(const LunarReturnSpec& spec) {
+  return {spec.tei_epoch_guess_tdb, spec.epoch_search_window_s / c::kSecondsPerHour, "TEI"};
+}
+
+// The return at u (approach conic) as a Moon-carried return (Moon frame at TEI).
+CarriedReturn Carry(const Shooter& shooter, const models::EphemerisTable& eph,
+                    const std::array<double, 4>& u) {
+  const Residuals r = shooter.Evaluate(u.data(), true);
+  return CarryReturn(eph, shooter.Epoch(u[0]), r.entry_time, r.entry_state, u[0]);
+}
+
+// Step 1: patched-conic scan at TEI epoch t0 for (theta, speed) into u[1], u[2].
+void PatchedConicGuess(const LunarReturnSpec& spec, const models::EphemerisTable& eph, double t0,
+                       std::array<double, 4>* u_out) {
+  std::array<double, 4>& u = *u_out;
+  const models::BodyState moon0 = eph.State(models::Body::kMoon, t0);
+  double best = std::numeric_limits<double>::infinity();
+  auto scan = [&](double theta_lo, double theta_hi, int theta_steps, double v_lo, double v_hi,
+                  int v_steps) {
+    for (int i = 0; i <= theta_steps; ++i) {
+      const double theta = theta_lo + (theta_hi - theta_lo) * i / theta_steps;
+      for (int k = 0; k <= v_steps; ++k) {
+        const double v = v_lo + (v_hi - v_lo) * k / v_steps;
+        const auto res = PatchedConic(spec, eph, t0, theta, v, moon0);
+        if (!res) continue;
+        const double cost = std::pow((*res)[0] / kGuessTimeScaleS, 2) +
+                            std::pow((*res)[1] / kGuessRadiusScaleKm, 2);
+        if (cost < best) {
+          best = cost;
+          u[1] = theta;
+          u[2] = v;
+        }
+      }
+    }
+  };
+  // Coarse (2 deg, 0.02 km/s), then fine around the best (0.1 deg, 1 m/s).
+  scan(0.0, 2.0 * c::kPi, kGuessThetaSteps, kGuessSpeedMin, kGuessSpeedMax, kGuessSpeedSteps);
+  const double dtheta = 2.0 * c::kPi / kGuessThetaSteps;
+  const double dv = (kGuessSpeedMax - kGuessSpeedMin) / kGuessSpeedSteps;
+  scan(u[1] - dtheta, u[1] + dtheta, kGuessRefineSteps, u[2] - dv, u[2] + dv, kGuessRefineSteps);
+  if (!std::isfinite(best)) {
+    throw std::runtime_error("reference: the patched-conic scan found no return to the Earth");
+  }
+}
+
+// Step 3, site given and a window up to kRigidPlaneWindowS: scan offsets for the site crossing
+// the (rigidly carried) return plane at the entry range angle; prefer phi near the guess and
+// small offsets. Two passes: the second corrects for the plane's own motion with the Moon during
+// the first offset.
+void RigidPlaneEpochSearch(const LunarReturnSpec& spec, const LunarReturnDynamics& dyn,
+                           const Shooter& shooter, std::array<double, 4>* u_out) {
+  std::array<double, 4>& u = *u_out;
+  constexpr int kEpochPasses = 2;
+  for (int pass = 0; pass < kEpochPasses; ++pass) {
+    const Residuals r = shooter.Evaluate(u.data(), true);
+    const Vector3d r_e = r.entry_state.head<3>();
+    const Vector3d n = r_e.cross(r.entry_state.tail<3>()).normalized();
+    const Vector3d u_e = r_e.normalized();
+    const std::optional<SiteCrossing> crossing =
+        ScanSiteCrossing(*dyn.earth, spec.site, r.entry_time, u_e, n,
+                         spec.epoch_search_window_s / c::kSecondsPerHour, spec.phi_guess_rad, u[0]);
+    if (!crossing) {
+      ThrowUnreachable(Carry(shooter, *dyn.ephemeris, u), *dyn.ephemeris, dyn.earth->Pole(),
+                       spec.site, SearchWindow(spec), kPhiName, std::nullopt, 0.0);
+    }
+    u[0] = crossing->epoch_offset_h;
+    u[3] = crossing->phi_rad;
+    Solve(shooter, &u, {false, true, true, false}, 2, true);
+  }
+}
+
+// Step 3 otherwise: the Moon-carried return of the trajectory at the guessed epoch, scanned over
+// the whole window for the root nearest the guess (transition/return_geometry); the patched-conic
+// guess and the 2x2 solve again at the epoch found; then two passes carried from the trajectory
+// there (root nearest the current epoch) to remove the carried model's error (the Moon's changing
+// distance and speed).
+void CarriedEpochSearch(const LunarReturnSpec& spec, const LunarReturnDynamics& dyn,
+                        const Shooter& shooter, std::array<double, 4>* u_out) {
+  std::array<double, 4>& u = *u_out;
+  const models::EphemerisTable& eph = *dyn.ephemeris;
+  const EpochWindow window = SearchWindow(spec);
+  const Vector3d& pole = dyn.earth->Pole();
+  constexpr int kCarriedPasses = 3;
+  for (int pass = 0; pass < kCarriedPasses; ++pass) {
+    const CarriedReturn carried = Carry(shooter, eph, u);
+    const double prefer_h = pass == 0 ? 0.0 : u[0];
+    if (shooter.GeometryGiven()) {
+      const double phi = *spec.entry_range_angle_rad;
+      const std::optional<double> root = ScanLatitudeCrossing(
+          carried, eph, pole, spec.site.geocentric_latitude_rad, phi, window, prefer_h);
+      if (!root) ThrowUnreachable(carried, eph, pole, spec.site, window, kPhiName, phi, 0.0);
+      u[0] = *root;
+      u[3] = LongitudeAtRange(CarriedAt(carried, eph, *root), *dyn.earth, phi);
+    } else {
+      const std::optional<CarriedCrossing> crossing =
+          ScanCarriedSiteCrossing(carried, eph, *dyn.earth, spec.site, window,
+                                  pass == 0 ? spec.phi_guess_rad : u[3], prefer_h);
+      if (!crossing) {
+        ThrowUnreachable(carried, eph, pole, spec.site, window, kPhiName, std::nullopt, 0.0);
+      }
+      u[0] = crossing->epoch_offset_h;
+      u[3] = crossing->phi_rad;
+    }
+    if (pass == 0) PatchedConicGuess(spec, eph, shooter.Epoch(u[0]), &u);
+    Solve(shooter, &u, {false, true, true, false}, 2, true);
+  }
+}
+
 }  // namespace
 
 Vector6d TeiState(const models::EphemerisTable& ephemeris, double t, double theta, double speed_mci,
@@ -226,60 +347,18 @@ LunarReturnReference TargetLunarReturn(const LunarReturnSpec& spec,
   const Shooter shooter(spec, dyn);
 
   // 1. Patched-conic scan at the guessed epoch for (theta, speed).
-  const double t0 = spec.tei_epoch_guess_tdb;
-  const models::BodyState moon0 = eph.State(models::Body::kMoon, t0);
-  double best = std::numeric_limits<double>::infinity();
   std::array<double, 4> u = {0.0, 0.0, 0.0, spec.phi_guess_rad};
-  auto scan = [&](double theta_lo, double theta_hi, int theta_steps, double v_lo, double v_hi,
-                  int v_steps) {
-    for (int i = 0; i <= theta_steps; ++i) {
-      const double theta = theta_lo + (theta_hi - theta_lo) * i / theta_steps;
-      for (int k = 0; k <= v_steps; ++k) {
-        const double v = v_lo + (v_hi - v_lo) * k / v_steps;
-        const auto res = PatchedConic(spec, eph, t0, theta, v, moon0);
-        if (!res) continue;
-        const double cost = std::pow((*res)[0] / kGuessTimeScaleS, 2) +
-                            std::pow((*res)[1] / kGuessRadiusScaleKm, 2);
-        if (cost < best) {
-          best = cost;
-          u[1] = theta;
-          u[2] = v;
-        }
-      }
-    }
-  };
-  // Coarse (2 deg, 0.02 km/s), then fine around the best (0.1 deg, 1 m/s).
-  scan(0.0, 2.0 * c::kPi, kGuessThetaSteps, kGuessSpeedMin, kGuessSpeedMax, kGuessSpeedSteps);
-  const double dtheta = 2.0 * c::kPi / kGuessThetaSteps;
-  const double dv = (kGuessSpeedMax - kGuessSpeedMin) / kGuessSpeedSteps;
-  scan(u[1] - dtheta, u[1] + dtheta, kGuessRefineSteps, u[2] - dv, u[2] + dv, kGuessRefineSteps);
-  if (!std::isfinite(best)) {
-    throw std::runtime_error("reference: the patched-conic scan found no return to the Earth");
-  }
+  if (shooter.GeometryGiven()) u[3] = spec.site.east_longitude_rad;
+  PatchedConicGuess(spec, eph, spec.tei_epoch_guess_tdb, &u);
 
   // 2. Full dynamics, epoch fixed: entry radius and perigee radius by (theta, speed).
   Solve(shooter, &u, {false, true, true, false}, 2, true);
 
-  // 3. Epoch: scan offsets for the site crossing the (rigidly carried) return plane at the
-  // entry range angle; prefer phi near the guess and small offsets. Two passes: the second
-  // corrects for the plane's own motion with the Moon during the first offset.
-  constexpr int kEpochPasses = 2;
-  for (int pass = 0; pass < kEpochPasses; ++pass) {
-    const Residuals r = shooter.Evaluate(u.data(), true);
-    const Vector3d r_e = r.entry_state.head<3>();
-    const Vector3d n = r_e.cross(r.entry_state.tail<3>()).normalized();
-    const Vector3d u_e = r_e.normalized();
-    const std::optional<SiteCrossing> crossing =
-        ScanSiteCrossing(*dyn.earth, spec.site, r.entry_time, u_e, n,
-                         spec.epoch_search_window_s / c::kSecondsPerHour, spec.phi_guess_rad, u[0]);
-    if (!crossing) {
-      throw std::runtime_error(
-          "reference: no TEI epoch within the search window puts the landing site in the return "
-          "plane with an entry range angle between 0.05 and 1.5 rad");
-    }
-    u[0] = crossing->epoch_offset_h;
-    u[3] = crossing->phi_rad;
-    Solve(shooter, &u, {false, true, true, false}, 2, true);
+  // 3. Epoch (and phi, or the longitude with the geometry given).
+  if (!shooter.GeometryGiven() && spec.epoch_search_window_s <= kRigidPlaneWindowS) {
+    RigidPlaneEpochSearch(spec, dyn, shooter, &u);
+  } else {
+    CarriedEpochSearch(spec, dyn, shooter, &u);
   }
 
   // 4. The square 4x4 problem.
@@ -302,9 +381,15 @@ LunarReturnReference TargetLunarReturn(const LunarReturnSpec& spec,
   ref.pericynthion_altitude_km = (ref.tei_state.head<3>() - moon_tei).norm() - c::kRadiusMoon;
   ref.entry_time = res.entry_time;
   ref.entry_state = res.entry_state;
-  ref.entry_range_angle = u[3];
+  ref.entry_range_angle = shooter.Phi(u.data());
   ref.landing_time = res.landing_time;
-  ref.landing_site_unit_gcrs = dyn.earth->SiteUnitGcrs(spec.site, ref.landing_time);
+  ref.site = shooter.Site(u.data());
+  if (shooter.GeometryGiven()) {
+    ref.site = models::LandingSite::FromGeodetic(spec.site.geodetic_latitude_rad,
+                                                 std::remainder(u[3], 2.0 * c::kPi));
+  }
+  ref.landing_longitude_rad = ref.site.east_longitude_rad;
+  ref.landing_site_unit_gcrs = dyn.earth->SiteUnitGcrs(ref.site, ref.landing_time);
   const Vector3d n = ref.entry_state.head<3>().cross(ref.entry_state.tail<3>()).normalized();
   ref.azimuth = models::TrackAzimuth(n, ref.landing_site_unit_gcrs, dyn.earth->Pole());
   ref.landing_declination = std::asin(ref.landing_site_unit_gcrs.dot(dyn.earth->Pole()));

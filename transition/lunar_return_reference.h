@@ -9,18 +9,26 @@
 //     3. R_earth * n . u_L(t_L)                     (site in the plane: zero crossrange)
 //     4. R_earth * (angle(u_E -> u_L(t_L)) - phi)   (phi is the entry range angle)
 //   with t_L = t_E + t_F(phi) (the one landing model, models/landing.h), n = unit(r_E x v_E).
+// Geometry given (LunarReturnSpec::entry_range_angle_rad set): the site's latitude and phi are
+// given and the fourth unknown is the site's east longitude instead of phi (residual 4 uses the
+// given phi); the epoch search puts the point at angle phi from the entry on the site's latitude
+// (transition/return_geometry) and the longitude follows from the Earth's rotation at t_L.
 // The parking orbit is circular, in the Moon's geocentric orbital plane, and moves in the same
 // sense as the Moon. theta is measured in that plane from the Earth->Moon direction.
 // The guess comes from a patched-conic scan (Kepler about the Moon to its sphere of influence,
 // then about the Earth), a 2x2 full-dynamics solve at the guessed epoch, and a scan of the epoch
-// for the site's plane crossing.
+// for the site's plane crossing (the rigid plane of transition/site_crossing for a site given and
+// a window up to kRigidPlaneWindowS; otherwise the Moon-carried return of
+// transition/return_geometry over the whole window, then the guess again at the epoch found).
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "models/earth_rotation.h"
 #include "models/ephemeris.h"
 #include "models/types.h"
 #include "transition/propagator.h"
+#include "transition/return_geometry.h"
 
 namespace lincov::transition {
 
@@ -31,10 +39,19 @@ struct LunarReturnSpec {
   double tei_to_entry_s{0.0};
   double entry_radius_km{6500.0};
   double perigee_radius_km{0.0};  ///< Earth radius + vacuum perigee altitude
+  /// The landing site; with entry_range_angle_rad set only its geodetic latitude is used.
   models::LandingSite site;
   double phi_guess_rad{0.4};
-  double epoch_search_window_s{24.0 * 3600.0};  ///< epoch offsets searched, +- this
+  /// Epoch offsets searched, +- this (up to a lunar month, i.e. +- 14.8 days, is supported).
+  double epoch_search_window_s{24.0 * 3600.0};
+  /// Geometry given: the entry range angle phi (rad); the site's longitude is solved for.
+  std::optional<double> entry_range_angle_rad;
 };
+
+/// Windows up to this (s) with a site given keep the rigidly carried plane of
+/// transition/site_crossing (the Moon moves the plane by ~13 deg/day); wider windows, and the
+/// geometry-given mode, scan the Moon-carried return (transition/return_geometry).
+inline constexpr double kRigidPlaneWindowS = 24.0 * 3600.0;
 
 /// The targeted reference and the seed's arrival parameters derived from it.
 struct LunarReturnReference {
@@ -52,6 +69,10 @@ struct LunarReturnReference {
   Vector3d landing_site_unit_gcrs{Vector3d::Zero()};
   double azimuth{0.0};              ///< alpha, rad from north at the site, towards east
   double landing_declination{0.0};  ///< D_L, geocentric latitude of the site, rad
+  /// The site landed at: the spec's, or with the geometry given the spec's latitude and the
+  /// solved longitude.
+  models::LandingSite site;
+  double landing_longitude_rad{0.0};  ///< east longitude of `site`, rad in (-pi, pi]
   // Vacuum perigee of the integrated reference (r . v = 0 after entry)
   double perigee_time{0.0};
   Vector6d perigee_state{Vector6d::Zero()};
@@ -75,7 +96,9 @@ LunarReturnDynamics MakeLunarReturnDynamics(const LunarReturnSpec& spec,
                                             bool include_sun);
 
 /// Targets the reference. Throws std::runtime_error with Ceres' report if it does not converge
-/// (final cost above 1e-10 km^2) or the guess search finds no return.
+/// (final cost above 1e-8 km^2) or the guess search finds no return; throws UnreachableGeometry
+/// (transition/return_geometry.h, a std::invalid_argument) if no epoch in the window meets the
+/// site (or the latitude and phi).
 LunarReturnReference TargetLunarReturn(const LunarReturnSpec& spec,
                                        const LunarReturnDynamics& dynamics);
 

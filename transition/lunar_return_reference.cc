@@ -50,6 +50,14 @@ constexpr double kStopCostKm2 = 1e-9;
 // phi (rad). Chosen so each residual moves by >= 1e-4 km, 1e5 times the integration noise
 // (~1e-9 km at rel_tol 1e-12), while truncation error stays below 1e-6 relative.
 constexpr std::array<double, 4> kJacobianSteps = {1e-6, 1e-8, 1e-8, 1e-8};
+// With the geometry given, the fourth unknown is the longitude (rad; the site moves at
+// R_earth = 6378 km/rad, a 1e-8 step moves it by 6e-5 km as phi's does), and the epoch and the
+// longitude both turn the site about the pole: only the return plane's motion with the Moon
+// (~5e-7 rad/s, ~3e-3 km/s at the Earth's surface) tells them apart. The epoch step is therefore
+// 1e-3 h (3.6 s: that part then moves the residuals by ~1e-2 km, 1e3 times the integrator's
+// step-sequence noise of ~1e-5 km); the Earth's rotation over 3.6 s (2.6e-4 rad) keeps the
+// central difference's truncation error near (omega dt)^2 ~ 1e-7 relative.
+constexpr std::array<double, 4> kGeometryGivenJacobianSteps = {1e-3, 1e-8, 1e-8, 1e-8};
 // The guess stages stop the full-dynamics integration this long before entry and continue on
 // the Earth conic (6 h out the vehicle is ~70,000 km away, where the Moon's pull on the
 // remaining arc moves perigee by km only; the final 4x4 solve removes that).
@@ -154,7 +162,7 @@ class Shooter {
 ceres::Solver::Summary Solve(const Shooter& shooter, ShootingVector* u, const ShootingMask& free,
                              int residuals, bool approach) {
   ShootingOptions options;
-  options.jacobian_steps = kJacobianSteps;
+  options.jacobian_steps = shooter.GeometryGiven() ? kGeometryGivenJacobianSteps : kJacobianSteps;
   options.stop_cost = kStopCostKm2;
   options.max_num_iterations = 50;
   options.parameter_tolerance = 1e-14;

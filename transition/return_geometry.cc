@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -170,7 +171,9 @@ void ThrowUnreachable(const CarriedReturn& carried, const models::EphemerisTable
   // and the angles at which it crosses the site's latitude: with a = K.u_e, b = K.(n x u_e),
   // a cos(phi) + b sin(phi) = sin(D_L), roots phi in (0, pi).
   double max_incl = 0.0;
-  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  // Branch 0: the plane crosses the latitude northbound (phi0 - d), branch 1: southbound.
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  std::array<double, 2> lo = {kInf, kInf}, hi = {-kInf, -kInf};
   const double s = std::sin(site.geocentric_latitude_rad);
   const int steps = static_cast<int>(std::floor(2.0 * window.half_width_h / kLatitudeStepH));
   for (int k = 0; k <= steps; ++k) {
@@ -180,17 +183,17 @@ void ThrowUnreachable(const CarriedReturn& carried, const models::EphemerisTable
     const double r = std::hypot(a, b);
     if (std::abs(s) > r) continue;
     const double phi0 = std::atan2(b, a), d = std::acos(s / r);
-    for (double phi : {phi0 + d, phi0 - d}) {
-      phi = std::remainder(phi, 2.0 * c::kPi);
+    for (int branch = 0; branch < 2; ++branch) {
+      const double phi = std::remainder(branch == 0 ? phi0 - d : phi0 + d, 2.0 * c::kPi);
       if (phi <= 0.0) continue;  // (0, pi): ahead of the entry point
-      lo = std::min(lo, phi - angle_shift_rad);
-      hi = std::max(hi, phi - angle_shift_rad);
+      lo[branch] = std::min(lo[branch], phi - angle_shift_rad);
+      hi[branch] = std::max(hi[branch], phi - angle_shift_rad);
     }
   }
   const double band_deg = GeodeticFromGeocentric(max_incl) * c::kRadToDeg;
   const double lat_deg = site.geodetic_latitude_rad * c::kRadToDeg;
   const std::string where = WindowText(window);
-  if (!std::isfinite(lo)) {
+  if (!std::isfinite(lo[0]) && !std::isfinite(lo[1])) {
     const double nan = std::numeric_limits<double>::quiet_NaN();
     throw UnreachableGeometry(
         fmt::format("latitude {:.1f} deg is not reachable: {} the return plane reaches latitudes "
@@ -198,16 +201,23 @@ void ThrowUnreachable(const CarriedReturn& carried, const models::EphemerisTable
                     lat_deg, where, band_deg),
         band_deg, nan, nan);
   }
-  const std::string range = fmt::format(
-      "{} the return plane crosses latitude {:.1f} deg at {} between {:.3f} and "
-      "{:.3f} rad",
-      where, lat_deg, angle_name, lo, hi);
+  std::string ranges;
+  const char* direction[2] = {"northbound", "southbound"};
+  for (int branch = 0; branch < 2; ++branch) {
+    if (!std::isfinite(lo[branch])) continue;
+    if (!ranges.empty()) ranges += " or ";
+    ranges += fmt::format("between {:.3f} and {:.3f} rad ({})", lo[branch], hi[branch],
+                          direction[branch]);
+  }
+  const std::string range = fmt::format("{} the return plane crosses latitude {:.1f} deg at {} {}",
+                                        where, lat_deg, angle_name, ranges);
+  const double angle_lo = std::min(lo[0], lo[1]), angle_hi = std::max(hi[0], hi[1]);
   if (requested_angle_rad) {
     throw UnreachableGeometry(
         fmt::format("{} {:.3f} rad is not reachable at latitude {:.1f} deg: {}; try a value in "
                     "that range, another latitude or another epoch guess",
                     angle_name, *requested_angle_rad, lat_deg, range),
-        band_deg, lo, hi);
+        band_deg, angle_lo, angle_hi);
   }
   throw UnreachableGeometry(
       fmt::format("the landing site (latitude {:.1f} deg, longitude {:.2f} deg) is not reachable: "
@@ -215,7 +225,7 @@ void ThrowUnreachable(const CarriedReturn& carried, const models::EphemerisTable
                   "another site or another epoch guess",
                   lat_deg, site.east_longitude_rad * c::kRadToDeg, range, kPhiMin - angle_shift_rad,
                   kPhiMax - angle_shift_rad),
-      band_deg, lo, hi);
+      band_deg, angle_lo, angle_hi);
 }
 
 }  // namespace lincov::transition

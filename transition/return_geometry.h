@@ -41,9 +41,10 @@ class UnreachableGeometry : public std::invalid_argument {
         angle_max_rad_(angle_max_rad) {}
   /// Geodetic latitudes within +- this (deg) lie under the return plane at some epoch.
   double reachable_latitude_deg() const { return reachable_latitude_deg_; }
-  /// Range of the requested angle (phi, or alpha0 for the circumlunar flight) at which the
-  /// return plane crosses the site's latitude within the window, rad; NaN when the latitude is
-  /// outside the band.
+  /// Smallest and largest value of the requested angle (phi, or alpha0 for the circumlunar
+  /// flight) at which the return plane crosses the site's latitude within the window, rad, over
+  /// both crossings (northbound and southbound; what() gives each one's range); NaN when the
+  /// latitude is outside the band.
   double angle_min_rad() const { return angle_min_rad_; }
   double angle_max_rad() const { return angle_max_rad_; }
 

@@ -13,6 +13,7 @@
 #include "models/constants.h"
 #include "models/kepler.h"
 #include "models/landing.h"
+#include "transition/return_geometry.h"
 #include "transition/shooting.h"
 #include "transition/site_crossing.h"
 
@@ -36,6 +37,10 @@ constexpr double kStopCostKm2 = 1e-9;
 // 1e-9 km/s step moves the return perigee by ~1e-3 km, 1e6 times the integration noise, while
 // the truncation error (quadratic terms) stays below 1e-6 relative.
 constexpr std::array<double, 4> kJacobianSteps = {1e-6, 1e-8, 1e-8, 1e-8};
+// With the geometry given the fourth unknown is the longitude, and only the return plane's motion
+// with the Moon tells the epoch from the longitude: epoch step 1e-3 h, as the lunar-return
+// reference (transition/lunar_return_reference.cc) explains.
+constexpr std::array<double, 4> kGeometryGivenJacobianSteps = {1e-3, 1e-8, 1e-8, 1e-8};
 
 struct Residuals {
   std::array<double, 4> r{};
@@ -45,6 +50,14 @@ struct Residuals {
   double entry_time{};
   double landing_time{};
 };
+
+// Angle (rad, > 0 inbound) from the entry position to the vacuum perigee of the osculating Earth
+// conic of the entry state x_e, in the direction of motion.
+double EntryToPerigeeAngle(const Vector6d& x_e) {
+  const models::OsculatingConic conic = models::OsculatingConic::FromState(x_e, c::kGmEarth);
+  return SignedPlaneAngle(x_e.head<3>().normalized(), conic.e_vec.normalized(),
+                          conic.h.normalized());
+}
 
 class Shooter {
  public:
@@ -56,6 +69,18 @@ class Shooter {
 
   double Epoch(double offset_h) const {
     return spec_.tli_epoch_guess_tdb + offset_h * c::kSecondsPerHour;
+  }
+  // Geometry given: the fourth unknown is the site's east longitude, and phi is the angle from
+  // the entry to the vacuum perigee of the entry conic plus the given alpha0.
+  bool GeometryGiven() const { return spec_.perigee_to_site_angle_rad.has_value(); }
+  double Phi(const double* u, const Vector6d& entry_state) const {
+    return GeometryGiven() ? EntryToPerigeeAngle(entry_state) + *spec_.perigee_to_site_angle_rad
+                           : u[3];
+  }
+  models::LandingSite Site(const double* u) const {
+    return GeometryGiven()
+               ? models::LandingSite::FromGeodetic(spec_.site.geodetic_latitude_rad, u[3])
+               : spec_.site;
   }
   Vector6d Tli(const double* u) const {
     return TliState(*dyn_.ephemeris, Epoch(u[0]), u[1], u[2], spec_.parking_radius_km);
@@ -127,9 +152,9 @@ class Shooter {
     }
     const Vector3d r = out.entry_state.head<3>();
     const Vector3d v = out.entry_state.tail<3>();
-    const double phi = u[3];
+    const double phi = Phi(u, out.entry_state);
     out.landing_time = out.entry_time + models::FlightTimeFromEntry(phi);
-    const Vector3d u_l = dyn_.earth->SiteUnitGcrs(spec_.site, out.landing_time);
+    const Vector3d u_l = dyn_.earth->SiteUnitGcrs(Site(u), out.landing_time);
     const Vector3d n = r.cross(v).normalized();
     out.r[2] = c::kRadiusEarth * n.dot(u_l);
     out.r[3] = c::kRadiusEarth * (SignedPlaneAngle(r.normalized(), u_l, n) - phi);
@@ -149,7 +174,7 @@ class Shooter {
 ceres::Solver::Summary Solve(const Shooter& shooter, ShootingVector* u, const ShootingMask& free,
                              int residuals, bool guess) {
   ShootingOptions options;
-  options.jacobian_steps = kJacobianSteps;
+  options.jacobian_steps = shooter.GeometryGiven() ? kGeometryGivenJacobianSteps : kJacobianSteps;
   options.stop_cost = kStopCostKm2;
   options.max_num_iterations = 60;
   options.parameter_tolerance = 1e-15;
@@ -188,61 +213,20 @@ std::optional<double> InterceptTheta(const CircumlunarSpec& spec, const models::
   return theta;
 }
 
-}  // namespace
-
-double LaplaceSphereOfInfluence(double earth_moon_distance_km) {
-  constexpr double kLaplaceExponent = 0.4;  // Laplace: r = D (m2/m1)^(2/5)
-  return earth_moon_distance_km * std::pow(c::kGmMoon / c::kGmEarth, kLaplaceExponent);
-}
-
-Vector6d Selenocentric(const models::EphemerisTable& ephemeris, double t, const Vector6d& x) {
-  const models::BodyState m = ephemeris.State(models::Body::kMoon, t);
-  Vector6d s;
-  s.head<3>() = x.head<3>() - m.r;
-  s.tail<3>() = x.tail<3>() - m.v;
-  return s;
-}
-
-Vector6d TliState(const models::EphemerisTable& ephemeris, double t, double theta, double speed,
-                  double parking_radius_km) {
-  const models::BodyState moon = ephemeris.State(models::Body::kMoon, t);
-  const Vector3d h = moon.r.cross(moon.v).normalized();
-  const Vector3d e1 = moon.r.normalized();
-  const Vector3d e2 = h.cross(e1);
-  Vector6d x;
-  x.head<3>() = parking_radius_km * (std::cos(theta) * e1 + std::sin(theta) * e2);
-  x.tail<3>() = speed * (-std::sin(theta) * e1 + std::cos(theta) * e2);
-  return x;
-}
-
-CircumlunarDynamics MakeCircumlunarDynamics(const CircumlunarSpec& spec,
-                                            const PropagatorOptions& options) {
-  const double margin = c::kSecondsPerDay;
-  CircumlunarDynamics d;
-  auto eph = std::make_shared<models::EphemerisTable>(
-      spec.tli_epoch_guess_tdb - spec.epoch_search_window_s - margin,
-      spec.tli_epoch_guess_tdb + spec.epoch_search_window_s + spec.flight_span_s + margin);
-  std::vector<models::ThirdBody> bodies = {{models::Body::kMoon, c::kGmMoon},
-                                           {models::Body::kSun, c::kGmSun}};
-  d.ephemeris = eph;
-  d.propagator = std::make_unique<Propagator>(
-      models::PointMassGravity(c::kGmEarth, std::move(bodies), eph), options);
-  d.earth = std::make_unique<models::EarthRotation>(spec.tli_epoch_guess_tdb);
-  return d;
-}
-
-CircumlunarReference TargetCircumlunar(const CircumlunarSpec& spec,
-                                       const CircumlunarDynamics& dyn) {
-  const models::EphemerisTable& eph = *dyn.ephemeris;
-  const Shooter shooter(spec, dyn);
-
-  // 1. For a trial speed: Keplerian intercept of the Moon, a scan of aim offsets (the intercept
+// Steps 1-2 at epoch offset offset_h (h from the guess): for a trial speed, the Keplerian
+// intercept of the Moon, a scan of aim offsets and a 1x1 solve of theta for the perilune; the
+// speeds around the guess bracket the return perigee radius. u[3] starts at `fourth` (phi, or
+// the longitude with the geometry given).
+std::array<double, 4> FreeReturnGuess(const CircumlunarSpec& spec,
+                                      const models::EphemerisTable& eph, const Shooter& shooter,
+                                      double offset_h, double fourth) {
+  // For a trial speed: Keplerian intercept of the Moon, a scan of aim offsets (the intercept
   // itself aims at the Moon's centre, a singular trial: +-4 deg is ~ +-25,000 km of miss), and a
   // 1x1 solve of theta for the perilune. Returns false if no flyby is found.
-  std::array<double, 4> u = {0.0, 0.0, spec.tli_speed_guess_kms, spec.phi_guess_rad};
+  std::array<double, 4> u = {offset_h, 0.0, spec.tli_speed_guess_kms, fourth};
   const auto aim = [&](double speed, std::array<double, 4>* trial_u) {
-    std::array<double, 4> w = {0.0, 0.0, speed, spec.phi_guess_rad};
-    const auto theta0 = InterceptTheta(spec, eph, spec.tli_epoch_guess_tdb, speed);
+    std::array<double, 4> w = {offset_h, 0.0, speed, fourth};
+    const auto theta0 = InterceptTheta(spec, eph, shooter.Epoch(offset_h), speed);
     if (!theta0) return false;
     constexpr double kAimHalfWidthRad = 4.0 * c::kDegToRad;
     constexpr int kAimSteps = 40;
@@ -306,9 +290,30 @@ CircumlunarReference TargetCircumlunar(const CircumlunarSpec& spec,
           "perigee radius");
     }
   }
-  Solve(shooter, &u, {false, true, true, false}, 2, true);
+  return u;
+}
 
-  // 3. Epoch scan for the site's crossing of the (rigidly carried) return plane, two passes.
+constexpr char kAlphaName[] = "perigee-to-site angle alpha0";
+constexpr char kPhiName[] = "entry range angle phi";
+
+EpochWindow SearchWindow(const CircumlunarSpec& spec) {
+  return {spec.tli_epoch_guess_tdb, spec.epoch_search_window_s / c::kSecondsPerHour, "TLI"};
+}
+
+// The return at u (guess conic) as a Moon-carried return (Moon frame at perilune); *nu_ep is
+// the entry -> perigee angle of its entry conic.
+CarriedReturn Carry(const Shooter& shooter, const models::EphemerisTable& eph,
+                    const std::array<double, 4>& u, double* nu_ep) {
+  const Residuals r = shooter.Evaluate(u.data(), true);
+  if (nu_ep != nullptr) *nu_ep = EntryToPerigeeAngle(r.entry_state);
+  return CarryReturn(eph, r.perilune_time, r.entry_time, r.entry_state, u[0]);
+}
+
+// Step 3, site given and a window up to kRigidPlaneWindowS: the site's crossing of the rigidly
+// carried return plane, two passes (as the lunar-return reference).
+void RigidPlaneEpochSearch(const CircumlunarSpec& spec, const CircumlunarDynamics& dyn,
+                           const Shooter& shooter, std::array<double, 4>* u_out) {
+  std::array<double, 4>& u = *u_out;
   constexpr int kEpochPasses = 2;
   for (int pass = 0; pass < kEpochPasses; ++pass) {
     const Residuals r = shooter.Evaluate(u.data(), true);
@@ -319,13 +324,116 @@ CircumlunarReference TargetCircumlunar(const CircumlunarSpec& spec,
         ScanSiteCrossing(*dyn.earth, spec.site, r.entry_time, u_e, n,
                          spec.epoch_search_window_s / c::kSecondsPerHour, spec.phi_guess_rad, u[0]);
     if (!crossing) {
-      throw std::runtime_error(
-          "circumlunar reference: no TLI epoch within the window puts the site in the return "
-          "plane");
+      ThrowUnreachable(Carry(shooter, *dyn.ephemeris, u, nullptr), *dyn.ephemeris,
+                       dyn.earth->Pole(), spec.site, SearchWindow(spec), kPhiName, std::nullopt,
+                       0.0);
     }
     u[0] = crossing->epoch_offset_h;
     u[3] = crossing->phi_rad;
     Solve(shooter, &u, {false, true, true, false}, 2, true);
+  }
+}
+
+// Step 3 otherwise: the Moon-carried return scanned over the whole window for the root nearest
+// the guess, the free-return guess and the 2x2 solve again at the epoch found, then two passes
+// carried from the trajectory there (root nearest the current epoch).
+void CarriedEpochSearch(const CircumlunarSpec& spec, const CircumlunarDynamics& dyn,
+                        const Shooter& shooter, std::array<double, 4>* u_out) {
+  std::array<double, 4>& u = *u_out;
+  const models::EphemerisTable& eph = *dyn.ephemeris;
+  const EpochWindow window = SearchWindow(spec);
+  const Vector3d& pole = dyn.earth->Pole();
+  constexpr int kCarriedPasses = 3;
+  for (int pass = 0; pass < kCarriedPasses; ++pass) {
+    double nu_ep = 0.0;
+    const CarriedReturn carried = Carry(shooter, eph, u, &nu_ep);
+    const double prefer_h = pass == 0 ? 0.0 : u[0];
+    if (shooter.GeometryGiven()) {
+      const double alpha0 = *spec.perigee_to_site_angle_rad;
+      const double phi = nu_ep + alpha0;
+      const std::optional<double> root = ScanLatitudeCrossing(
+          carried, eph, pole, spec.site.geocentric_latitude_rad, phi, window, prefer_h);
+      if (!root) ThrowUnreachable(carried, eph, pole, spec.site, window, kAlphaName, alpha0, nu_ep);
+      u[0] = *root;
+      u[3] = LongitudeAtRange(CarriedAt(carried, eph, *root), *dyn.earth, phi);
+    } else {
+      const std::optional<CarriedCrossing> crossing =
+          ScanCarriedSiteCrossing(carried, eph, *dyn.earth, spec.site, window,
+                                  pass == 0 ? spec.phi_guess_rad : u[3], prefer_h);
+      if (!crossing) {
+        ThrowUnreachable(carried, eph, pole, spec.site, window, kPhiName, std::nullopt, 0.0);
+      }
+      u[0] = crossing->epoch_offset_h;
+      u[3] = crossing->phi_rad;
+    }
+    // A new epoch more than the rigid-plane window away: the free return again from its guess
+    // (the 2x2 solve from the old theta and speed need not converge there).
+    if (pass == 0 && std::abs(u[0]) * c::kSecondsPerHour > kCircumlunarRigidPlaneWindowS) {
+      u = FreeReturnGuess(spec, eph, shooter, u[0], u[3]);
+    }
+    Solve(shooter, &u, {false, true, true, false}, 2, true);
+  }
+}
+
+}  // namespace
+
+double LaplaceSphereOfInfluence(double earth_moon_distance_km) {
+  constexpr double kLaplaceExponent = 0.4;  // Laplace: r = D (m2/m1)^(2/5)
+  return earth_moon_distance_km * std::pow(c::kGmMoon / c::kGmEarth, kLaplaceExponent);
+}
+
+Vector6d Selenocentric(const models::EphemerisTable& ephemeris, double t, const Vector6d& x) {
+  const models::BodyState m = ephemeris.State(models::Body::kMoon, t);
+  Vector6d s;
+  s.head<3>() = x.head<3>() - m.r;
+  s.tail<3>() = x.tail<3>() - m.v;
+  return s;
+}
+
+Vector6d TliState(const models::EphemerisTable& ephemeris, double t, double theta, double speed,
+                  double parking_radius_km) {
+  const models::BodyState moon = ephemeris.State(models::Body::kMoon, t);
+  const Vector3d h = moon.r.cross(moon.v).normalized();
+  const Vector3d e1 = moon.r.normalized();
+  const Vector3d e2 = h.cross(e1);
+  Vector6d x;
+  x.head<3>() = parking_radius_km * (std::cos(theta) * e1 + std::sin(theta) * e2);
+  x.tail<3>() = speed * (-std::sin(theta) * e1 + std::cos(theta) * e2);
+  return x;
+}
+
+CircumlunarDynamics MakeCircumlunarDynamics(const CircumlunarSpec& spec,
+                                            const PropagatorOptions& options) {
+  const double margin = c::kSecondsPerDay;
+  CircumlunarDynamics d;
+  auto eph = std::make_shared<models::EphemerisTable>(
+      spec.tli_epoch_guess_tdb - spec.epoch_search_window_s - margin,
+      spec.tli_epoch_guess_tdb + spec.epoch_search_window_s + spec.flight_span_s + margin);
+  std::vector<models::ThirdBody> bodies = {{models::Body::kMoon, c::kGmMoon},
+                                           {models::Body::kSun, c::kGmSun}};
+  d.ephemeris = eph;
+  d.propagator = std::make_unique<Propagator>(
+      models::PointMassGravity(c::kGmEarth, std::move(bodies), eph), options);
+  d.earth = std::make_unique<models::EarthRotation>(spec.tli_epoch_guess_tdb);
+  return d;
+}
+
+CircumlunarReference TargetCircumlunar(const CircumlunarSpec& spec,
+                                       const CircumlunarDynamics& dyn) {
+  const models::EphemerisTable& eph = *dyn.ephemeris;
+  const Shooter shooter(spec, dyn);
+
+  // 1.-2. The free return at the guessed epoch, then the 2x2 solve (theta, speed).
+  std::array<double, 4> u =
+      FreeReturnGuess(spec, eph, shooter, 0.0,
+                      shooter.GeometryGiven() ? spec.site.east_longitude_rad : spec.phi_guess_rad);
+  Solve(shooter, &u, {false, true, true, false}, 2, true);
+
+  // 3. Epoch (and phi, or the longitude with the geometry given).
+  if (!shooter.GeometryGiven() && spec.epoch_search_window_s <= kCircumlunarRigidPlaneWindowS) {
+    RigidPlaneEpochSearch(spec, dyn, shooter, &u);
+  } else {
+    CarriedEpochSearch(spec, dyn, shooter, &u);
   }
 
   // 4. The square 4x4 problem with the integrated entry.
@@ -365,9 +473,15 @@ CircumlunarReference TargetCircumlunar(const CircumlunarSpec& spec,
   ref.soi_exit_time = *t_out;
   ref.entry_time = res.entry_time;
   ref.entry_state = res.entry_state;
-  ref.entry_range_angle = u[3];
+  ref.entry_range_angle = shooter.Phi(u.data(), res.entry_state);
   ref.landing_time = res.landing_time;
-  ref.landing_site_unit_gcrs = dyn.earth->SiteUnitGcrs(spec.site, ref.landing_time);
+  ref.site = shooter.Site(u.data());
+  if (shooter.GeometryGiven()) {
+    ref.site = models::LandingSite::FromGeodetic(spec.site.geodetic_latitude_rad,
+                                                 std::remainder(u[3], 2.0 * c::kPi));
+  }
+  ref.landing_longitude_rad = ref.site.east_longitude_rad;
+  ref.landing_site_unit_gcrs = dyn.earth->SiteUnitGcrs(ref.site, ref.landing_time);
   const auto t_p = dyn.propagator->FindEvent(
       ref.entry_time, ref.entry_state, ref.entry_time + c::kSecondsPerHour,
       [](double, const Vector6d& x) { return x.head<3>().dot(x.tail<3>()); });
@@ -375,6 +489,11 @@ CircumlunarReference TargetCircumlunar(const CircumlunarSpec& spec,
   ref.perigee_time = *t_p;
   ref.perigee_state = dyn.propagator->Propagate(ref.entry_time, ref.entry_state, *t_p);
   ref.perigee_radius_km = ref.perigee_state.head<3>().norm();
+  // alpha0 as the circumlunar scenario measures it (lincov/circumlunar/circumlunar.cc), in
+  // (-pi, pi].
+  const Vector3d h_p = ref.perigee_state.head<3>().cross(ref.perigee_state.tail<3>()).normalized();
+  ref.perigee_to_site_angle_rad =
+      SignedPlaneAngle(ref.perigee_state.head<3>(), ref.landing_site_unit_gcrs, h_p);
   return ref;
 }
 

@@ -20,15 +20,26 @@
 // a 2x2 solve (theta, speed) fits perilune and perigee radius at the fixed epoch, a scan of the
 // epoch puts the site in the return plane (as the lunar-return reference does), then the 4x4.
 //
+// Geometry given (CircumlunarSpec::perigee_to_site_angle_rad = alpha0 set): the site's latitude
+// and alpha0, the angle from the vacuum perigee to the site along the return plane, are given;
+// the fourth unknown is the site's east longitude, and residual 4 uses phi = (entry -> perigee
+// angle of the entry conic) + alpha0. The epoch search (transition/return_geometry) puts the
+// point at that phi on the site's latitude; the longitude follows from the Earth's rotation.
+// Windows above kRigidPlaneWindowS (site given) and the geometry-given mode scan the
+// Moon-carried return (Moon frame at perilune) over the whole window, then redo the free-return
+// guess at the epoch found.
+//
 // The Moon's sphere of influence: Laplace's radius r_SOI = D (m_Moon / m_Earth)^(2/5) with D the
 // Earth-Moon distance at the reference's perilune time (ephemeris), ~66,000 km.
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "models/earth_rotation.h"
 #include "models/ephemeris.h"
 #include "models/types.h"
 #include "transition/propagator.h"
+#include "transition/return_geometry.h"
 
 namespace lincov::transition {
 
@@ -39,12 +50,22 @@ struct CircumlunarSpec {
   double perilune_radius_km{0.0};   ///< Moon radius + perilune altitude
   double perigee_radius_km{0.0};    ///< Earth radius + vacuum perigee altitude
   double entry_radius_km{6500.0};
+  /// The landing site; with perigee_to_site_angle_rad set only its geodetic latitude is used.
   models::LandingSite site;
   double tli_speed_guess_kms{10.95};  ///< starting TLI speed (C3 ~ -1.5 km^2/s^2 at 185 km)
   double phi_guess_rad{0.4};
-  double flight_span_s{8.0 * 86400.0};          ///< ephemeris span after the TLI epoch guess
-  double epoch_search_window_s{24.0 * 3600.0};  ///< epoch offsets searched, +- this
+  double flight_span_s{8.0 * 86400.0};  ///< ephemeris span after the TLI epoch guess
+  /// Epoch offsets searched, +- this (up to a lunar month, i.e. +- 14.8 days, is supported).
+  double epoch_search_window_s{24.0 * 3600.0};
+  /// Geometry given: alpha0, the angle from the vacuum perigee to the site along the return
+  /// plane in the direction of motion (rad, in (-pi, pi]); the site's longitude is solved for.
+  std::optional<double> perigee_to_site_angle_rad;
 };
+
+/// Windows up to this (s) with a site given keep the rigidly carried plane of
+/// transition/site_crossing; wider windows and the geometry-given mode scan the Moon-carried
+/// return (transition/return_geometry).
+inline constexpr double kCircumlunarRigidPlaneWindowS = 24.0 * 3600.0;
 
 /// The targeted reference, its events and the Moon's sphere of influence.
 struct CircumlunarReference {
@@ -65,9 +86,16 @@ struct CircumlunarReference {
   double entry_range_angle{0.0};  ///< phi, rad
   double landing_time{0.0};
   Vector3d landing_site_unit_gcrs{Vector3d::Zero()};  ///< u_L at t_L (the seed's r_L0 direction)
-  double perigee_time{0.0};                           ///< vacuum perigee (r.v = 0 after entry)
+  /// The site landed at: the spec's, or with the geometry given the spec's latitude and the
+  /// solved longitude.
+  models::LandingSite site;
+  double landing_longitude_rad{0.0};  ///< east longitude of `site`, rad in (-pi, pi]
+  double perigee_time{0.0};           ///< vacuum perigee (r.v = 0 after entry)
   Vector6d perigee_state{Vector6d::Zero()};
   double perigee_radius_km{0.0};
+  /// alpha0: angle from the integrated vacuum perigee to u_L along the plane at perigee, rad in
+  /// (-pi, pi] (lincov/circumlunar's PerigeeTarget::alpha0 is the same angle in [0, 2 pi)).
+  double perigee_to_site_angle_rad{0.0};
   int ceres_iterations{0};
   double ceres_final_cost{0.0};  ///< 0.5 sum r_i^2, km^2
   std::string ceres_report;
@@ -84,7 +112,9 @@ CircumlunarDynamics MakeCircumlunarDynamics(const CircumlunarSpec& spec,
                                             const PropagatorOptions& options);
 
 /// Targets the reference. @throws std::runtime_error (with Ceres' report) if it does not converge
-/// (final cost above 1e-8 km^2) or the guess finds no free return.
+/// (final cost above 1e-8 km^2) or the guess finds no free return; UnreachableGeometry
+/// (transition/return_geometry.h, a std::invalid_argument) if no epoch in the window meets the
+/// site (or the latitude and alpha0).
 CircumlunarReference TargetCircumlunar(const CircumlunarSpec& spec,
                                        const CircumlunarDynamics& dynamics);
 

@@ -310,7 +310,10 @@ void CarriedEpochSearch(const LunarReturnSpec& spec, const LunarReturnDynamics& 
       u[0] = crossing->epoch_offset_h;
       u[3] = crossing->phi_rad;
     }
-    if (pass == 0) PatchedConicGuess(spec, eph, shooter.Epoch(u[0]), &u);
+    // A new epoch more than the rigid-plane window away: the patched-conic guess again.
+    if (pass == 0 && std::abs(u[0]) * c::kSecondsPerHour > kRigidPlaneWindowS) {
+      PatchedConicGuess(spec, eph, shooter.Epoch(u[0]), &u);
+    }
     Solve(shooter, &u, {false, true, true, false}, 2, true);
   }
 }

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <string>
 
 #include "models/constants.h"
 #include "models/kepler.h"
@@ -75,6 +76,57 @@ TEST(CircumlunarReference, TargetsFreeReturn) {
   EXPECT_NEAR((ref.tli_state.head<3>()).norm(), spec.parking_radius_km, 1e-9);
   // TLI burn tangential: r . v = 0 to rounding.
   EXPECT_NEAR(ref.tli_state.head<3>().dot(ref.tli_state.tail<3>()), 0.0, 1e-8);
+}
+
+TEST(CircumlunarReference, SiteGivenRoundTripsThroughAlpha0) {
+  const CircumlunarSpec spec = LevineSpec();
+  const CircumlunarDynamics dyn = MakeCircumlunarDynamics(spec, PropagatorOptions{});
+  const CircumlunarReference site = TargetCircumlunar(spec, dyn);
+
+  CircumlunarSpec given = LevineSpec();
+  given.site = models::LandingSite::FromGeodetic(13.3 * c::kDegToRad, 0.0);  // longitude unknown
+  given.perigee_to_site_angle_rad = site.perigee_to_site_angle_rad;
+  const CircumlunarDynamics dyn2 = MakeCircumlunarDynamics(given, PropagatorOptions{});
+  const auto start = std::chrono::steady_clock::now();
+  const CircumlunarReference ref = TargetCircumlunar(given, dyn2);
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  std::printf("alpha0 %.6f deg -> longitude %.6f deg (%.1f s); TLI dt %.3e s\n",
+              site.perigee_to_site_angle_rad * c::kRadToDeg,
+              ref.landing_longitude_rad * c::kRadToDeg, seconds, ref.tli_time - site.tli_time);
+  // Converged (cost < 1e-8 km^2: each |r| < 1.5e-4 km).
+  for (double r : ref.final_residual_km) EXPECT_LT(std::abs(r), 1.5e-4);
+  // Issue 14's acceptance: the same site longitude within 0.01 deg.
+  constexpr double kLongitudeTolDeg = 0.01;
+  EXPECT_NEAR(ref.landing_longitude_rad * c::kRadToDeg, -169.15, kLongitudeTolDeg);
+  // alpha0 measured on the result is the one given: the residuals bound the site's position in
+  // the plane to 1.5e-4 km, 2.4e-8 rad; the entry conic's perigee (which the residual uses) and
+  // the integrated one differ by the Moon's and Sun's pull over ~130 s, ~1e-8 rad: 1e-6 rad.
+  EXPECT_NEAR(ref.perigee_to_site_angle_rad, site.perigee_to_site_angle_rad, 1e-6);
+  // 0.01 deg of Earth rotation is 2.4 s of epoch: the TLI time within that.
+  EXPECT_NEAR(ref.tli_time, site.tli_time, kLongitudeTolDeg * c::kDegToRad / c::kEarthRotationRate);
+}
+
+TEST(CircumlunarReference, UnreachableLatitudeNamesTheBand) {
+  CircumlunarSpec spec = LevineSpec();
+  spec.site = models::LandingSite::FromGeodetic(60.0 * c::kDegToRad, 0.0);
+  spec.perigee_to_site_angle_rad = 40.0 * c::kDegToRad;
+  const CircumlunarDynamics dyn = MakeCircumlunarDynamics(spec, PropagatorOptions{});
+  try {
+    TargetCircumlunar(spec, dyn);
+    FAIL() << "latitude 60 deg targeted";
+  } catch (const UnreachableGeometry& e) {
+    const std::string what = e.what();
+    std::printf("%s\n", what.c_str());
+    EXPECT_EQ(what.find('\n'), std::string::npos);  // one line
+    EXPECT_NE(what.find("latitude 60.0 deg is not reachable: for TLI within \u00b11 day of "
+                        "1968-12-21T15:41:00"),
+              std::string::npos);
+    // The return plane lies near the Moon's orbit plane (inclined 18 to 29 deg to the equator)
+    // tilted by the flyby: a band between 10 and 40 deg.
+    EXPECT_GT(e.reachable_latitude_deg(), 10.0);
+    EXPECT_LT(e.reachable_latitude_deg(), 40.0);
+  }
 }
 
 }  // namespace

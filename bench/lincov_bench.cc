@@ -85,7 +85,7 @@ void BM_Engine(benchmark::State& state) {
   const EngineSetup setup = MakeEngineSetup(sc, Case(sc, "1b"), WUpdate::kC4);
   for (auto _ : state) {
     EngineResult r = RunLinearCovariance(setup, fta);
-    benchmark::DoNotOptimize(r.W_end);
+    benchmark::DoNotOptimize(r.W_end.matrix);
   }
   state.counters["observations"] = static_cast<double>(sc.measurements.size());
 }

@@ -80,9 +80,9 @@ EngineResult RunLinearCovariance(const EngineSetup& setup, const GuidanceLaw& la
       throw NumericalError(fmt::format("{} ({}, {}) at t = {:.4f} h: {}", EventName(e), setup.label,
                                        law.id(), e.t_h, err.what()));
     }
-    rec.W_before = W;
-    rec.W_c4_before = W4;
-    rec.P_before = P;
+    rec.W_before = {e.t, setup.frame, W};
+    rec.W_c4_before = {e.t, setup.frame, W4};
+    rec.P_before = {e.t, setup.frame, P};
     rec.commanded = CorrectionCovariance(W, P, rec.G, Matrix3d::Zero());
     rec.S = setup.mechanization_errors
                 ? models::MechanizationCovariance(rec.commanded, setup.mechanization)
@@ -100,9 +100,9 @@ EngineResult RunLinearCovariance(const EngineSetup& setup, const GuidanceLaw& la
     Matrix6d P4 = P;
     ApplyCorrection(in, setup.w_update, &W, &P);
     ApplyCorrection(in, WUpdate::kC4, &W4, &P4);
-    rec.W_after = W;
-    rec.W_c4_after = W4;
-    rec.P_after = P;
+    rec.W_after = {e.t, setup.frame, W};
+    rec.W_c4_after = {e.t, setup.frame, W4};
+    rec.P_after = {e.t, setup.frame, P};
     Check(W, where(e, "W"), &out.psd_warnings);
     Check(W4, where(e, "W (C4)"), &out.psd_warnings);
     Check(P, where(e, "P"), &out.psd_warnings);
@@ -118,9 +118,9 @@ EngineResult RunLinearCovariance(const EngineSetup& setup, const GuidanceLaw& la
   PropagateCovariance(phi, &W);
   PropagateCovariance(phi, &W4);
   PropagateCovariance(phi, &P);
-  out.W_end = W;
-  out.W_c4_end = W4;
-  out.P_end = P;
+  out.W_end = {setup.t_end, setup.frame, W};
+  out.W_c4_end = {setup.t_end, setup.frame, W4};
+  out.P_end = {setup.t_end, setup.frame, P};
   out.history.push_back(Snapshot(setup.t_end, hours(setup.t_end), "end", obs, W4, P));
   return out;
 }

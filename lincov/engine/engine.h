@@ -7,9 +7,10 @@
 #include <string>
 #include <vector>
 
-#include "lincov/engine/guidance_law.h"
 #include "lincov/engine/covariance_events.h"  // WUpdate
+#include "lincov/engine/guidance_law.h"
 #include "lincov/engine/schedule.h"
+#include "lincov/engine/state_covariance.h"
 #include "models/mechanization.h"
 #include "models/observation.h"
 #include "transition/stm_table.h"
@@ -30,6 +31,8 @@ struct EngineSetup {
   Matrix3d S_M{Matrix3d::Zero()};  ///< measurement of the correction, km^2/s^2
   WUpdate w_update{WUpdate::kC4};  ///< W after a correction: (C4) or (C5)
   std::string label;               ///< e.g. "case 1b FLS", for messages
+  /// Frame of the states and of every covariance the run returns (the lunar return: GCRS).
+  CovarianceFrame frame{CovarianceFrame::kGcrs};
 };
 
 /// One velocity correction.
@@ -44,12 +47,13 @@ struct CorrectionRecord {
   double rms_kms{0.0};                   ///< sqrt(tr C)
   /// Seed's (C16) term G_n Phi S_{n-1} Phi^T G_n^T; nullopt for the first correction.
   std::optional<Matrix3d> previous_term;
-  Matrix6d W_before{Matrix6d::Zero()};  ///< the W the law's statistics use (C4 or C5 recursion)
-  Matrix6d P_before{Matrix6d::Zero()};
-  Matrix6d W_c4_before{Matrix6d::Zero()};  ///< (C4) recursion: the true dispersion
-  Matrix6d W_after{Matrix6d::Zero()};
-  Matrix6d W_c4_after{Matrix6d::Zero()};
-  Matrix6d P_after{Matrix6d::Zero()};
+  // Covariances at the correction's epoch t, in the setup's frame.
+  StateCovariance W_before;           ///< the W the law's statistics use (C4 or C5 recursion)
+  StateCovariance P_before;           ///< estimation errors just before the correction
+  StateCovariance W_c4_before;        ///< (C4) recursion: the true dispersion
+  StateCovariance W_after;            ///< the law's recursion just after
+  StateCovariance W_c4_after;         ///< (C4) just after
+  StateCovariance P_after;            ///< estimation errors just after
   std::optional<Matrix46d> psi_star;  ///< laws that adjust arrival parameters
   std::optional<Matrix4d> zeta_cov;   ///< (C13): psi* W psi*^T, W just before
 };
@@ -69,10 +73,10 @@ struct HistoryRecord {
 struct EngineResult {
   std::vector<CorrectionRecord> corrections;
   std::vector<HistoryRecord> history;
-  std::vector<Matrix63d> kalman_gains;  ///< by observation number - 1
-  Matrix6d W_end{Matrix6d::Zero()};     ///< at t_end, the law's recursion
-  Matrix6d W_c4_end{Matrix6d::Zero()};  ///< at t_end, (C4)
-  Matrix6d P_end{Matrix6d::Zero()};
+  std::vector<Matrix63d> kalman_gains;    ///< by observation number - 1
+  StateCovariance W_end;                  ///< at t_end, the law's recursion
+  StateCovariance W_c4_end;               ///< at t_end, (C4)
+  StateCovariance P_end;                  ///< at t_end
   Matrix4d zeta_total{Matrix4d::Zero()};  ///< sum of zeta_cov over corrections
   int psd_warnings{0};  ///< events after which W or P had min eig < -1e-12 max (release builds)
 };

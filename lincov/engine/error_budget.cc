@@ -67,8 +67,8 @@ BudgetSource Run(const EngineSetup& setup, const EngineResult& run, const Source
   }
   const Matrix12d f = BlockDiag(table.Phi(setup.t_end, t));
   sigma = f * sigma * f.transpose();
-  out.W_end = sigma.topLeftCorner<6, 6>();
-  out.P_end = sigma.bottomRightCorner<6, 6>();
+  out.W_end = {setup.t_end, setup.frame, sigma.topLeftCorner<6, 6>()};
+  out.P_end = {setup.t_end, setup.frame, sigma.bottomRightCorner<6, 6>()};
   *cross_end += sigma.topRightCorner<6, 6>();
   return out;
 }

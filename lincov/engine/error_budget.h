@@ -19,10 +19,10 @@
 namespace lincov {
 
 struct BudgetSource {
-  std::string name;                  ///< "injection", "observations", "S_1" ... "S_n", "S_M"
-  std::vector<Matrix3d> C;           ///< share in C_n, by correction, km^2/s^2
-  Matrix6d W_end{Matrix6d::Zero()};  ///< share in W at t_end
-  Matrix6d P_end{Matrix6d::Zero()};  ///< share in P at t_end
+  std::string name;         ///< "injection", "observations", "S_1" ... "S_n", "S_M"
+  std::vector<Matrix3d> C;  ///< share in C_n, by correction, km^2/s^2
+  StateCovariance W_end;    ///< share in W at t_end, in the setup's frame
+  StateCovariance P_end;    ///< share in P at t_end
 };
 
 struct ErrorBudget {

@@ -22,7 +22,8 @@
 //
 // Example:
 //   const double t3 = engine.corrections.back().t;
-//   const EntryStatistics s = RunEntryMonteCarlo(scenario, t3, engine.corrections.back().W_after,
+//   const Matrix6d& w3 = engine.corrections.back().W_after.matrix;
+//   const EntryStatistics s = RunEntryMonteCarlo(scenario, t3, w3,
 //                                                 1000, 1965, /*threads=*/2, /*progress=*/true);
 //   // s.crossrange_km.rms (Table V), s.crossrange_km.ci95_lo/hi, s.crossrange_km.linear
 #include <cstdint>

@@ -541,10 +541,10 @@ Figure HistoryFigure(const LunarReturnResults& r, const std::string& case_id, bo
         const CorrectionRecord& c_rec = law->engine.corrections[k++];
         e.x.push_back(c_rec.t_h);
         d.x.push_back(c_rec.t_h);
-        e.y.push_back(scale *
-                      (velocity ? VelocityRms(c_rec.P_before) : PositionRms(c_rec.P_before)));
-        d.y.push_back(scale *
-                      (velocity ? VelocityRms(c_rec.W_c4_before) : PositionRms(c_rec.W_c4_before)));
+        e.y.push_back(scale * (velocity ? VelocityRms(c_rec.P_before.matrix)
+                                        : PositionRms(c_rec.P_before.matrix)));
+        d.y.push_back(scale * (velocity ? VelocityRms(c_rec.W_c4_before.matrix)
+                                        : PositionRms(c_rec.W_c4_before.matrix)));
       }
       e.x.push_back(h.t_h);
       d.x.push_back(h.t_h);

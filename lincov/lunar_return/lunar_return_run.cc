@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "lincov/lunar_return/entry_phase.h"
 #include "lincov/engine/error_budget.h"
+#include "lincov/lunar_return/entry_phase.h"
 #include "lincov/sampling/parallel_for.h"
 #include "models/constants.h"
 
@@ -60,9 +60,9 @@ LawResult Summarize(const LunarReturnScenario& sc, const GuidanceLaw& law, const
     // amplifies the round-off of W1 (measured: 11.8 km instead of 3.9 km in case 1b, against
     // 4.0 km from the whole-flight Monte Carlo). In exact arithmetic the two are the same.
     const CorrectionRecord& last = r.engine.corrections.back();
-    Matrix6d w2 = last.P_before;
+    Matrix6d w2 = last.P_before.matrix;
     w2.bottomRightCorner<3, 3>() += last.S;
-    const Matrix6d w1 = last.W_c4_after - w2;
+    const Matrix6d w1 = last.W_c4_after.matrix - w2;
     const Matrix4d zw = (*last.psi_star) * w1 * last.psi_star->transpose();
     r.entry_range_adjustment_from_w_rms_km = c::kRadiusEarth * std::sqrt(std::max(zw(0, 0), 0.0));
     r.landing_time_adjustment_from_w_rms_s = std::sqrt(std::max(zw(2, 2), 0.0));
@@ -71,7 +71,8 @@ LawResult Summarize(const LunarReturnScenario& sc, const GuidanceLaw& law, const
     // n + 1 (the whole-flight Monte Carlo shows (C13) 20-24 % high; this sum within 4 %).
     Matrix4d z_hat = Matrix4d::Zero();
     for (const CorrectionRecord& cr : r.engine.corrections) {
-      z_hat += (*cr.psi_star) * (cr.W_before - cr.P_before) * cr.psi_star->transpose();
+      z_hat +=
+          (*cr.psi_star) * (cr.W_before.matrix - cr.P_before.matrix) * cr.psi_star->transpose();
     }
     r.entry_range_adjustment_estimate_rms_km =
         c::kRadiusEarth * std::sqrt(std::max(z_hat(0, 0), 0.0));
@@ -82,14 +83,14 @@ LawResult Summarize(const LunarReturnScenario& sc, const GuidanceLaw& law, const
   if (!r.engine.corrections.empty()) {
     const CorrectionRecord& last = r.engine.corrections.back();
     const EntryConfig& ec = sc.config.entry;
-    r.entry =
-        MakeEntryTables(RunEntryMonteCarlo(sc, last.t, last.W_after, ec.samples, ec.seed, 1, false),
-                        r.entry_range_adjustment_rms_km, r.landing_time_adjustment_rms_s);
+    r.entry = MakeEntryTables(
+        RunEntryMonteCarlo(sc, last.t, last.W_after.matrix, ec.samples, ec.seed, 1, false),
+        r.entry_range_adjustment_rms_km, r.landing_time_adjustment_rms_s);
     if (law.id() == "fls") {
       // The full (C4) W contains the accepted part W1 that the adjustments describe, so its
       // deviations are already totals: no adjustment is added (it would be counted twice).
       r.entry_c4 = MakeEntryTables(
-          RunEntryMonteCarlo(sc, last.t, last.W_c4_after, ec.samples, ec.seed, 1, false),
+          RunEntryMonteCarlo(sc, last.t, last.W_c4_after.matrix, ec.samples, ec.seed, 1, false),
           std::nullopt, std::nullopt);
     }
   }

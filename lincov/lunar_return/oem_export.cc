@@ -1,12 +1,18 @@
 #include "lincov/lunar_return/oem_export.h"
 
 #include <algorithm>
+#include <utility>
 
 #include "models/time_scales.h"
 
 namespace lincov {
 namespace {
 constexpr int kEpochDecimals = 6;  // microseconds
+}
+
+reports::OemCovariance OemCovarianceBlock(const StateCovariance& covariance, std::string comment) {
+  return {OemEpoch(covariance.epoch_tdb_s), std::string(CcsdsRefFrame(covariance.frame)),
+          reports::PackLowerTriangle(covariance.matrix), std::move(comment)};
 }
 
 std::string OemEpoch(double t_tdb) { return models::TdbSecondsToIso(t_tdb, "TDB", kEpochDecimals); }
@@ -46,12 +52,10 @@ reports::Oem ReferenceOem(const LunarReturnScenario& s, const OemOptions& option
   if (options.covariances != nullptr) {
     for (const CorrectionRecord& c : options.covariances->corrections) {
       const std::string when = "correction " + std::to_string(c.number);
-      seg.covariances.push_back(
-          {OemEpoch(c.t), "EME2000", reports::PackLowerTriangle(c.W_c4_after),
-           "W (dispersions, (C4)) after " + when + ", " + options.covariance_label});
-      seg.covariances.push_back(
-          {OemEpoch(c.t), "EME2000", reports::PackLowerTriangle(c.P_after),
-           "P (estimation errors) after " + when + ", " + options.covariance_label});
+      seg.covariances.push_back(OemCovarianceBlock(
+          c.W_c4_after, "W (dispersions, (C4)) after " + when + ", " + options.covariance_label));
+      seg.covariances.push_back(OemCovarianceBlock(
+          c.P_after, "P (estimation errors) after " + when + ", " + options.covariance_label));
     }
   }
   oem.segments.push_back(seg);

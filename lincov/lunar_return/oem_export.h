@@ -6,6 +6,7 @@
 #include <string>
 
 #include "lincov/engine/engine.h"
+#include "lincov/engine/state_covariance.h"
 #include "lincov/lunar_return/lunar_return.h"
 #include "reports/oem.h"
 
@@ -19,6 +20,10 @@ struct OemOptions {
 };
 
 reports::Oem ReferenceOem(const LunarReturnScenario& scenario, const OemOptions& options);
+
+/// The OEM covariance block of `covariance`: its epoch as OemEpoch text, COV_REF_FRAME its
+/// frame's CCSDS name, the lower triangle of its matrix (km^2, km^2/s, km^2/s^2), `comment`.
+reports::OemCovariance OemCovarianceBlock(const StateCovariance& covariance, std::string comment);
 
 /// TDB seconds past J2000 as an OEM epoch in TDB with microseconds.
 std::string OemEpoch(double t_tdb);

@@ -50,7 +50,7 @@ TEST(Engine, HistoryIsConsistent) {
   EXPECT_EQ(r.kalman_gains.size(), 34u);
   for (const CorrectionRecord& c : r.corrections) {
     EXPECT_TRUE(CompareMatrices(
-        c.P_after - c.P_before,
+        c.P_after.matrix - c.P_before.matrix,
         [&] {
           Matrix6d m = Matrix6d::Zero();
           m.bottomRightCorner<3, 3>() = s.S_M;
@@ -59,6 +59,31 @@ TEST(Engine, HistoryIsConsistent) {
         1e-20));
     EXPECT_NEAR(c.rms_kms * c.rms_kms, c.C.trace(), 1e-18);
   }
+}
+
+// Issue 13 item 5: every covariance carries its own epoch and frame. Each correction's six
+// matrices are at the correction's t (not the next event's, not t_start); the end matrices at
+// t_end; all in the setup's frame. Fails if engine.cc stamps the wrong time or drops the frame.
+TEST(Engine, CovariancesCarryTheirEpochAndFrame) {
+  const LunarReturnScenario& s = ShippedScenario();
+  const FixedTimeOfArrival fta(*s.table, s.t_perigee());
+  EngineSetup setup = MakeEngineSetup(s, s.config.cases[3], WUpdate::kC5);
+  setup.frame = CovarianceFrame::kMoonInertial;  // not the default: the frame must be copied
+  const EngineResult r = RunLinearCovariance(setup, fta);
+  ASSERT_FALSE(r.corrections.empty());
+  for (const CorrectionRecord& c : r.corrections) {
+    for (const StateCovariance* m :
+         {&c.W_before, &c.P_before, &c.W_c4_before, &c.W_after, &c.W_c4_after, &c.P_after}) {
+      EXPECT_EQ(m->epoch_tdb_s, c.t) << c.number;
+      EXPECT_EQ(m->frame, CovarianceFrame::kMoonInertial) << c.number;
+    }
+  }
+  for (const StateCovariance* m : {&r.W_end, &r.W_c4_end, &r.P_end}) {
+    EXPECT_EQ(m->epoch_tdb_s, setup.t_end);
+    EXPECT_EQ(m->frame, CovarianceFrame::kMoonInertial);
+  }
+  EXPECT_EQ(CcsdsRefFrame(CovarianceFrame::kGcrs), "EME2000");
+  EXPECT_EQ(CcsdsRefFrame(CovarianceFrame::kMarsInertial), "MCI");  // 502.0 annex A
 }
 
 // A correction scheduled at perigee: Phi2 of Phi(t_p, t) is zero, the FTA law is undefined:

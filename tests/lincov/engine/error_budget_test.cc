@@ -34,11 +34,11 @@ TEST(ErrorBudget, SharesAddUpToTheTotal) {
       }
       Matrix6d w = Matrix6d::Zero(), p = Matrix6d::Zero();
       for (const auto& src : b.sources) {
-        w += src.W_end;
-        p += src.P_end;
+        w += src.W_end.matrix;
+        p += src.P_end.matrix;
       }
-      EXPECT_TRUE(CompareMatrices(w, b.total.W_end, 1e-10, Tolerance::kRelative)) << cs.id;
-      EXPECT_TRUE(CompareMatrices(p, b.total.P_end, 1e-10, Tolerance::kRelative)) << cs.id;
+      EXPECT_TRUE(CompareMatrices(w, b.total.W_end.matrix, 1e-10, Tolerance::kRelative)) << cs.id;
+      EXPECT_TRUE(CompareMatrices(p, b.total.P_end.matrix, 1e-10, Tolerance::kRelative)) << cs.id;
     }
   }
 }
@@ -70,9 +70,11 @@ TEST(ErrorBudget, JointPropagationReproducesTheEngine) {
         EXPECT_TRUE(CompareMatrices(b.total.C[n], run.corrections[n].C, 1e-8, Tolerance::kRelative))
             << id << " " << law->id() << " correction " << n + 1;
       }
-      EXPECT_TRUE(CompareMatrices(b.total.W_end, run.W_c4_end, 1e-4, Tolerance::kRelative));
-      EXPECT_TRUE(CompareMatrices(b.total.P_end, run.P_end, 1e-4, Tolerance::kRelative));
-      EXPECT_TRUE(CompareMatrices(b.cross_end, run.P_end, 1e-4, Tolerance::kRelative));
+      EXPECT_TRUE(
+          CompareMatrices(b.total.W_end.matrix, run.W_c4_end.matrix, 1e-4, Tolerance::kRelative));
+      EXPECT_TRUE(
+          CompareMatrices(b.total.P_end.matrix, run.P_end.matrix, 1e-4, Tolerance::kRelative));
+      EXPECT_TRUE(CompareMatrices(b.cross_end, run.P_end.matrix, 1e-4, Tolerance::kRelative));
     }
   }
 }

@@ -283,9 +283,12 @@ TEST_F(EntryPhaseTest, MonteCarloAgreesWithLinearAtUnitKSigma) {
 
 TEST_F(EntryPhaseTest, SameSeedGivesIdenticalNumbersForOneAndTwoThreads) {
   const CorrectionRecord& last = Case("1b").fls.engine.corrections.back();
-  const EntryStatistics a = RunEntryMonteCarlo(sc(), last.t, last.W_c4_after, 301, 1965, 1, false);
-  const EntryStatistics b = RunEntryMonteCarlo(sc(), last.t, last.W_c4_after, 301, 1965, 2, false);
-  const EntryStatistics c3 = RunEntryMonteCarlo(sc(), last.t, last.W_c4_after, 301, 1965, 3, true);
+  const EntryStatistics a =
+      RunEntryMonteCarlo(sc(), last.t, last.W_c4_after.matrix, 301, 1965, 1, false);
+  const EntryStatistics b =
+      RunEntryMonteCarlo(sc(), last.t, last.W_c4_after.matrix, 301, 1965, 2, false);
+  const EntryStatistics c3 =
+      RunEntryMonteCarlo(sc(), last.t, last.W_c4_after.matrix, 301, 1965, 3, true);
   for (const EntryStatistics* o : {&b, &c3}) {
     const EntryStatistic* qa[4] = {&a.perigee_altitude_km, &a.crossrange_km,
                                    &a.entry_range_deviation_km, &a.landing_time_deviation_s};
@@ -302,7 +305,8 @@ TEST_F(EntryPhaseTest, SameSeedGivesIdenticalNumbersForOneAndTwoThreads) {
     EXPECT_EQ(a.failed, o->failed);
   }
   // A different seed gives different numbers (the seed is used).
-  const EntryStatistics d = RunEntryMonteCarlo(sc(), last.t, last.W_c4_after, 301, 1966, 1, false);
+  const EntryStatistics d =
+      RunEntryMonteCarlo(sc(), last.t, last.W_c4_after.matrix, 301, 1966, 1, false);
   EXPECT_NE(a.crossrange_km.rms, d.crossrange_km.rms);
   // The whole run: cases in parallel or not, same entry statistics.
   const LunarReturnResults one = RunLunarReturn(sc(), 1);
@@ -360,9 +364,9 @@ Eigen::Matrix<double, 5, 6> FullDynamicsJacobian(const LunarReturnScenario& sc, 
 /// W1 of (C4): the part of W just after a correction that the guidance accepts, A (W - P) A^T
 /// = W_C4 - (P_o + B S B^T), from the engine's records.
 Matrix6d AcceptedPart(const CorrectionRecord& last) {
-  Matrix6d w2 = last.P_before;
+  Matrix6d w2 = last.P_before.matrix;
   w2.bottomRightCorner<3, 3>() += last.S;
-  return last.W_c4_after - w2;
+  return last.W_c4_after.matrix - w2;
 }
 
 // Rows of the ratio (J W1 J^T)_kk / (J W J^T)_kk, W = the full (C4) W after the final correction.
@@ -370,7 +374,7 @@ Eigen::Matrix<double, 5, 1> AcceptedShare(const Eigen::Matrix<double, 5, 6>& j,
                                           const CorrectionRecord& last) {
   const Matrix6d w1 = AcceptedPart(last);
   return (j * w1 * j.transpose()).diagonal().array() /
-         (j * last.W_c4_after * j.transpose()).diagonal().array();
+         (j * last.W_c4_after.matrix * j.transpose()).diagonal().array();
 }
 
 // FLS accepts only deviations that still reach the site at perigee radius R_p (x = psi dzeta at
@@ -407,7 +411,7 @@ TEST_F(EntryPhaseTest, AcceptedPartAddsNoCrossrangeUnderFlsButDoesUnderFta) {
     const Matrix46d j2 = cr.fls.entry.statistics.J;
     const Matrix6d w1 = AcceptedPart(fls);
     const double share2 =
-        (j2 * w1 * j2.transpose())(1, 1) / (j2 * fls.W_c4_after * j2.transpose())(1, 1);
+        (j2 * w1 * j2.transpose())(1, 1) / (j2 * fls.W_c4_after.matrix * j2.transpose())(1, 1);
     EXPECT_LE(share2, 1e-3) << cr.config.id;
   }
 }

@@ -21,8 +21,8 @@ void ExpectFiniteAndPsd(const EngineResult& r, const std::string& what) {
   EXPECT_EQ(r.psd_warnings, 0) << what;
   for (const CorrectionRecord& c : r.corrections) {
     EXPECT_TRUE(std::isfinite(c.rms_kms)) << what;
-    const PsdReport w = CheckCovariance(c.W_c4_after);
-    const PsdReport p = CheckCovariance(c.P_after);
+    const PsdReport w = CheckCovariance(c.W_c4_after.matrix);
+    const PsdReport p = CheckCovariance(c.P_after.matrix);
     EXPECT_TRUE(w.finite && p.finite) << what;
     EXPECT_GE(w.min_eigenvalue, -kPsdRelativeTolerance * w.max_eigenvalue) << what;
     EXPECT_GE(p.min_eigenvalue, -kPsdRelativeTolerance * p.max_eigenvalue) << what;

@@ -58,7 +58,7 @@ TEST(OemExport, CovarianceBlocksRoundTrip) {
   const auto& covs = oem.segments[0].covariances;
   ASSERT_EQ(covs.size(), 2 * run.corrections.size());
   const Matrix6d w = reports::UnpackLowerTriangle(covs[0].lower);
-  EXPECT_TRUE(CompareMatrices(w, run.corrections[0].W_c4_after, 0.0));  // exact round trip
+  EXPECT_TRUE(CompareMatrices(w, run.corrections[0].W_c4_after.matrix, 0.0));  // exact round trip
   EXPECT_NE(covs[1].comment.find("P (estimation errors)"), std::string::npos);
 }
 

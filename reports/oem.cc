@@ -2,8 +2,11 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdlib>
+#include <ctime>
 #include <regex>
 #include <stdexcept>
 #include <string_view>
@@ -25,14 +28,44 @@ constexpr std::size_t kMaxLineLength = 254;  // 502.0 7.3.2: at most 254 charact
 // ---------------------------------------------------------------------------------------
 // Numbers
 
-// Shortest scientific representation that reads back to the same double, with at least one
-// digit after the decimal point ("1e-05" -> "1.0e-05", 502.0 7.5.7 b).
+constexpr int kMaxSignificantDigits = 16;  // 502.0-B-2 6.5.5 b, B-3 7.5.7 b
+
+// Number of mantissa digits of a std::to_chars scientific text ("-1.25e+03" -> 3).
+int MantissaDigits(const std::string& text) {
+  int digits = 0;
+  for (char c : text) {
+    if (c == 'e') break;
+    if (c >= '0' && c <= '9') ++digits;
+  }
+  return digits;
+}
+
+// The shortest scientific text that reads back to the same double when that needs at most 16
+// significant digits; otherwise the value rounded to 16 (the few doubles that need 17), trailing
+// zeros of the mantissa dropped. At least one digit after the point ("1e-05" -> "1.0e-05",
+// 502.0 7.5.7 b).
 std::string OemNumber(double value) {
   char buffer[64];
-  const auto result =
+  auto result =
       std::to_chars(buffer, buffer + sizeof(buffer), value, std::chars_format::scientific);
   if (result.ec != std::errc()) throw std::logic_error("OEM: std::to_chars failed");
   std::string text(buffer, result.ptr);
+  if (MantissaDigits(text) > kMaxSignificantDigits) {
+    result = std::to_chars(buffer, buffer + sizeof(buffer), value, std::chars_format::scientific,
+                           kMaxSignificantDigits - 1);
+    if (result.ec != std::errc()) throw std::logic_error("OEM: std::to_chars failed");
+    text.assign(buffer, result.ptr);
+    std::size_t e = text.find('e');
+    std::size_t last = e;
+    while (text[last - 1] == '0' && text[last - 2] != '.') --last;
+    text.erase(last, e - last);
+    // Rounding up the largest doubles (1.7976931348623157e+308) would overflow: truncate them.
+    double back = 0.0;
+    const auto parsed = std::from_chars(text.data(), text.data() + text.size(), back);
+    if (parsed.ec == std::errc::result_out_of_range || !std::isfinite(back)) {
+      --text[text.find('e') - 1];  // that digit is at least 1 (it was rounded up)
+    }
+  }
   if (text.find('.') == std::string::npos) text.insert(text.find('e'), ".0");
   return text;
 }
@@ -156,7 +189,13 @@ void WriteState(Writer& w, const OemEpochState& s, std::size_t index) {
 
 void WriteCovariance(Writer& w, const OemCovariance& c, std::size_t index) {
   const std::string what = fmt::format("covariance {}", index + 1);
-  w.Comment(c.comment);
+  if (index > 0 && !c.comment.empty()) {
+    w.Fail(
+        fmt::format("{} has a comment: 502.0 7.8.9 allows COMMENT lines only right after "
+                    "COVARIANCE_START (give the section's description to covariance 1)",
+                    what));
+  }
+  if (!c.comment.empty()) w.Comment(c.comment);
   w.EpochKeyword("EPOCH", c.epoch);
   w.OptionalKeyword("COV_REF_FRAME", c.ref_frame);
   std::size_t k = 0;
@@ -170,6 +209,26 @@ void WriteCovariance(Writer& w, const OemCovariance& c, std::size_t index) {
     }
     w.Line(line);
   }
+}
+
+// True if epoch `b` is later than `a`, both 502.0 epochs in one time system. Epochs of the same
+// calendar form (both YYYY-MM-DD or both YYYY-DDD) compare as text once the fraction is padded;
+// different forms are not compared (accepted).
+bool EpochIncreases(const std::string& a, const std::string& b) {
+  const bool a_month = a.size() > 7 && a[7] == '-';
+  const bool b_month = b.size() > 7 && b[7] == '-';
+  if (a_month != b_month) return true;
+  const auto strip_zone = [](std::string t) {
+    if (!t.empty() && t.back() == 'Z') t.pop_back();
+    if (t.find('.') == std::string::npos) t += '.';
+    return t;
+  };
+  std::string x = strip_zone(a);
+  std::string y = strip_zone(b);
+  const std::size_t width = std::max(x.size(), y.size());
+  x.resize(width, '0');
+  y.resize(width, '0');
+  return x < y;
 }
 
 void WriteSegment(Writer& w, const OemSegment& s, std::size_t index,
@@ -210,6 +269,12 @@ void WriteSegment(Writer& w, const OemSegment& s, std::size_t index,
     w.Blank();
     w.Line("COVARIANCE_START");
     for (std::size_t i = 0; i < s.covariances.size(); ++i) {
+      if (i > 0 && !EpochIncreases(s.covariances[i - 1].epoch, s.covariances[i].epoch)) {
+        w.Fail(
+            fmt::format("covariance {} EPOCH {} does not follow covariance {}'s {} (502.0 "
+                        "5.2.5: epochs increase within a covariance section)",
+                        i + 1, s.covariances[i].epoch, i, s.covariances[i - 1].epoch));
+      }
       WriteCovariance(w, s.covariances[i], i);
     }
     w.Line("COVARIANCE_STOP");
@@ -245,6 +310,27 @@ std::string WriteOemKvn(const Oem& oem) {
     WriteSegment(w, oem.segments[i], i, oem.segments.front().time_system);
   }
   return w.Take();
+}
+
+std::string OemCreationDate() {
+  std::time_t now = std::time(nullptr);
+  if (const char* env = std::getenv("SOURCE_DATE_EPOCH"); env != nullptr && *env != '\0') {
+    long long seconds = 0;
+    const char* end = env + std::string_view(env).size();
+    const auto result = std::from_chars(env, end, seconds);
+    if (result.ec != std::errc() || result.ptr != end || seconds < 0) {
+      throw std::invalid_argument(fmt::format(
+          "SOURCE_DATE_EPOCH: expected a non-negative integer (seconds since 1970), found '{}'",
+          env));
+    }
+    now = static_cast<std::time_t>(seconds);
+  }
+  std::tm utc{};
+  if (gmtime_r(&now, &utc) == nullptr) {
+    throw std::invalid_argument("OEM creation date: the time is out of the calendar's range");
+  }
+  return fmt::format("{:04d}-{:02d}-{:02d}T{:02d}:{:02d}:{:02d}", utc.tm_year + 1900,
+                     utc.tm_mon + 1, utc.tm_mday, utc.tm_hour, utc.tm_min, utc.tm_sec);
 }
 
 std::array<double, 21> PackLowerTriangle(const Eigen::Matrix<double, 6, 6>& covariance) {

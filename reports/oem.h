@@ -40,17 +40,22 @@
 //   COVARIANCE_STOP
 //
 // Numbers are written in the shortest scientific form that reads back to the same double
-// (std::to_chars, e.g. "2.789619e+03", "-1.0e-05"), so write -> parse is bitwise exact.
-// CCSDS 502.0-B-2 asks for at most 16 mantissa digits; a double needs up to 17 to round-trip,
-// and those few values are written with 17 (readers parse them with ordinary strtod-like
-// routines). Output is byte-deterministic: nothing comes from the clock or the locale.
+// (std::to_chars, e.g. "2.789619e+03", "-1.0e-05") when that form has at most the 16 mantissa
+// digits CCSDS 502.0-B-2 6.5.5(b) / B-3 7.5.7(b) allow; the doubles that need 17 are rounded
+// to 16 (truncated near the largest double, where rounding up would overflow). Round-trip safe
+// enough: 16 digits keep a value to half a unit in its 16th digit, at most 5e-16 relative, 2e-10 km
+// (0.2 micrometre) of a 4e5 km Earth-Moon distance and 6e-15 km/s of 11 km/s, far below the
+// integrator's tolerance and the microsecond epochs (1e-5 km); write -> parse is bitwise exact for
+// every value of 16 digits or fewer. Output is byte-deterministic: nothing comes from the clock or
+// the locale (the caller sets CREATION_DATE, e.g. from OemCreationDate()).
 //
 // Comments: a '\n' in any comment text starts another COMMENT line; the parser returns each
 // COMMENT line as one element (for OemCovariance::comment, the lines joined by '\n'). The
-// reader drops leading and trailing blanks of a comment, so the writer refuses them. Per-matrix
-// comments are written right before the matrix's EPOCH line (the first one right after
-// COVARIANCE_START, where 502.0 places covariance comments); Orekit reads them as comments of that
-// matrix.
+// reader drops leading and trailing blanks of a comment, so the writer refuses them. 502.0
+// (B-2 6.7.8, B-3 7.8.9) allows covariance comments only right after COVARIANCE_START: only the
+// first matrix of a section may have a comment (it describes the whole section), the writer
+// refuses one on any other. A section holds one kind of matrix (W or P: separate segments or
+// files), its epochs strictly increasing (the writer refuses others).
 //
 // Example:
 //   Oem oem;
@@ -88,7 +93,9 @@ struct OemCovariance {
   /// Lower triangle row by row: C11; C21 C22; C31 C32 C33; ...; C61 ... C66 (502.0 5.2.5.4).
   /// Units km² (position-position), km²/s (position-velocity), km²/s² (velocity-velocity).
   std::array<double, 21> lower;
-  std::string comment;  ///< COMMENT lines before the matrix's EPOCH, '\n'-separated; may be empty
+  /// COMMENT lines before the matrix's EPOCH, '\n'-separated; may be empty. Only the first
+  /// matrix of a section may have one (right after COVARIANCE_START): the section's description.
+  std::string comment;
 };
 
 /// One metadata block with its ephemeris data and optional covariance section.
@@ -102,7 +109,7 @@ struct OemSegment {
   std::string stop_time;              ///< STOP_TIME, end of that span
   std::vector<std::string> comments;  ///< COMMENT lines at the start of the metadata block
   std::vector<OemEpochState> states;  ///< ephemeris data lines, in time order; at least one
-  std::vector<OemCovariance> covariances;  ///< matrices in non-decreasing EPOCH; may be empty
+  std::vector<OemCovariance> covariances;  ///< matrices in increasing EPOCH; may be empty
   // Optional metadata (omitted from the output when empty).
   std::string ref_frame_epoch{};              ///< REF_FRAME_EPOCH
   std::string useable_start_time{};           ///< USEABLE_START_TIME
@@ -135,8 +142,16 @@ struct Oem {
 /// outside comments) or leading/trailing blanks, a number is not finite, a segment has no
 /// states, INTERPOLATION is given without INTERPOLATION_DEGREE, the segments' TIME_SYSTEMs
 /// differ (502.0 5.2.4.5), or a line would be longer than the 254 characters 502.0 allows.
-/// The time order of states and covariances is the caller's responsibility (not checked).
+/// Also refused: a comment on a covariance other than a section's first (502.0 7.8.9) and a
+/// covariance EPOCH not after the previous one (compared as text when both have the same
+/// calendar form). The time order of states is the caller's responsibility (not checked).
 std::string WriteOemKvn(const Oem& oem);
+
+/// The CREATION_DATE of a message made now: the UTC time "YYYY-MM-DDThh:mm:ss" of
+/// SOURCE_DATE_EPOCH (seconds since 1970-01-01 UTC) when that environment variable is set, so that
+/// reports stay reproducible (tests set it), else of the system clock. Throws
+/// std::invalid_argument naming SOURCE_DATE_EPOCH if it is not a non-negative integer.
+std::string OemCreationDate();
 
 /// True if `epoch` has a 502.0 time format (7.5.10):
 /// "YYYY-MM-DDThh:mm:ss[.d...][Z]" or "YYYY-DDDThh:mm:ss[.d...][Z]", fields in range

@@ -329,9 +329,11 @@ CLI::App* AddRunCommand(CLI::App& app, Options& o) {
                   "and --seed apply to both")
       ->check(CLI::ExistingFile);
   cmd->add_option("--oem", o.oem,
-                  "Lunar return: also write the reference with the W and P covariances after "
-                  "each correction of one case and law as a CCSDS OEM 2.0 (KVN) file (km^2, "
-                  "km^2/s, km^2/s^2)");
+                  "Lunar return: also write the reference as CCSDS OEM 2.0 (KVN) files with the "
+                  "covariances after each correction of one case and law (km^2, km^2/s, "
+                  "km^2/s^2): W (dispersions) in FILE, P (estimation errors) in its sibling "
+                  "STEM_P.EXT (e.g. ref.oem, ref_P.oem); CREATION_DATE from SOURCE_DATE_EPOCH "
+                  "when set");
   cmd->add_option("--oem-case", o.oem_case, "Case of the --oem covariances")->default_val("1b");
   cmd->add_option("--oem-law", o.oem_law, "Guidance law of the --oem covariances: fta or fls")
       ->default_val("fls")

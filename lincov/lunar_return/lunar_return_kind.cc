@@ -65,7 +65,11 @@ class LunarReturnOutput : public ScenarioOutput {
     opt.step_s = oem.step_s;
     opt.covariances = oem.law == "fta" ? &chosen->fta.engine : &chosen->fls.engine;
     opt.covariance_label = fmt::format("case {} {}", oem.case_id, oem.law);
-    return {{oem.path, reports::WriteOemKvn(ReferenceOem(scenario_, opt))}};
+    opt.creation_date = reports::OemCreationDate();  // one date for both files
+    const std::string w = reports::WriteOemKvn(ReferenceOem(scenario_, opt));
+    opt.covariance_kind = OemCovarianceKind::kEstimation;
+    const std::string p = reports::WriteOemKvn(ReferenceOem(scenario_, opt));
+    return {{oem.path, w}, {EstimationOemPath(oem.path), p}};
   }
 
  private:

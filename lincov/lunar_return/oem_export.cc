@@ -1,6 +1,9 @@
 #include "lincov/lunar_return/oem_export.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
+#include <filesystem>
 #include <utility>
 
 #include "models/time_scales.h"
@@ -17,10 +20,34 @@ reports::OemCovariance OemCovarianceBlock(const StateCovariance& covariance, std
 
 std::string OemEpoch(double t_tdb) { return models::TdbSecondsToIso(t_tdb, "TDB", kEpochDecimals); }
 
+namespace {
+
+// The covariance section of one kind (W or P) after each correction, its description (kind,
+// case, law, which correction each matrix follows) in the first matrix's comment, right after
+// COVARIANCE_START (502.0 7.8.9).
+void AddCovariances(const OemOptions& options, reports::OemSegment* seg) {
+  const bool w = options.covariance_kind == OemCovarianceKind::kDispersions;
+  std::string description =
+      std::string(w ? "W (dispersions of the actual trajectory, (C4) recursion)"
+                    : "P (estimation errors of the onboard filter)") +
+      ", " + options.covariance_label + ", km**2 km**2/s km**2/s**2";
+  for (const CorrectionRecord& c : options.covariances->corrections) {
+    description += fmt::format("\nmatrix {}: just after correction {} ({:.4f} h after TEI)",
+                               c.number, c.number, c.t_h);
+  }
+  for (const CorrectionRecord& c : options.covariances->corrections) {
+    seg->covariances.push_back(OemCovarianceBlock(w ? c.W_c4_after : c.P_after,
+                                                  seg->covariances.empty() ? description : ""));
+  }
+}
+
+}  // namespace
+
 reports::Oem ReferenceOem(const LunarReturnScenario& s, const OemOptions& options) {
   reports::Oem oem;
   oem.originator = "LINCOV";
-  oem.creation_date = options.creation_date.empty() ? OemEpoch(s.t_tei()) : options.creation_date;
+  oem.creation_date =
+      options.creation_date.empty() ? reports::OemCreationDate() : options.creation_date;
   reports::OemSegment seg;
   seg.object_name = "LUNAR RETURN REFERENCE";
   seg.object_id = "LINCOV-REF";
@@ -49,17 +76,20 @@ reports::Oem ReferenceOem(const LunarReturnScenario& s, const OemOptions& option
   }
   seg.start_time = seg.states.front().epoch;
   seg.stop_time = seg.states.back().epoch;
-  if (options.covariances != nullptr) {
-    for (const CorrectionRecord& c : options.covariances->corrections) {
-      const std::string when = "correction " + std::to_string(c.number);
-      seg.covariances.push_back(OemCovarianceBlock(
-          c.W_c4_after, "W (dispersions, (C4)) after " + when + ", " + options.covariance_label));
-      seg.covariances.push_back(OemCovarianceBlock(
-          c.P_after, "P (estimation errors) after " + when + ", " + options.covariance_label));
-    }
-  }
+  if (options.covariances != nullptr) AddCovariances(options, &seg);
   oem.segments.push_back(seg);
   return oem;
+}
+
+}  // namespace lincov
+
+namespace lincov {
+
+std::string EstimationOemPath(const std::string& path) {
+  const std::filesystem::path p(path);
+  std::filesystem::path sibling = p;
+  sibling.replace_filename(p.stem().string() + "_P" + p.extension().string());
+  return sibling.string();
 }
 
 }  // namespace lincov

@@ -2,7 +2,8 @@
 // CCSDS OEM 2.0 export of the lunar-return reference (issue 2 item 5, issue 5 item 5): the
 // reference state on a regular grid plus every event, TDB, EME2000 (= GCRS axes to ~20 mas,
 // the frame GMAT, Orekit and STK expect in an OEM), and optionally the covariances W and P of one
-// case and law at each event as COVARIANCE blocks (km^2, km^2/s, km^2/s^2).
+// case and law after each correction as COVARIANCE blocks (km^2, km^2/s, km^2/s^2), W or P
+// (one kind per message, OemOptions::covariance_kind).
 #include <string>
 
 #include "lincov/engine/engine.h"
@@ -12,12 +13,25 @@
 
 namespace lincov {
 
-struct OemOptions {
-  double step_s{600.0};       ///< grid spacing of the states, s
-  std::string creation_date;  ///< caller's choice (not read from the clock: determinism)
-  const EngineResult* covariances{nullptr};  ///< W and P after each event, if not null
-  std::string covariance_label;              ///< e.g. "case 1b FLS"
+/// Which covariance an export carries: one kind per covariance section (issue 19), so a reader
+/// that keeps one matrix per epoch loses nothing and the section's first comment describes all.
+enum class OemCovarianceKind {
+  kDispersions,  ///< W of the (C4) recursion after each correction
+  kEstimation,   ///< P after each correction
 };
+
+struct OemOptions {
+  double step_s{600.0};  ///< grid spacing of the states, s
+  /// CREATION_DATE (UTC); empty = reports::OemCreationDate() (SOURCE_DATE_EPOCH or the clock).
+  std::string creation_date;
+  const EngineResult* covariances{nullptr};  ///< W or P after each correction, if not null
+  OemCovarianceKind covariance_kind{OemCovarianceKind::kDispersions};
+  std::string covariance_label;  ///< e.g. "case 1b FLS"
+};
+
+/// Where `lincov run --oem FILE` writes the P export next to FILE (which holds W):
+/// DIR/STEM_P.EXT, e.g. "out/ref.oem" -> "out/ref_P.oem".
+std::string EstimationOemPath(const std::string& path);
 
 reports::Oem ReferenceOem(const LunarReturnScenario& scenario, const OemOptions& options);
 

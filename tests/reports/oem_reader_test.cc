@@ -24,7 +24,7 @@ namespace {
 
 using oem_test::ExpectSameMessage;
 using oem_test::ExpectSameState;
-using oem_test::SameBits;
+using oem_test::SameTo16Digits;
 
 // ---------------------------------------------------------------------------------------
 // A sample in the style of the annex examples of CCSDS 502.0 (hand-written values): header
@@ -143,7 +143,7 @@ TEST(OemTest, ParsesSampleInTheStandardsStyle) {
       1.1e-06,  2.2e-06,  -3.3e-06, 4.0e-09,                      // row 4
       -4.4e-06, 5.5e-06,  6.6e-06,  1.0e-10,  9.0e-09,            // row 5
       7.7e-06,  -8.8e-06, 9.9e-06,  -2.0e-10, 3.0e-10, 1.6e-08};  // row 6
-  for (std::size_t k = 0; k < 21; ++k) EXPECT_TRUE(SameBits(c1.lower[k], c1_lower[k])) << k;
+  for (std::size_t k = 0; k < 21; ++k) EXPECT_TRUE(SameTo16Digits(c1.lower[k], c1_lower[k])) << k;
 
   // Second matrix: 21 values in a non-standard layout (7 a line), no frame, no comment.
   const OemCovariance& c2 = s1.covariances[1];
@@ -173,8 +173,15 @@ TEST(OemTest, ParsesSampleInTheStandardsStyle) {
   last.acceleration = std::array<double, 3>{1.0e-6, -2.0e-6, 3.0e-7};
   ExpectSameState(s2.states[1], last);
 
-  // What was parsed can be written and parsed again without change.
-  ExpectSameMessage(ParseOemKvn(WriteOemKvn(oem)), oem);
+  // The reader tolerates matrix 3's own comment; the writer refuses it (502.0 7.8.9: comments
+  // only right after COVARIANCE_START). Moved there, what was parsed can be written and parsed
+  // again without change.
+  EXPECT_THROW(WriteOemKvn(oem), std::invalid_argument);
+  Oem conformant = oem;
+  auto& covs = conformant.segments[0].covariances;
+  covs[0].comment += "\n" + covs[2].comment;
+  covs[2].comment.clear();
+  ExpectSameMessage(ParseOemKvn(WriteOemKvn(conformant)), conformant);
 }
 
 TEST(OemTest, ToleratesCrLfTabsAndLeadingBlankLines) {

@@ -4,13 +4,15 @@
 //   and the number format documented in oem.h (shortest round-trip digits, worked out by
 //   hand for simple values);
 // - write -> parse round trips of random doubles (every finite bit pattern, including
-//   subnormals and -0), compared bit for bit;
+//   subnormals and -0), compared bit for bit except the values needing 17 digits (within half
+//   a unit of their 16th digit, the 502.0 limit);
 // - messages that would not be valid, refused with the item named.
-// All numerical comparisons are exact (no tolerance): the writer prints enough digits for an
-// exact round trip, and the parser (std::from_chars) and the compiler both round a decimal
-// literal to the nearest double, so a parsed "1.5e-04" equals the literal 1.5e-04 exactly.
+// Every other numerical comparison is exact: values of up to 16 digits round-trip, and the parser
+// (std::from_chars) and the compiler both round a decimal literal to the nearest double, so a
+// parsed "1.5e-04" equals the literal 1.5e-04 exactly.
 #include "reports/oem.h"
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -50,7 +52,8 @@ Oem TinyMessage() {
   s.stop_time = "1969-07-22T05:55:42.000000";
   s.comments = {"Reference trajectory"};
   s.states.push_back({"1969-07-22T04:55:42.000000", 7000.0, -0.25, 0.0, 1.5, 7.7843, -0.0});
-  // 0.1 + 0.2 = 0.30000000000000004 needs 17 digits; 1/3 needs 16.
+  // 0.1 + 0.2 = 0.30000000000000004 needs 17 digits (written rounded to 16: 3.0e-01); 1/3 needs
+  // 16 (written exactly).
   s.states.push_back(
       {"1969-07-22T05:55:42.000000", 6578.137, 0.1 + 0.2, 1.0 / 3.0, -1.0e-6, 1.0e20, 123456789.0});
   s.covariances.push_back({"1969-07-22T05:55:42.000000",
@@ -84,7 +87,7 @@ TEST(OemTest, ExactTextOfTinyMessage) {
       "META_STOP\n"
       "\n"
       "1969-07-22T04:55:42.000000 7.0e+03 -2.5e-01 0.0e+00 1.5e+00 7.7843e+00 -0.0e+00\n"
-      "1969-07-22T05:55:42.000000 6.578137e+03 3.0000000000000004e-01 3.333333333333333e-01 "
+      "1969-07-22T05:55:42.000000 6.578137e+03 3.0e-01 3.333333333333333e-01 "
       "-1.0e-06 1.0e+20 1.23456789e+08\n"
       "\n"
       "COVARIANCE_START\n"
@@ -218,12 +221,13 @@ TEST(OemTest, RandomMessagesRoundTripBitForBit) {
       s.states.push_back(st);
     }
     for (int i = 0; i < 4 * seg; ++i) {
-      OemCovariance c{"2024-01-01T01:00:00.000000", i % 2 ? "RTN" : "", {}, ""};
+      // Increasing epochs (502.0 5.2.5), a comment only on the first matrix (7.8.9).
+      OemCovariance c{fmt::format("2024-01-01T01:{:02d}:00.000000", i), i % 2 ? "RTN" : "", {}, ""};
       for (std::size_t k = 0; k < 21; ++k) {
         c.lower[k] =
             k % 2 ? RandomFiniteDouble(rng) : edge[(k + static_cast<std::size_t>(i)) % edge.size()];
       }
-      if (i % 3 == 1) c.comment = i % 2 ? "P (estimation errors)" : "W\nsecond line";
+      if (i == 0) c.comment = seg % 2 ? "P (estimation errors)" : "W\nsecond line";
       s.covariances.push_back(c);
     }
   }

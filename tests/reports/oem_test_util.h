@@ -1,8 +1,12 @@
 #pragma once
-// Exact comparisons of OEM messages for tests/reports/oem_test.cc and oem_reader_test.cc: bit for
-// bit (no tolerance: the writer prints enough digits for an exact round trip).
+// Comparisons of OEM messages for tests/reports/oem_test.cc and oem_reader_test.cc: bit for bit,
+// except for the doubles whose shortest exact text needs 17 digits, which the writer rounds to
+// the 16 CCSDS 502.0 allows: those within one unit of their 16th digit (half a unit when
+// rounded; one when truncated, as the largest doubles are to stay finite), plus one ulp for the
+// parser's own rounding (a writer of 15 digits would be off by up to 5 units).
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <string>
@@ -17,22 +21,28 @@ inline std::uint64_t Bits(double value) {
   return bits;
 }
 
-inline ::testing::AssertionResult SameBits(double a, double b) {
+inline ::testing::AssertionResult SameTo16Digits(double a, double b) {
   if (Bits(a) == Bits(b)) return ::testing::AssertionSuccess();
+  if (std::isfinite(a) && a != 0.0) {
+    const double unit16 = std::pow(10.0, std::floor(std::log10(std::abs(a))) - 15.0);
+    const double ulp = std::abs(std::nextafter(b, 2.0 * b) - b);
+    if (std::abs(a - b) <= unit16 + ulp) return ::testing::AssertionSuccess();
+  }
   return ::testing::AssertionFailure() << std::hexfloat << a << " != " << b;
 }
 
 inline void ExpectSameState(const OemEpochState& a, const OemEpochState& b) {
   EXPECT_EQ(a.epoch, b.epoch);
-  EXPECT_TRUE(SameBits(a.x, b.x));
-  EXPECT_TRUE(SameBits(a.y, b.y));
-  EXPECT_TRUE(SameBits(a.z, b.z));
-  EXPECT_TRUE(SameBits(a.vx, b.vx));
-  EXPECT_TRUE(SameBits(a.vy, b.vy));
-  EXPECT_TRUE(SameBits(a.vz, b.vz));
+  EXPECT_TRUE(SameTo16Digits(a.x, b.x));
+  EXPECT_TRUE(SameTo16Digits(a.y, b.y));
+  EXPECT_TRUE(SameTo16Digits(a.z, b.z));
+  EXPECT_TRUE(SameTo16Digits(a.vx, b.vx));
+  EXPECT_TRUE(SameTo16Digits(a.vy, b.vy));
+  EXPECT_TRUE(SameTo16Digits(a.vz, b.vz));
   ASSERT_EQ(a.acceleration.has_value(), b.acceleration.has_value());
   if (a.acceleration) {
-    for (int i = 0; i < 3; ++i) EXPECT_TRUE(SameBits((*a.acceleration)[i], (*b.acceleration)[i]));
+    for (int i = 0; i < 3; ++i)
+      EXPECT_TRUE(SameTo16Digits((*a.acceleration)[i], (*b.acceleration)[i]));
   }
 }
 
@@ -71,7 +81,7 @@ inline void ExpectSameMessage(const Oem& a, const Oem& b) {
       EXPECT_EQ(x.covariances[i].ref_frame, y.covariances[i].ref_frame);
       EXPECT_EQ(x.covariances[i].comment, y.covariances[i].comment);
       for (std::size_t k = 0; k < 21; ++k) {
-        EXPECT_TRUE(SameBits(x.covariances[i].lower[k], y.covariances[i].lower[k])) << k;
+        EXPECT_TRUE(SameTo16Digits(x.covariances[i].lower[k], y.covariances[i].lower[k])) << k;
       }
     }
   }

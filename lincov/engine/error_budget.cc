@@ -50,8 +50,8 @@ BudgetSource Run(const EngineSetup& setup, const EngineResult& run, const Source
     CorrectJoint(rec.G, S, mask.measurement ? setup.S_M : zero, &sigma);
   }
   PropagateJoint(table.Phi(setup.t_end, t), &sigma);
-  out.W_end = sigma.topLeftCorner<6, 6>();
-  out.P_end = sigma.bottomRightCorner<6, 6>();
+  out.W_end = {setup.t_end, setup.frame, sigma.topLeftCorner<6, 6>()};
+  out.P_end = {setup.t_end, setup.frame, sigma.bottomRightCorner<6, 6>()};
   *cross_end += sigma.topRightCorner<6, 6>();
   return out;
 }

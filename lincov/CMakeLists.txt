@@ -15,6 +15,8 @@ add_subdirectory(circumlunar)
 add_subdirectory(mars_approach)
 add_subdirectory(registry)
 add_subdirectory(cli)
+# python: the module `lincov` (pybind11), when Debian's python3 dev headers and pybind11 exist.
+add_subdirectory(python)
 
 # Everything below the command line, for tests and benchmarks.
 add_library(lincov_core INTERFACE)

@@ -21,6 +21,8 @@ HistoryRecord Snapshot(double t, double t_h, const char* event, int obs, const M
   h.est_vel_rms_kms = std::sqrt(P.bottomRightCorner<3, 3>().trace());
   h.disp_pos_rms_km = std::sqrt(W.topLeftCorner<3, 3>().trace());
   h.disp_vel_rms_kms = std::sqrt(W.bottomRightCorner<3, 3>().trace());
+  h.W = W;
+  h.P = P;
   return h;
 }
 

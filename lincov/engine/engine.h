@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "lincov/engine/guidance_law.h"
 #include "lincov/engine/covariance_events.h"  // WUpdate
+#include "lincov/engine/guidance_law.h"
 #include "lincov/engine/schedule.h"
 #include "models/mechanization.h"
 #include "models/observation.h"
@@ -64,6 +64,8 @@ struct HistoryRecord {
   double est_vel_rms_kms{0.0};  ///< sqrt(tr P_vv)
   double disp_pos_rms_km{0.0};  ///< sqrt(tr W_rr), (C4) recursion
   double disp_vel_rms_kms{0.0};
+  Matrix6d W{Matrix6d::Zero()};  ///< dispersion covariance, (C4) recursion, km^2 .. km^2/s^2, GCRS
+  Matrix6d P{Matrix6d::Zero()};  ///< estimation error covariance, km^2 .. km^2/s^2, GCRS
 };
 
 struct EngineResult {

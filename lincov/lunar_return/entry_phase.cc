@@ -20,6 +20,7 @@
 #include "lincov/sampling/psd_check.h"
 #include "lincov/sampling/sample_stream.h"
 #include "lincov/sampling/statistics.h"
+#include "lincov/scenario/report_writer.h"  // CheckCancel
 #include "models/kepler.h"
 
 namespace lincov {
@@ -161,7 +162,7 @@ Vector6d DrawSample(const Matrix6d& F, std::uint64_t seed, std::uint64_t i) {
 
 EntryStatistics RunEntryMonteCarlo(const LunarReturnScenario& scenario, double t_final,
                                    const Matrix6d& W, int samples, std::uint64_t seed, int threads,
-                                   bool progress) {
+                                   bool progress, const std::atomic<bool>* cancel) {
   if (samples < 2) {
     throw NumericalError(
         fmt::format("entry Monte Carlo: need at least 2 samples for an interval, got {}", samples));
@@ -176,10 +177,12 @@ EntryStatistics RunEntryMonteCarlo(const LunarReturnScenario& scenario, double t
   std::vector<LandingDeviations> results(samples);
   ProgressBar bar("entry Monte Carlo", progress, samples);
   ParallelFor(samples, std::max(threads, 1), [&](int i) {
+    if (cancel != nullptr && cancel->load()) return;
     const Vector6d x = x_ref + DrawSample(F, seed, static_cast<std::uint64_t>(i));
     results[i] = DeviationAgainst(t_final, x, ref, earth, site);
     bar.Tick();
   });
+  CheckCancel(cancel);
 
   // Reduction in index order (RmsStatistics: two passes, mean square then spread of squares).
   EntryStatistics out;

@@ -25,6 +25,7 @@
 //   const EntryStatistics s = RunEntryMonteCarlo(scenario, t3, engine.corrections.back().W_after,
 //                                                 1000, 1965, /*threads=*/2, /*progress=*/true);
 //   // s.crossrange_km.rms (Table V), s.crossrange_km.ci95_lo/hi, s.crossrange_km.linear
+#include <atomic>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -143,11 +144,13 @@ Vector6d DrawSample(const Matrix6d& F, std::uint64_t seed, std::uint64_t i);
 /// the scenario's STM table (the final correction). W: 6x6, km^2 .. km^2/s^2, GCRS, just after
 /// the final correction. threads >= 1: static partition of the sample indices; each sample has
 /// its own stream and result slot, reduced in index order, so the result is identical for any
-/// thread count. progress: a bar on stderr if stderr is a terminal.
-/// @throws NumericalError if W is not PSD, the reference does not reach entry, or samples < 2.
+/// thread count. progress: a bar on stderr if stderr is a terminal. cancel (may be null): checked
+/// before every sample.
+/// @throws NumericalError if W is not PSD, the reference does not reach entry, or samples < 2;
+/// Interrupted when cancel was set.
 EntryStatistics RunEntryMonteCarlo(const LunarReturnScenario& scenario, double t_final,
                                    const Matrix6d& W, int samples, std::uint64_t seed, int threads,
-                                   bool progress);
+                                   bool progress, const std::atomic<bool>* cancel = nullptr);
 
 /// Tables IV-VII of one law from one W (keys of results.json, issue 4 item 5). *_total: FTA
 /// (no adjustment) equals the deviation; FLS is the root sum square of the deviation and the

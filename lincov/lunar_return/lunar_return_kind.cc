@@ -30,6 +30,9 @@ class LunarReturnOutput : public ScenarioOutput {
         scenario_(std::move(scenario)),
         results_(std::move(results)) {}
 
+  const LunarReturnScenario& scenario() const { return scenario_; }
+  const LunarReturnResults& results() const { return results_; }
+
   void SetComparison(LunarReturnScenario scenario, LunarReturnResults results) {
     compare_scenario_.emplace(std::move(scenario));
     compare_results_.emplace(std::move(results));
@@ -122,7 +125,7 @@ class LunarReturnKindImpl : public Scenario {
     CheckCancel(context.cancel);
     LunarReturnScenario scenario = BuildLunarReturn(LoadConfig(request.config, overrides));
     CheckCancel(context.cancel);
-    LunarReturnResults results = RunLunarReturn(scenario, context.threads);
+    LunarReturnResults results = RunLunarReturn(scenario, context);
     auto out =
         std::make_unique<LunarReturnOutput>(request, std::move(scenario), std::move(results));
     if (!request.compare.empty()) {
@@ -130,7 +133,7 @@ class LunarReturnKindImpl : public Scenario {
       LunarReturnScenario compared =
           BuildLunarReturn(LoadScenarioConfig(request.compare, overrides));
       CheckCancel(context.cancel);
-      LunarReturnResults compared_results = RunLunarReturn(compared, context.threads);
+      LunarReturnResults compared_results = RunLunarReturn(compared, context);
       out->SetComparison(std::move(compared), std::move(compared_results));
     }
     CheckCancel(context.cancel);
@@ -143,6 +146,16 @@ class LunarReturnKindImpl : public Scenario {
 const Scenario& LunarReturnKind() {
   static const LunarReturnKindImpl kind;
   return kind;
+}
+
+const LunarReturnResults* LunarReturnResultsOf(const ScenarioOutput& output) {
+  const auto* out = dynamic_cast<const LunarReturnOutput*>(&output);
+  return out == nullptr ? nullptr : &out->results();
+}
+
+const LunarReturnScenario* LunarReturnScenarioOf(const ScenarioOutput& output) {
+  const auto* out = dynamic_cast<const LunarReturnOutput*>(&output);
+  return out == nullptr ? nullptr : &out->scenario();
 }
 
 std::vector<std::string> LunarReturnOverrides(const RunRequest& request) {

@@ -16,6 +16,11 @@ namespace lincov {
 /// The lunar-return scenario kind ("lunar_return").
 const Scenario& LunarReturnKind();
 
+/// The typed results and scenario inside an output of LunarReturnKind().Run (the Python module's
+/// r.case(...)); nullptr when `output` is another scenario's.
+const LunarReturnResults* LunarReturnResultsOf(const ScenarioOutput& output);
+const LunarReturnScenario* LunarReturnScenarioOf(const ScenarioOutput& output);
+
 /// The overrides of a request: its --set values, then entry.seed=SEED when a seed is given.
 std::vector<std::string> LunarReturnOverrides(const RunRequest& request);
 

@@ -1,10 +1,11 @@
 #include "lincov/lunar_return/lunar_return_run.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 
-#include "lincov/lunar_return/entry_phase.h"
 #include "lincov/engine/error_budget.h"
+#include "lincov/lunar_return/entry_phase.h"
 #include "lincov/sampling/parallel_for.h"
 #include "models/constants.h"
 
@@ -15,7 +16,7 @@ namespace {
 constexpr double kKmsToMps = c::kMetersPerKm;
 
 LawResult Summarize(const LunarReturnScenario& sc, const GuidanceLaw& law, const EngineSetup& setup,
-                    EngineResult engine) {
+                    EngineResult engine, const std::atomic<bool>* cancel) {
   LawResult r;
   r.law = law.id();
   r.engine = std::move(engine);
@@ -82,14 +83,14 @@ LawResult Summarize(const LunarReturnScenario& sc, const GuidanceLaw& law, const
   if (!r.engine.corrections.empty()) {
     const CorrectionRecord& last = r.engine.corrections.back();
     const EntryConfig& ec = sc.config.entry;
-    r.entry =
-        MakeEntryTables(RunEntryMonteCarlo(sc, last.t, last.W_after, ec.samples, ec.seed, 1, false),
-                        r.entry_range_adjustment_rms_km, r.landing_time_adjustment_rms_s);
+    r.entry = MakeEntryTables(
+        RunEntryMonteCarlo(sc, last.t, last.W_after, ec.samples, ec.seed, 1, false, cancel),
+        r.entry_range_adjustment_rms_km, r.landing_time_adjustment_rms_s);
     if (law.id() == "fls") {
       // The full (C4) W contains the accepted part W1 that the adjustments describe, so its
       // deviations are already totals: no adjustment is added (it would be counted twice).
       r.entry_c4 = MakeEntryTables(
-          RunEntryMonteCarlo(sc, last.t, last.W_c4_after, ec.samples, ec.seed, 1, false),
+          RunEntryMonteCarlo(sc, last.t, last.W_c4_after, ec.samples, ec.seed, 1, false, cancel),
           std::nullopt, std::nullopt);
     }
   }
@@ -116,6 +117,19 @@ EngineSetup MakeEngineSetup(const LunarReturnScenario& sc, const CaseConfig& cs,
 }
 
 LunarReturnResults RunLunarReturn(const LunarReturnScenario& sc, int threads) {
+  RunContext context;
+  context.threads = threads;
+  return RunLunarReturn(sc, context);
+}
+
+LunarReturnResults RunLunarReturn(const LunarReturnScenario& sc, const RunContext& context) {
+  const std::atomic<bool>* cancel = context.cancel;
+  const long long total = 2 * static_cast<long long>(sc.config.cases.size());
+  std::atomic<long long> done{0};
+  auto finished = [&] {
+    const long long n = ++done;
+    if (context.progress) context.progress("lunar return cases x laws", n, total);
+  };
   LunarReturnResults out;
   out.cases.resize(sc.config.cases.size());
   const FixedTimeOfArrival fta(*sc.table, sc.t_perigee());
@@ -124,15 +138,19 @@ LunarReturnResults RunLunarReturn(const LunarReturnScenario& sc, int threads) {
     const CaseConfig& cs = sc.config.cases[i];
     CaseResult& cr = out.cases[i];
     cr.config = cs;
+    CheckCancel(cancel);
     const EngineSetup fta_setup = MakeEngineSetup(sc, cs, WUpdate::kC4);
-    cr.fta = Summarize(sc, fta, fta_setup, RunLinearCovariance(fta_setup, fta));
+    cr.fta = Summarize(sc, fta, fta_setup, RunLinearCovariance(fta_setup, fta), cancel);
+    finished();
+    CheckCancel(cancel);
     const EngineSetup fls_setup = MakeEngineSetup(sc, cs, sc.config.guidance.fls_w_update);
-    cr.fls = Summarize(sc, fls, fls_setup, RunLinearCovariance(fls_setup, fls));
+    cr.fls = Summarize(sc, fls, fls_setup, RunLinearCovariance(fls_setup, fls), cancel);
+    finished();
     cr.fls_to_fta_total_ratio = cr.fls.total_rms_mps / cr.fta.total_rms_mps;
   };
   // Static partition of cases over threads: each case writes only its own slot, so the result
   // is the same for any thread count.
-  ParallelFor(static_cast<int>(out.cases.size()), std::max(threads, 1), run_case);
+  ParallelFor(static_cast<int>(out.cases.size()), std::max(context.threads, 1), run_case);
 
   // Figure 1: RMS position estimation error, case 3a over 1a, after each observation.
   const CaseResult* c1a = nullptr;

@@ -9,6 +9,7 @@
 #include "lincov/engine/engine.h"
 #include "lincov/lunar_return/entry_phase.h"
 #include "lincov/lunar_return/lunar_return.h"
+#include "lincov/scenario/scenario.h"  // RunContext
 
 namespace lincov {
 
@@ -61,6 +62,12 @@ struct LunarReturnResults {
 
 /// Runs every case x law. `threads` > 1 runs cases in parallel; results do not depend on it.
 LunarReturnResults RunLunarReturn(const LunarReturnScenario& scenario, int threads = 1);
+
+/// The same with context.threads, checking context.cancel before every case and law and before
+/// every entry-phase sample (@throws Interrupted), and calling context.progress with
+/// ("lunar return cases x laws", done, 2 x cases) as each case and law finishes. The results are
+/// those of the overload above.
+LunarReturnResults RunLunarReturn(const LunarReturnScenario& scenario, const RunContext& context);
 
 /// The engine setup of one case (W0 = P0 = k_sigma x injection, seed 001 App. C).
 EngineSetup MakeEngineSetup(const LunarReturnScenario& scenario, const CaseConfig& c,

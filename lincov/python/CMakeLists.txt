@@ -1,0 +1,43 @@
+# The Python module `lincov` (issue 16): pybind11 bindings of the scenario interface
+# (lincov/scenario/scenario.h), the registry and the lunar-return typed results. Built when
+# Debian's /usr/bin/python3 with its dev headers and pybind11 are found (scripts/setup.sh
+# installs them); otherwise skipped with a message. The package lands in build/python/lincov/
+# (__init__.py + the compiled _lincov*.so): PYTHONPATH=build/python python3 -c 'import lincov'.
+option(LINCOV_BUILD_PYTHON "Build the Python module lincov (needs pybind11-dev, python3-dev)" ON)
+if(NOT LINCOV_BUILD_PYTHON)
+  return()
+endif()
+# Always Debian's interpreter: a pyenv shim first on PATH must never be picked up by accident.
+set(LINCOV_PYTHON /usr/bin/python3)
+if(NOT EXISTS ${LINCOV_PYTHON})
+  message(STATUS "lincov python module: skipped (no ${LINCOV_PYTHON})")
+  return()
+endif()
+set(Python3_EXECUTABLE ${LINCOV_PYTHON} CACHE FILEPATH "Python of the lincov module" FORCE)
+set(Python_EXECUTABLE ${LINCOV_PYTHON} CACHE FILEPATH "Python of the lincov module" FORCE)
+find_package(Python3 COMPONENTS Interpreter Development QUIET)
+if(NOT Python3_Development_FOUND)
+  message(STATUS "lincov python module: skipped (no dev headers for ${LINCOV_PYTHON}: python3-dev)")
+  return()
+endif()
+# pybind11 through CMake's FindPython, with the interpreter fixed above.
+set(PYBIND11_FINDPYTHON ON)
+find_package(pybind11 CONFIG QUIET)
+if(NOT pybind11_FOUND)
+  message(STATUS "lincov python module: skipped (no pybind11: pybind11-dev)")
+  return()
+endif()
+message(STATUS "lincov python module: ${Python3_EXECUTABLE} ${Python3_VERSION}, pybind11 "
+               "${pybind11_VERSION}")
+
+set(LINCOV_PYTHON_PACKAGE_DIR ${PROJECT_BINARY_DIR}/python/lincov)
+pybind11_add_module(_lincov MODULE module.cc bind_lunar_return.cc run_guard.cc)
+target_link_libraries(_lincov PRIVATE lincov::core lincov_warnings)
+target_include_directories(_lincov PRIVATE ${PROJECT_SOURCE_DIR})
+set_target_properties(_lincov PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${LINCOV_PYTHON_PACKAGE_DIR})
+# The pure-Python half of the package, copied beside the compiled module at every build.
+add_custom_command(
+  TARGET _lincov POST_BUILD
+  COMMAND ${CMAKE_COMMAND} -E copy_if_different ${CMAKE_CURRENT_SOURCE_DIR}/lincov/__init__.py
+          ${LINCOV_PYTHON_PACKAGE_DIR}/__init__.py
+  VERBATIM)

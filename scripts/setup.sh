@@ -9,6 +9,8 @@ packages=(
   gnuplot-nox
   # Headless browser for the index.html test (measured: 136 MB download, ~2 min).
   chromium
+  # The Python module lincov (lincov/python) and its tests (tests/python), issue 16.
+  pybind11-dev python3-dev python3-numpy python3-pandas python3-pytest python3-matplotlib
 )
 # shellcheck source=scripts/apt_install.sh
 source "$(dirname "${BASH_SOURCE[0]}")/apt_install.sh"

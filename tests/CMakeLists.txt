@@ -71,3 +71,14 @@ find_program(LINCOV_SYSTEM_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRE
 add_test(NAME architecture/include_direction
          COMMAND ${LINCOV_SYSTEM_PYTHON} ${CMAKE_SOURCE_DIR}/tests/architecture/include_direction.py
                  ${CMAKE_SOURCE_DIR})
+
+# The Python module (lincov/python): pytest with Debian's python3, against the CLI's reports.
+# Exit status 5 (no tests collected) is a failure like any non-zero status.
+if(TARGET _lincov)
+  add_test(NAME python/test_lincov
+           COMMAND ${LINCOV_SYSTEM_PYTHON} -m pytest -q -p no:cacheprovider
+                   ${CMAKE_SOURCE_DIR}/tests/python/test_lincov.py
+           WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+  set_tests_properties(python/test_lincov PROPERTIES
+    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;LINCOV_CLI=$<TARGET_FILE:lincov>;MPLBACKEND=Agg")
+endif()

@@ -84,7 +84,7 @@ def test_typed_results_match_json(lunar):
     cases = {c["id"]: c for c in doc["cases"]} if isinstance(doc["cases"], list) else doc["cases"]
     fls = cases["1b"]["fls"]
     assert isinstance(case.fls.corrections_rms_mps, np.ndarray)
-    assert case.fls.total_rms_mps == pytest.approx(fls["total_rms_mps"], rel=1e-15)
+    assert case.fls.total_rms_mps == fls["total_rms_mps"]  # DumpJson round-trips doubles
     # C is (m, 3, 3) with sqrt(tr C) the RMS correction (km/s -> m/s).
     c = case.fls.C
     assert c.shape == (len(case.fls.corrections_rms_mps), 3, 3)
@@ -119,15 +119,16 @@ def test_threads_do_not_change_results():
 
 
 def test_bad_file_raises_config_error_with_location(tmp_path):
-    text = pathlib.Path(LUNAR).read_text()
-    assert "  cutoff_sigma_mps:" in text
+    lines = pathlib.Path(LUNAR).read_text().splitlines(keepends=True)
+    line = next(i for i, t in enumerate(lines, 1) if t.startswith("  cutoff_sigma_mps:"))
+    lines[line - 1] = "  cutoff_sigma_mps: [oops]\n"  # a list where a number belongs
     bad = tmp_path / "bad.yaml"
-    bad.write_text(text.replace("  cutoff_sigma_mps:", "  cutoff_sigma_mps: [oops]\n  x_:", 1))
-    line = 1 + bad.read_text().split("  cutoff_sigma_mps:")[0].count("\n")
+    bad.write_text("".join(lines))
     with pytest.raises(lincov.ConfigError) as info:
         lincov.load(bad)
     e = info.value
-    assert e.file == str(bad) and e.line == line and e.key is not None
+    assert e.file == str(bad) and e.line == line
+    assert e.key == "errors.cutoff_sigma_mps"
     # The same one-line message as the command line's.
     p = subprocess.run([CLI, "run", str(bad), "-o", str(tmp_path / "r")], capture_output=True,
                        text=True)

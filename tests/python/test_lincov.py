@@ -146,7 +146,7 @@ def test_bad_override_raises_config_error_naming_key():
 
 def test_progress_is_called_with_stage_done_total():
     calls = []
-    lincov.run(lincov.load(MARS, set=["monte_carlo.samples=50"]), threads=2,
+    lincov.run(lincov.load(MARS, set=["monte_carlo.samples=200"]), threads=2,
                progress=lambda stage, done, total: calls.append((stage, done, total)))
     assert calls and all(isinstance(s, str) and 0 < d <= t for s, d, t in calls)
     assert any(d == t for _, d, t in calls)

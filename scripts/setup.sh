@@ -11,6 +11,8 @@ packages=(
   chromium
   # MPI (issue 17): `mpirun -n N lincov sweep|run|validate` and the MPI CTests.
   libopenmpi-dev openmpi-bin
+  # The Python module lincov (lincov/python) and its tests (tests/python), issue 16.
+  pybind11-dev python3-dev python3-numpy python3-pandas python3-pytest python3-matplotlib
 )
 # shellcheck source=scripts/apt_install.sh
 source "$(dirname "${BASH_SOURCE[0]}")/apt_install.sh"

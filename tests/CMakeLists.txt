@@ -86,3 +86,13 @@ if(LINCOV_WITH_MPI)
     set_tests_properties(lincov/mpi/${mpi_case} PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
   endforeach()
 endif()
+# The Python module (lincov/python): pytest with Debian's python3, against the CLI's reports.
+# Exit status 5 (no tests collected) is a failure like any non-zero status.
+if(TARGET _lincov)
+  add_test(NAME python/test_lincov
+           COMMAND ${LINCOV_SYSTEM_PYTHON} -m pytest -q -p no:cacheprovider
+                   ${CMAKE_SOURCE_DIR}/tests/python/test_lincov.py
+           WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+  set_tests_properties(python/test_lincov PROPERTIES
+    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;LINCOV_CLI=$<TARGET_FILE:lincov>;MPLBACKEND=Agg")
+endif()

@@ -21,6 +21,7 @@
 #include "lincov/sampling/ranks.h"
 #include "lincov/sampling/sample_stream.h"
 #include "lincov/sampling/statistics.h"
+#include "lincov/scenario/report_writer.h"  // CheckCancel
 #include "models/kepler.h"
 
 namespace lincov {
@@ -162,7 +163,7 @@ Vector6d DrawSample(const Matrix6d& F, std::uint64_t seed, std::uint64_t i) {
 
 EntryStatistics RunEntryMonteCarlo(const LunarReturnScenario& scenario, double t_final,
                                    const Matrix6d& W, int samples, std::uint64_t seed, int threads,
-                                   bool progress) {
+                                   bool progress, const std::atomic<bool>* cancel) {
   if (samples < 2) {
     throw NumericalError(
         fmt::format("entry Monte Carlo: need at least 2 samples for an interval, got {}", samples));
@@ -177,7 +178,8 @@ EntryStatistics RunEntryMonteCarlo(const LunarReturnScenario& scenario, double t
   // (seed, i), its deviations travel as bytes.
   ProgressBar bar("entry Monte Carlo", progress, samples);
   const DistributedResults gathered = DistributedFor(
-      samples, std::max(threads, 1), "entry sample", false, nullptr, [&](int i) -> std::string {
+      samples, std::max(threads, 1), "entry sample", false, cancel, [&](int i) -> std::string {
+        if (cancel != nullptr && cancel->load()) return std::string();
         const Vector6d x = x_ref + DrawSample(F, seed, static_cast<std::uint64_t>(i));
         const LandingDeviations d = DeviationAgainst(t_final, x, ref, earth, site);
         bar.Tick();
@@ -190,6 +192,8 @@ EntryStatistics RunEntryMonteCarlo(const LunarReturnScenario& scenario, double t
         }
         return w.Take();
       });
+  if (gathered.cancelled) throw Interrupted();
+  CheckCancel(cancel);
   std::vector<LandingDeviations> results(samples);
   for (int i = 0; i < samples; ++i) {
     ranks::ByteReader r(gathered.results[i]);

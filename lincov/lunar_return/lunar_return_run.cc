@@ -1,6 +1,7 @@
 #include "lincov/lunar_return/lunar_return_run.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 
 #include "lincov/engine/error_budget.h"
@@ -85,19 +86,20 @@ LawResult Summarize(const LunarReturnScenario& /*sc*/, const GuidanceLaw& law,
 /// after the cases' parallel loop, one Monte Carlo at a time on the calling thread, so that
 /// each is distributed over the ranks of an MPI run (DistributedFor: its collectives must come
 /// in the same order on every rank) and over `threads`; the result does not depend on either.
-void AddEntryTables(const LunarReturnScenario& sc, int threads, LawResult* r) {
+void AddEntryTables(const LunarReturnScenario& sc, int threads, const std::atomic<bool>* cancel,
+                    LawResult* r) {
   if (r->engine.corrections.empty()) return;
   const CorrectionRecord& last = r->engine.corrections.back();
   const EntryConfig& ec = sc.config.entry;
-  r->entry = MakeEntryTables(
-      RunEntryMonteCarlo(sc, last.t, last.W_after.matrix, ec.samples, ec.seed, threads, false),
-      r->entry_range_adjustment_rms_km, r->landing_time_adjustment_rms_s);
+  r->entry = MakeEntryTables(RunEntryMonteCarlo(sc, last.t, last.W_after.matrix, ec.samples,
+                                                ec.seed, threads, false, cancel),
+                             r->entry_range_adjustment_rms_km, r->landing_time_adjustment_rms_s);
   if (r->law == "fls") {
     // The full (C4) W contains the accepted part W1 that the adjustments describe, so its
     // deviations are already totals: no adjustment is added (it would be counted twice).
-    r->entry_c4 = MakeEntryTables(
-        RunEntryMonteCarlo(sc, last.t, last.W_c4_after.matrix, ec.samples, ec.seed, threads, false),
-        std::nullopt, std::nullopt);
+    r->entry_c4 = MakeEntryTables(RunEntryMonteCarlo(sc, last.t, last.W_c4_after.matrix, ec.samples,
+                                                     ec.seed, threads, false, cancel),
+                                  std::nullopt, std::nullopt);
   }
 }
 
@@ -121,6 +123,19 @@ EngineSetup MakeEngineSetup(const LunarReturnScenario& sc, const CaseConfig& cs,
 }
 
 LunarReturnResults RunLunarReturn(const LunarReturnScenario& sc, int threads) {
+  RunContext context;
+  context.threads = threads;
+  return RunLunarReturn(sc, context);
+}
+
+LunarReturnResults RunLunarReturn(const LunarReturnScenario& sc, const RunContext& context) {
+  const std::atomic<bool>* cancel = context.cancel;
+  const long long total = 2 * static_cast<long long>(sc.config.cases.size());
+  std::atomic<long long> done{0};
+  auto finished = [&] {
+    const long long n = ++done;
+    if (context.progress) context.progress("lunar return cases x laws", n, total);
+  };
   LunarReturnResults out;
   out.cases.resize(sc.config.cases.size());
   const FixedTimeOfArrival fta(*sc.table, sc.t_perigee());
@@ -129,17 +144,24 @@ LunarReturnResults RunLunarReturn(const LunarReturnScenario& sc, int threads) {
     const CaseConfig& cs = sc.config.cases[i];
     CaseResult& cr = out.cases[i];
     cr.config = cs;
+    CheckCancel(cancel);
     const EngineSetup fta_setup = MakeEngineSetup(sc, cs, WUpdate::kC4);
     cr.fta = Summarize(sc, fta, fta_setup, RunLinearCovariance(fta_setup, fta));
+    finished();
+    CheckCancel(cancel);
     const EngineSetup fls_setup = MakeEngineSetup(sc, cs, sc.config.guidance.fls_w_update);
     cr.fls = Summarize(sc, fls, fls_setup, RunLinearCovariance(fls_setup, fls));
+    finished();
   };
   // Static partition of cases over threads: each case writes only its own slot, so the result
   // is the same for any thread count.
-  ParallelFor(static_cast<int>(out.cases.size()), std::max(threads, 1), run_case);
+  ParallelFor(static_cast<int>(out.cases.size()), std::max(context.threads, 1), run_case);
+  // Tables IV-VII after the parallel case loop: the entry-phase Monte Carlo distributes its
+  // samples over MPI ranks, whose collectives must come in the same order on every rank.
   for (CaseResult& cr : out.cases) {
-    AddEntryTables(sc, threads, &cr.fta);
-    AddEntryTables(sc, threads, &cr.fls);
+    CheckCancel(cancel);
+    AddEntryTables(sc, context.threads, cancel, &cr.fta);
+    AddEntryTables(sc, context.threads, cancel, &cr.fls);
     cr.fls_to_fta_total_ratio = cr.fls.total_rms_mps / cr.fta.total_rms_mps;
   }
 

@@ -30,6 +30,23 @@ constexpr std::string_view kPngTerminal =
     "} else {\n"
     "  set terminal png size 800,500\n"
     "}\n";
+// Between two figures drawn by one gnuplot process: `reset session` restores every setting and
+// variable, but not the svg terminal's own state, which a figure leaves behind: the colour mode
+// of its last drawing (kept in the terminal driver's static SVG_color_mode, gnuplot 5.4
+// term/svg.trm) is what the next SVG's first (empty) group element is written with, before the
+// driver resets it. A fresh process writes it as stroke="currentColor"; after a figure that
+// ends with its title (drawn with the default text colour) too, but after an untitled figure
+// (which ends with the border colour) as stroke="black". So a one-point titled plot is drawn to
+// /dev/null first: it leaves the driver in the state of a fresh process, whatever the figure
+// before it. (tests/reports/figure_test.cc checks batch = single for both kinds of figure.)
+constexpr std::string_view kBetweenFigures =
+    "reset session\n"
+    "set terminal svg size 800,500 dynamic enhanced font 'sans,12'\n"
+    "set output '/dev/null'\n"
+    "set title 'reset'\n"
+    "plot 0 notitle\n"
+    "unset output\n"
+    "reset session\n";
 constexpr std::size_t kMaxStderrChars = 4000;  // enough for gnuplot's error context
 
 bool IsNameChar(char c) {
@@ -175,6 +192,37 @@ ProcessResult Run(const std::vector<std::string>& args, const fs::path& stdout_p
   return result;
 }
 
+// Runs `options.executable SCRIPT` and throws GnuplotError naming `who` if it cannot be started,
+// fails or is killed. `err_log` holds its stderr.
+void RunGnuplot(const std::string& who, const GnuplotOptions& options, const fs::path& script,
+                const fs::path& out_log, const fs::path& err_log) {
+  const ProcessResult r = Run({options.executable, script.string()}, out_log, err_log);
+  if (r.spawn_error != 0) {
+    throw GnuplotError(fmt::format(
+        "figure '{}': cannot run gnuplot '{}': {} (is gnuplot installed? Debian: gnuplot-nox)", who,
+        options.executable, std::strerror(r.spawn_error)));
+  }
+  if (r.signal != 0 || r.exit_status != 0) {
+    std::string err = ReadFile(err_log);
+    if (err.size() > kMaxStderrChars) err = err.substr(0, kMaxStderrChars) + "...";
+    const std::string how = r.signal != 0 ? fmt::format("was killed by signal {}", r.signal)
+                                          : fmt::format("exited with status {}", r.exit_status);
+    throw GnuplotError(fmt::format("figure '{}': gnuplot '{}' {}; its stderr:\n{}", who,
+                                   options.executable, how, err));
+  }
+}
+
+// The bytes of `output`, which gnuplot was to write for `figure`; an empty file is an error.
+std::string ReadOutput(const fs::path& output, const Figure& figure, const GnuplotOptions& options,
+                       const fs::path& err_log) {
+  std::string bytes = ReadFile(output);
+  if (bytes.empty()) {
+    throw GnuplotError(fmt::format("figure '{}': gnuplot '{}' wrote no output; its stderr:\n{}",
+                                   figure.name, options.executable, ReadFile(err_log)));
+  }
+  return bytes;
+}
+
 std::string Render(const Figure& figure, const GnuplotOptions& options, std::string_view terminal,
                    const char* extension) {
   figure.Validate();
@@ -187,27 +235,45 @@ std::string Render(const Figure& figure, const GnuplotOptions& options, std::str
   WriteFile(data, GnuplotData(figure), figure.name);
   WriteFile(script, GnuplotScript(figure, std::string(terminal), data.string(), output.string()),
             figure.name);
+  RunGnuplot(figure.name, options, script, out_log, err_log);
+  return ReadOutput(output, figure, options, err_log);
+}
 
-  const ProcessResult r = Run({options.executable, script.string()}, out_log, err_log);
-  if (r.spawn_error != 0) {
-    throw GnuplotError(fmt::format(
-        "figure '{}': cannot run gnuplot '{}': {} (is gnuplot installed? Debian: gnuplot-nox)",
-        figure.name, options.executable, std::strerror(r.spawn_error)));
+// The SVGs of `figures` (all valid) from one gnuplot process: one script that draws figure i
+// from data_i.dat into figure_i.svg, with kBetweenFigures between figures so that each starts
+// from the state of a fresh process (see there). If the process fails, the figures
+// are drawn again one by one to find the failing one and report its own error (its stderr and
+// line numbers then refer to that figure's script alone).
+std::vector<std::string> RenderValidSvgs(const std::vector<Figure>& figures,
+                                         const GnuplotOptions& options) {
+  if (figures.empty()) return {};
+  if (figures.size() == 1) return {RenderSvg(figures.front(), options)};
+  TempDir tmp(figures.front().name);
+  std::vector<fs::path> outputs;
+  std::string script;
+  for (std::size_t i = 0; i < figures.size(); ++i) {
+    const fs::path data = tmp.path() / fmt::format("data_{}.dat", i);
+    outputs.push_back(tmp.path() / fmt::format("figure_{}.svg", i));
+    WriteFile(data, GnuplotData(figures[i]), figures[i].name);
+    if (i > 0) script += kBetweenFigures;
+    script += GnuplotScript(figures[i], std::string(kSvgTerminal), data.string(),
+                            outputs.back().string());
   }
-  if (r.signal != 0 || r.exit_status != 0) {
-    std::string err = ReadFile(err_log);
-    if (err.size() > kMaxStderrChars) err = err.substr(0, kMaxStderrChars) + "...";
-    const std::string how = r.signal != 0 ? fmt::format("was killed by signal {}", r.signal)
-                                          : fmt::format("exited with status {}", r.exit_status);
-    throw GnuplotError(fmt::format("figure '{}': gnuplot '{}' {}; its stderr:\n{}", figure.name,
-                                   options.executable, how, err));
+  const fs::path script_path = tmp.path() / "plot.gp";
+  const fs::path out_log = tmp.path() / "stdout.txt";
+  const fs::path err_log = tmp.path() / "stderr.txt";
+  WriteFile(script_path, script, figures.front().name);
+  try {
+    RunGnuplot(figures.front().name, options, script_path, out_log, err_log);
+  } catch (const GnuplotError&) {
+    for (const Figure& f : figures) RenderSvg(f, options);  // throws the failing figure's error
+    throw;  // none fails alone: report the batch's own error
   }
-  std::string bytes = ReadFile(output);
-  if (bytes.empty()) {
-    throw GnuplotError(fmt::format("figure '{}': gnuplot '{}' wrote no output; its stderr:\n{}",
-                                   figure.name, options.executable, ReadFile(err_log)));
+  std::vector<std::string> svgs;
+  for (std::size_t i = 0; i < figures.size(); ++i) {
+    svgs.push_back(ReadOutput(outputs[i], figures[i], options, err_log));
   }
-  return bytes;
+  return svgs;
 }
 
 }  // namespace
@@ -295,6 +361,21 @@ std::string GnuplotScript(const Figure& figure, const std::string& terminal_comm
 
 std::string RenderSvg(const Figure& figure, const GnuplotOptions& options) {
   return Render(figure, options, kSvgTerminal, "svg");
+}
+
+std::vector<std::string> RenderSvgs(const std::vector<Figure>& figures,
+                                    const GnuplotOptions& options) {
+  // The figures before the first invalid one are drawn first, so that the error reported is
+  // the one of the first failing figure in figure order, as when drawing one by one.
+  for (std::size_t i = 0; i < figures.size(); ++i) {
+    try {
+      figures[i].Validate();
+    } catch (const std::invalid_argument&) {
+      RenderValidSvgs(std::vector<Figure>(figures.begin(), figures.begin() + i), options);
+      throw;
+    }
+  }
+  return RenderValidSvgs(figures, options);
 }
 
 std::string RenderPng(const Figure& figure, const GnuplotOptions& options) {

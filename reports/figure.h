@@ -3,7 +3,8 @@
 //
 // Rendering writes the data and a gnuplot script to a private temporary directory, runs
 // `gnuplot SCRIPT` as a subprocess (stdin /dev/null, stdout and stderr captured), checks its
-// exit status and returns the produced file's bytes. SVG uses
+// exit status and returns the produced file's bytes. RenderSvgs draws many figures in one
+// process (a gnuplot start costs ~0.1 s, a figure in a running gnuplot ~10 ms). SVG uses
 //   set terminal svg size 800,500 dynamic enhanced font 'sans,12'
 // and is byte-deterministic: gnuplot's svg terminal writes no date or time (only
 // "Produced by GNUPLOT 5.4 patchlevel 4", so output changes only with the gnuplot version).
@@ -79,6 +80,16 @@ struct GnuplotOptions {
 
 /// The SVG text of the figure. Throws std::invalid_argument (bad spec) or GnuplotError.
 std::string RenderSvg(const Figure& figure, const GnuplotOptions& options = {});
+
+/// The SVG text of each figure, in order, drawn by ONE gnuplot process (one script: for each
+/// figure its data file, `reset session`, its commands and its own `set output`), so a report's
+/// figures cost one process start instead of one each. Each SVG is byte-identical to
+/// RenderSvg(figure, options). Throws like RenderSvg for the first failing figure in order:
+/// std::invalid_argument naming the first invalid figure (after drawing the figures before it),
+/// or GnuplotError naming the figure gnuplot fails on (found by drawing the figures again one
+/// by one when the batch process fails).
+std::vector<std::string> RenderSvgs(const std::vector<Figure>& figures,
+                                    const GnuplotOptions& options = {});
 
 /// The PNG bytes of the figure (800x500). Throws like RenderSvg.
 std::string RenderPng(const Figure& figure, const GnuplotOptions& options = {});

@@ -43,16 +43,24 @@ void CheckCancel(const std::atomic<bool>* cancel) {
 
 std::vector<std::string> RenderSvgs(const std::vector<reports::Figure>& figures,
                                     const ReportWriteOptions& options) {
+  // `threads` gnuplot processes at most, each drawing a contiguous chunk of the figures
+  // (reports::RenderSvgs: one process for many figures, as a process start costs more than a
+  // figure). Errors are kept per chunk (not rethrown by ParallelFor) so that a cancellation wins
+  // over them, and the first failing figure in figure order is the one reported.
+  const int n = static_cast<int>(figures.size());
+  const int chunks = std::max(1, std::min(std::max(options.threads, 1), n));
   std::vector<std::string> svgs(figures.size());
-  // Errors are kept per figure (not rethrown by ParallelFor) so that a cancellation wins over
-  // them, and the first failing figure in figure order is the one reported.
-  std::vector<std::exception_ptr> errors(figures.size());
-  ParallelFor(static_cast<int>(figures.size()), std::max(options.threads, 1), [&](int i) {
+  std::vector<std::exception_ptr> errors(chunks);
+  ParallelFor(chunks, chunks, [&](int c) {
+    const int begin = c * n / chunks;
+    const int end = (c + 1) * n / chunks;
     try {
       CheckCancel(options.cancel);
-      svgs[i] = reports::RenderSvg(figures[i], options.gnuplot);
+      const std::vector<reports::Figure> chunk(figures.begin() + begin, figures.begin() + end);
+      std::vector<std::string> drawn = reports::RenderSvgs(chunk, options.gnuplot);
+      std::move(drawn.begin(), drawn.end(), svgs.begin() + begin);
     } catch (...) {
-      errors[i] = std::current_exception();
+      errors[c] = std::current_exception();
     }
   });
   CheckCancel(options.cancel);

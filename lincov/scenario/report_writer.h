@@ -59,8 +59,9 @@ struct ReportWriteOptions {
   reports::GnuplotOptions gnuplot;
 };
 
-/// The SVG of each figure (reports::RenderSvg), `threads` at a time, in figure order. Checks
-/// `cancel` before each figure. @throws Interrupted, reports::GnuplotError (the lowest-index one).
+/// The SVG of each figure (byte-identical to reports::RenderSvg), in figure order, drawn by
+/// `threads` gnuplot processes at most (reports::RenderSvgs, one contiguous chunk of figures
+/// each). Checks `cancel` before each process and after all. @throws Interrupted, reports::GnuplotError (the lowest-index one).
 std::vector<std::string> RenderSvgs(const std::vector<reports::Figure>& figures,
                                     const ReportWriteOptions& options);
 

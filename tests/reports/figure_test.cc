@@ -4,6 +4,7 @@
 // which round-trips doubles exactly, and compared as strings.
 #include "reports/figure.h"
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -14,6 +15,7 @@
 #include <limits>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace lincov::reports {
 namespace {
@@ -119,6 +121,103 @@ TEST(FigureTest, RealGnuplotErrorIsReported) {
   f.series = {{"all undefined", {nan, nan}, {nan, nan}, SeriesStyle::kLines}};
   f.markers.clear();
   EXPECT_THROW(RenderSvg(f), GnuplotError);
+}
+
+// Figures that exercise what a gnuplot process could carry from one figure to the next: log
+// and linear axes, fixed ranges, every series style, markers (dashed arrows, coloured labels),
+// and a figure without a title (gnuplot's svg terminal keeps its last colour mode between
+// outputs; a title drawn last resets it, so an untitled figure leaves another state behind).
+std::vector<Figure> VariedFigures() {
+  std::vector<Figure> figures;
+  figures.push_back(TwoSeriesFigure());  // log y, lines + linespoints, a marker, a title
+  Figure untitled;
+  untitled.name = "untitled_points";
+  untitled.x = {"x", ""};
+  untitled.y = {"y", "m/s"};
+  untitled.series.push_back({"points", {1.0, 2.0, 3.0}, {3.0, 1.0, 2.0}, SeriesStyle::kPoints});
+  figures.push_back(untitled);
+  Figure loglog;
+  loglog.name = "loglog_markers";
+  loglog.title = "Both axes logarithmic, fixed x range";
+  loglog.x = {"Samples", "", /*log=*/true, 1.0, 1000.0};
+  loglog.y = {"Error", "km", /*log=*/true};
+  loglog.series.push_back({"a", {1.0, 10.0, 100.0}, {5.0, 0.5, 0.05}, SeriesStyle::kLines});
+  loglog.series.push_back({"b", {2.0, 20.0, 200.0}, {4.0, 0.4, 0.04}, SeriesStyle::kPoints});
+  loglog.series.push_back({"c", {3.0, 30.0, 300.0}, {3.0, 0.3, 0.03}, SeriesStyle::kLinesPoints});
+  loglog.markers.push_back({10.0, "ten"});
+  loglog.markers.push_back({100.0, ""});
+  figures.push_back(loglog);
+  Figure untitled_markers = untitled;
+  untitled_markers.name = "untitled_markers";
+  untitled_markers.y.min = 0.0;
+  untitled_markers.y.max = 4.0;
+  untitled_markers.markers.push_back({2.0, "two"});
+  figures.push_back(untitled_markers);
+  figures.push_back(TwoSeriesFigure());  // the first figure again, after an untitled one
+  return figures;
+}
+
+// "" if a == b, else the first line where they differ (an SVG is too long to print whole).
+std::string FirstDifference(const std::string& a, const std::string& b) {
+  if (a == b) return "";
+  std::size_t line = 1;
+  std::size_t start = 0;
+  std::size_t k = 0;
+  while (k < a.size() && k < b.size() && a[k] == b[k]) {
+    if (a[k] == '\n') {
+      ++line;
+      start = k + 1;
+    }
+    ++k;
+  }
+  const auto line_of = [start](const std::string& s) {
+    return s.substr(start, s.find('\n', start) - start);
+  };
+  return fmt::format("line {}:\n  batch:  {}\n  single: {}", line, line_of(a), line_of(b));
+}
+
+TEST(FigureTest, BatchSvgsEqualSingleFigureSvgsByteForByte) {
+  SKIP_WITHOUT_GNUPLOT();
+  const std::vector<Figure> figures = VariedFigures();
+  const std::vector<std::string> batch = RenderSvgs(figures);
+  ASSERT_EQ(batch.size(), figures.size());
+  for (std::size_t i = 0; i < figures.size(); ++i) {
+    EXPECT_EQ(FirstDifference(batch[i], RenderSvg(figures[i])), "")
+        << "figure " << i << " '" << figures[i].name << "': batch and single SVG differ";
+  }
+  EXPECT_TRUE(RenderSvgs({}).empty());
+}
+
+TEST(FigureTest, BatchNamesTheFailingFigure) {
+  SKIP_WITHOUT_GNUPLOT();
+  std::vector<Figure> figures = VariedFigures();
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  figures[2].series = {{"all undefined", {nan, nan}, {nan, nan}, SeriesStyle::kLines}};
+  try {
+    RenderSvgs(figures);
+    FAIL() << "expected GnuplotError";
+  } catch (const GnuplotError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("figure 'loglog_markers'"), std::string::npos) << what;
+  }
+}
+
+TEST(FigureTest, BatchRejectsAnInvalidFigureByName) {
+  std::vector<Figure> figures = VariedFigures();
+  figures[3].series.clear();
+  try {
+    RenderSvgs(figures, GnuplotOptions{"/nonexistent/gnuplot"});
+    FAIL() << "expected an error";
+  } catch (const GnuplotError& e) {
+    // The figures before the invalid one are drawn first: with no gnuplot, that fails first.
+    EXPECT_NE(std::string(e.what()).find("rms_position"), std::string::npos) << e.what();
+  }
+  try {
+    RenderSvgs({figures[3]});
+    FAIL() << "expected std::invalid_argument";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("untitled_markers"), std::string::npos) << e.what();
+  }
 }
 
 TEST(FigureTest, DataBlocksAndScript) {

@@ -60,7 +60,16 @@ if(LINCOV_BUILD_FUZZERS)
   add_subdirectory(fuzz)
 endif()
 
+# GoogleTest and Google Benchmark are looked for only when tests / benchmarks are on, so that
+# `lincov` alone (scripts/main.sh: -DLINCOV_BUILD_TESTS=OFF -DLINCOV_BUILD_BENCH=OFF) configures
+# on a machine without them.
 if(LINCOV_BUILD_TESTS)
+  find_package(GTest QUIET)
+  if(NOT GTest_FOUND)
+    message(FATAL_ERROR "LINCOV_BUILD_TESTS=ON needs GoogleTest (Debian: libgtest-dev "
+                        "libgmock-dev, installed by `bash scripts/setup.sh`); configure with "
+                        "-DLINCOV_BUILD_TESTS=OFF to build lincov alone")
+  endif()
   enable_testing()
   include(cmake/lincov_add_test.cmake)
   add_subdirectory(tests)

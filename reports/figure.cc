@@ -44,6 +44,7 @@ constexpr std::string_view kBetweenFigures =
     "set terminal svg size 800,500 dynamic enhanced font 'sans,12'\n"
     "set output '/dev/null'\n"
     "set title 'reset'\n"
+    "set yrange [-1:1]\n"  // else gnuplot warns of the empty range of `plot 0` on stderr
     "plot 0 notitle\n"
     "unset output\n"
     "reset session\n";

@@ -13,7 +13,7 @@ cd "$(dirname "$0")/.."
 seconds="${1:-60}"
 jobs="${LINCOV_JOBS:-$(nproc)}"
 
-bash scripts/setup.sh
+bash scripts/setup.sh --main  # the fuzzer needs no test packages
 bash scripts/setup_clang.sh
 
 # -O1 -g without NDEBUG: readable stacks, and assertions (Eigen's index checks) stay on.

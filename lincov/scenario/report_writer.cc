@@ -2,13 +2,10 @@
 
 #include <fmt/format.h>
 
-#include <algorithm>
 #include <cstdio>
-#include <exception>
 #include <sstream>
 #include <utility>
 
-#include "lincov/sampling/parallel_for.h"
 #include "reports/atomic_file.h"
 
 namespace lincov {
@@ -43,30 +40,13 @@ void CheckCancel(const std::atomic<bool>* cancel) {
 
 std::vector<std::string> RenderSvgs(const std::vector<reports::Figure>& figures,
                                     const ReportWriteOptions& options) {
-  // `threads` gnuplot processes at most, each drawing a contiguous chunk of the figures
-  // (reports::RenderSvgs: one process for many figures, as a process start costs more than a
-  // figure). Errors are kept per chunk (not rethrown by ParallelFor) so that a cancellation wins
-  // over them, and the first failing figure in figure order is the one reported.
-  const int n = static_cast<int>(figures.size());
-  const int chunks = std::max(1, std::min(std::max(options.threads, 1), n));
-  std::vector<std::string> svgs(figures.size());
-  std::vector<std::exception_ptr> errors(chunks);
-  ParallelFor(chunks, chunks, [&](int c) {
-    const int begin = c * n / chunks;
-    const int end = (c + 1) * n / chunks;
-    try {
-      CheckCancel(options.cancel);
-      const std::vector<reports::Figure> chunk(figures.begin() + begin, figures.begin() + end);
-      std::vector<std::string> drawn = reports::RenderSvgs(chunk, options.gnuplot);
-      std::move(drawn.begin(), drawn.end(), svgs.begin() + begin);
-    } catch (...) {
-      errors[c] = std::current_exception();
-    }
-  });
+  // One gnuplot process for all figures (reports::RenderSvgs), whatever `threads`: a process
+  // start costs more than drawing a figure, and on the 2-core machine of docs/performance.md
+  // (issue 15) the 13 lunar-return figures took 150 ms in one process against 212 ms in two
+  // parallel ones (median of 21).
   CheckCancel(options.cancel);
-  for (const auto& e : errors) {
-    if (e) std::rethrow_exception(e);
-  }
+  std::vector<std::string> svgs = reports::RenderSvgs(figures, options.gnuplot);
+  CheckCancel(options.cancel);
   return svgs;
 }
 

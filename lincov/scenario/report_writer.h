@@ -4,7 +4,7 @@
 //   tables.csv   every table in one tidy long-format file: table,row,group,column,unit,value
 //   tables.tex   booktabs, one `table` environment per table (a standalone document)
 //   results.json the scenario's results document (with "kind" and "name")
-//   figures/*.svg gnuplot SVGs, drawn `threads` at a time
+//   figures/*.svg gnuplot SVGs, all drawn by one gnuplot process
 //   index.html   when the scenario provides one
 // staged and committed by reports::ReportDirectory, so a failure (or Ctrl-C) never leaves a half
 // report and the previous report stays until the new one is complete.
@@ -55,13 +55,13 @@ struct ScenarioReport {
 struct ReportWriteOptions {
   ReportFormats formats;
   const std::atomic<bool>* cancel{nullptr};  ///< checked between files and figures
-  int threads{1};                            ///< gnuplot processes at a time
+  int threads{1};  ///< not used for figures since issue 15 (one gnuplot process draws all)
   reports::GnuplotOptions gnuplot;
 };
 
-/// The SVG of each figure (byte-identical to reports::RenderSvg), in figure order, drawn by
-/// `threads` gnuplot processes at most (reports::RenderSvgs, one contiguous chunk of figures
-/// each). Checks `cancel` before each process and after all. @throws Interrupted, reports::GnuplotError (the lowest-index one).
+/// The SVG of each figure (byte-identical to reports::RenderSvg), in figure order, drawn by one
+/// gnuplot process (reports::RenderSvgs). Checks `cancel` before and after. @throws
+/// Interrupted, reports::GnuplotError or std::invalid_argument (the first failing figure).
 std::vector<std::string> RenderSvgs(const std::vector<reports::Figure>& figures,
                                     const ReportWriteOptions& options);
 

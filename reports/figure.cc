@@ -193,11 +193,10 @@ ProcessResult Run(const std::vector<std::string>& args, const fs::path& stdout_p
   return result;
 }
 
-// Runs `options.executable SCRIPT` and throws GnuplotError naming `who` if it cannot be started,
-// fails or is killed. `err_log` holds its stderr.
-void RunGnuplot(const std::string& who, const GnuplotOptions& options, const fs::path& script,
-                const fs::path& out_log, const fs::path& err_log) {
-  const ProcessResult r = Run({options.executable, script.string()}, out_log, err_log);
+// Throws GnuplotError naming the figure `who` if gnuplot (result `r`, stderr in `err_log`) could
+// not be started, failed or was killed.
+void ThrowIfFailed(const ProcessResult& r, const std::string& who, const GnuplotOptions& options,
+                   const fs::path& err_log) {
   if (r.spawn_error != 0) {
     throw GnuplotError(fmt::format(
         "figure '{}': cannot run gnuplot '{}': {} (is gnuplot installed? Debian: gnuplot-nox)", who,
@@ -236,13 +235,14 @@ std::string Render(const Figure& figure, const GnuplotOptions& options, std::str
   WriteFile(data, GnuplotData(figure), figure.name);
   WriteFile(script, GnuplotScript(figure, std::string(terminal), data.string(), output.string()),
             figure.name);
-  RunGnuplot(figure.name, options, script, out_log, err_log);
+  ThrowIfFailed(Run({options.executable, script.string()}, out_log, err_log), figure.name, options,
+                err_log);
   return ReadOutput(output, figure, options, err_log);
 }
 
 // The SVGs of `figures` (all valid) from one gnuplot process: one script that draws figure i
 // from data_i.dat into figure_i.svg, with kBetweenFigures between figures so that each starts
-// from the state of a fresh process (see there). If the process fails, the figures
+// from the state of a fresh process (see there). If the process exits with an error, the figures
 // are drawn again one by one to find the failing one and report its own error (its stderr and
 // line numbers then refer to that figure's script alone).
 std::vector<std::string> RenderValidSvgs(const std::vector<Figure>& figures,
@@ -264,12 +264,13 @@ std::vector<std::string> RenderValidSvgs(const std::vector<Figure>& figures,
   const fs::path out_log = tmp.path() / "stdout.txt";
   const fs::path err_log = tmp.path() / "stderr.txt";
   WriteFile(script_path, script, figures.front().name);
-  try {
-    RunGnuplot(figures.front().name, options, script_path, out_log, err_log);
-  } catch (const GnuplotError&) {
-    for (const Figure& f : figures) RenderSvg(f, options);  // throws the failing figure's error
-    throw;  // none fails alone: report the batch's own error
+  const ProcessResult r = Run({options.executable, script_path.string()}, out_log, err_log);
+  if (r.spawn_error == 0 && r.signal == 0 && r.exit_status != 0) {
+    // gnuplot stopped at an error in one of the figures: find it (throws its own error).
+    for (const Figure& f : figures) RenderSvg(f, options);
   }
+  // Not started, killed (not a figure's fault: no retry), or no figure fails alone.
+  ThrowIfFailed(r, figures.front().name, options, err_log);
   std::vector<std::string> svgs;
   for (std::size_t i = 0; i < figures.size(); ++i) {
     svgs.push_back(ReadOutput(outputs[i], figures[i], options, err_log));

@@ -45,7 +45,13 @@ std::vector<std::string> RenderSvgs(const std::vector<reports::Figure>& figures,
   // (issue 15) the 13 lunar-return figures took 150 ms in one process against 212 ms in two
   // parallel ones (median of 21).
   CheckCancel(options.cancel);
-  std::vector<std::string> svgs = reports::RenderSvgs(figures, options.gnuplot);
+  std::vector<std::string> svgs;
+  try {
+    svgs = reports::RenderSvgs(figures, options.gnuplot);
+  } catch (...) {
+    CheckCancel(options.cancel);  // a cancellation wins over a gnuplot killed by the same Ctrl-C
+    throw;
+  }
   CheckCancel(options.cancel);
   return svgs;
 }

@@ -202,6 +202,33 @@ TEST(FigureTest, BatchNamesTheFailingFigure) {
   }
 }
 
+TEST(FigureTest, BatchKilledGnuplotIsReportedWithoutRetry) {
+  // A stand-in "gnuplot" that counts its starts and is killed (as by a Ctrl-C): not a figure's
+  // fault, so the figures are not drawn again one by one.
+  const auto dir =
+      fs::temp_directory_path() / ("lincov_killed_gnuplot_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const auto fake = dir / "gnuplot";
+  const auto count = dir / "starts";
+  {
+    std::ofstream out(fake);
+    out << "#!/bin/sh\necho start >> '" << count.string() << "'\nkill -9 $$\n";
+  }
+  fs::permissions(fake, fs::perms::owner_all);
+  try {
+    RenderSvgs(VariedFigures(), GnuplotOptions{fake.string()});
+    ADD_FAILURE() << "expected GnuplotError";
+  } catch (const GnuplotError& e) {
+    EXPECT_NE(std::string(e.what()).find("signal 9"), std::string::npos) << e.what();
+  }
+  std::ifstream in(count);
+  std::string line;
+  int starts = 0;
+  while (std::getline(in, line)) ++starts;
+  EXPECT_EQ(starts, 1);
+  fs::remove_all(dir);
+}
+
 TEST(FigureTest, BatchRejectsAnInvalidFigureByName) {
   std::vector<Figure> figures = VariedFigures();
   figures[3].series.clear();

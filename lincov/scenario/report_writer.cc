@@ -2,13 +2,10 @@
 
 #include <fmt/format.h>
 
-#include <algorithm>
 #include <cstdio>
-#include <exception>
 #include <sstream>
 #include <utility>
 
-#include "lincov/sampling/parallel_for.h"
 #include "reports/atomic_file.h"
 
 namespace lincov {
@@ -43,22 +40,19 @@ void CheckCancel(const std::atomic<bool>* cancel) {
 
 std::vector<std::string> RenderSvgs(const std::vector<reports::Figure>& figures,
                                     const ReportWriteOptions& options) {
-  std::vector<std::string> svgs(figures.size());
-  // Errors are kept per figure (not rethrown by ParallelFor) so that a cancellation wins over
-  // them, and the first failing figure in figure order is the one reported.
-  std::vector<std::exception_ptr> errors(figures.size());
-  ParallelFor(static_cast<int>(figures.size()), std::max(options.threads, 1), [&](int i) {
-    try {
-      CheckCancel(options.cancel);
-      svgs[i] = reports::RenderSvg(figures[i], options.gnuplot);
-    } catch (...) {
-      errors[i] = std::current_exception();
-    }
-  });
+  // One gnuplot process for all figures (reports::RenderSvgs), whatever `threads`: a process
+  // start costs more than drawing a figure, and on the 2-core machine of docs/performance.md
+  // (issue 15) the 13 lunar-return figures took 150 ms in one process against 212 ms in two
+  // parallel ones (median of 21).
   CheckCancel(options.cancel);
-  for (const auto& e : errors) {
-    if (e) std::rethrow_exception(e);
+  std::vector<std::string> svgs;
+  try {
+    svgs = reports::RenderSvgs(figures, options.gnuplot);
+  } catch (...) {
+    CheckCancel(options.cancel);  // a cancellation wins over a gnuplot killed by the same Ctrl-C
+    throw;
   }
+  CheckCancel(options.cancel);
   return svgs;
 }
 

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
 #include <cmath>
 
 #include "models/constants.h"
@@ -237,6 +238,246 @@ TEST(CircumlunarGuidance, PerigeeGuidanceLateArrivalRotatesSite) {
   EXPECT_NEAR(det.eta.dot(u_l), 0.0, 1e-12);
   EXPECT_NEAR(det.eta.dot(pc.x.head<3>().normalized()), 0.0, 1e-12);
   EXPECT_GT(dv.norm(), 1e-4);  // a plane change is commanded
+}
+
+// ---------------------------------------------------------------------------------------------
+// Perigee guidance off target against a two-body truth built in the test (issue 20, finding 1).
+// Everything below is the memo's sec. 5/7 recipe written again from textbook two-body relations
+// with no call into models/circumlunar_guidance: the perigee time from Kepler's equation at the
+// INITIAL state (the law finds the perigee event and applies 1b there); the site rotation A as
+// the root of the scalar equation A = w (T_p - T_p0) + (alpha(A) - alpha0)/16 by bisection (the
+// law iterates it); rotations by Eigen::AngleAxisd (the law: Rodrigues); the conic velocity from
+// the perifocal formula v = sqrt(mu/p) (sin th P + (e + cos th) Q) with e, p from the two radii
+// (the law: the memo's step-3 formula); and the insensitive direction as the in-plane normal of
+// the numerical gradient of the perigee radius with respect to velocity (the law: step 4a).
+namespace truth {
+
+// Angle in [0, 2 pi) from a to b in the sense of n.
+double AngleFromTo(const Vector3d& a, const Vector3d& b, const Vector3d& n) {
+  const double x = std::atan2(a.cross(b).dot(n.normalized()), a.dot(b));
+  return x < 0.0 ? x + 2.0 * c::kPi : x;
+}
+
+// Eccentricity vector and semi-major axis of (r, v) about mu.
+Vector3d EccentricityVector(const Vector6d& x, double mu) {
+  const Vector3d r = x.head<3>(), v = x.tail<3>();
+  return ((v.squaredNorm() - mu / r.norm()) * r - r.dot(v) * v) / mu;
+}
+double SemiMajorAxis(const Vector6d& x, double mu) {
+  return 1.0 / (2.0 / x.head<3>().norm() - x.tail<3>().squaredNorm() / mu);
+}
+double PerigeeRadiusOf(const Vector6d& x, double mu) {
+  return SemiMajorAxis(x, mu) * (1.0 - EccentricityVector(x, mu).norm());
+}
+Vector3d PerigeeVectorOf(const Vector6d& x, double mu) {
+  return PerigeeRadiusOf(x, mu) * EccentricityVector(x, mu).normalized();
+}
+
+// Time of the next perigee of an ellipse observed at time t in state x: Kepler's equation.
+double NextPerigeeTime(double t, const Vector6d& x, double mu) {
+  const double a = SemiMajorAxis(x, mu);
+  const double e = EccentricityVector(x, mu).norm();
+  const double r = x.head<3>().norm();
+  const double big_e =
+      std::atan2(x.head<3>().dot(x.tail<3>()) / std::sqrt(mu * a), 1.0 - r / a);  // (-pi, pi]
+  const double m = big_e - e * std::sin(big_e);
+  // Mean anomaly m < 0 before perigee; past it, the next perigee is one period on.
+  return t + ((m > 0.0 ? 2.0 * c::kPi : 0.0) - m) / std::sqrt(mu / (a * a * a));
+}
+
+// Velocity at r0 of the conic with pericentre vector rp (plane normal m, sense of motion),
+// r0 being the central angle th before pericentre: perifocal formula with true anomaly -th.
+Vector3d ConicVelocity(const Vector3d& r0, const Vector3d& rp, const Vector3d& m, double mu) {
+  const Vector3d P = rp.normalized();
+  const Vector3d Q = m.normalized().cross(P);
+  const double th = AngleFromTo(r0, rp, m);
+  const double e = (r0.norm() - rp.norm()) / (rp.norm() - r0.norm() * std::cos(th));
+  const double p = rp.norm() * (1.0 + e);
+  return std::sqrt(mu / p) * (std::sin(th) * P + (e + std::cos(th)) * Q);
+}
+
+// Unit in-plane direction along which a velocity change leaves the perigee radius unchanged to
+// first order: m x grad_v r_p (central differences, 1e-7 km/s: truncation ~1e-14, rounding
+// ~1e-12 km / 1e-7 = 1e-5 of a gradient of order 1e5 s: 1e-10 relative).
+Vector3d InsensitiveDirection(const Vector3d& r0, const Vector3d& v, const Vector3d& m, double mu) {
+  constexpr double kStep = 1e-7;
+  Vector3d grad;
+  for (int i = 0; i < 3; ++i) {
+    Vector6d xp, xm;
+    xp << r0, v + kStep * Vector3d::Unit(i);
+    xm << r0, v - kStep * Vector3d::Unit(i);
+    grad(i) = (PerigeeRadiusOf(xp, mu) - PerigeeRadiusOf(xm, mu)) / (2.0 * kStep);
+  }
+  return m.normalized().cross(grad).normalized();
+}
+
+Vector3d Rotate(const Vector3d& v, const Vector3d& axis, double angle) {
+  return Eigen::AngleAxisd(angle, axis.normalized()) * v;
+}
+
+struct Expected {
+  double t_p{0.0};
+  double A{0.0};
+  Vector3d eta{Vector3d::Zero()};
+  Vector3d dv{Vector3d::Zero()};
+};
+
+// The law's result at t = 0 for the state x0 whose (full-dynamics) state at its perigee time is
+// x_near (two-body: Kepler of x0), built from the relations above.
+Expected PerigeeGuidance(const Vector6d& x0, double t_event, const Vector6d& x_near,
+                         const PerigeeTarget& tg, PerigeeVariant variant) {
+  const double mu = c::kGmEarth;
+  const Vector3d r0 = x0.head<3>();
+  const Vector3d rp_obt = PerigeeVectorOf(x_near, mu);
+  const Vector3d h = x_near.head<3>().cross(x_near.tail<3>()).normalized();
+  const double theta = AngleFromTo(r0, rp_obt, h);
+  Expected out;
+  out.t_p = NextPerigeeTime(t_event, x_near, mu);
+  if (variant != PerigeeVariant::kOriginal) {
+    out.t_p += tg.time_coefficient * r0.norm() * (tg.r_p - rp_obt.norm());
+  }
+  // alpha(A): angle from the obtained perigee to the rotated site in the sense of motion, as the
+  // memo's psi - theta (psi: r0 -> site).
+  const auto site = [&](double A) { return Rotate(tg.u_l0, tg.pole, A); };
+  const auto alpha_of = [&](double A) { return AngleFromTo(r0, site(A), h) - theta; };
+  const auto g = [&](double A) {
+    return A - tg.earth_rate * (out.t_p - tg.t_p0) -
+           (alpha_of(A) - tg.alpha0) / tg.reentry_speed_ratio;
+  };
+  // g is increasing (dg/dA = 1 - O(1/16)); bracket +-0.5 rad about the time term.
+  double lo = tg.earth_rate * (out.t_p - tg.t_p0) - 0.5, hi = lo + 1.0;
+  for (int i = 0; i < 200 && hi - lo > 1e-16; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (g(mid) > 0.0 ? hi : lo) = mid;
+  }
+  out.A = 0.5 * (lo + hi);
+  const double alpha = alpha_of(out.A);
+  out.eta = r0.cross(site(out.A)).normalized();
+  if (out.eta.dot(h) < 0.0) out.eta = -out.eta;
+  // Obtained perigee used by steps 3-4: as obtained, or (improved) carried into the plane of r0
+  // and the site as obtained (r'_L, Figure 2).
+  Vector3d rp_used = rp_obt, n_used = h;
+  if (variant == PerigeeVariant::kImproved) {
+    const Vector3d r_l_obt = Rotate(rp_obt, h, alpha);
+    n_used = r0.cross(r_l_obt).normalized();
+    if (n_used.dot(h) < 0.0) n_used = -n_used;
+    rp_used = rp_obt.norm() * Rotate(r0.normalized(), n_used, theta);
+  }
+  const Vector3d rp_des = tg.r_p * Rotate(r0.normalized(), out.eta, theta);
+  const Vector3d v_des = ConicVelocity(r0, rp_des, out.eta, mu);
+  const Vector3d diff = v_des - ConicVelocity(r0, rp_used, n_used, mu);
+  const Vector3d d = InsensitiveDirection(r0, v_des, out.eta, mu);
+  out.dv = diff - diff.dot(d) * d;
+  return out;
+}
+
+}  // namespace truth
+
+// An off-target return: the nominal ellipse of MakePerigeeCase kicked by 2 m/s 20 h before
+// perigee (perigee radius off by tens of km, plane tilted, perigee time moved), the nominal
+// perigee time 10 min earlier, and a time coefficient large enough that sec. 7's Delta t_p is
+// minutes (the shipped value gives fractions of a second at these errors; the formula is the
+// same).
+PerigeeCase OffTargetPerigeeCase() {
+  PerigeeCase pc = MakePerigeeCase(20.0 * 3600.0);
+  pc.x.tail<3>() += Vector3d(1.2e-3, -0.9e-3, 1.3e-3);
+  pc.target.t_p0 -= 600.0;
+  pc.target.time_coefficient = 3e-5;  // s/km^2: Delta t_p ~ 2 min at the ~20 km error
+  return pc;
+}
+
+TEST(CircumlunarGuidance, PerigeeOracleReproducesTheConstructedPerigee) {
+  // The oracle's own check: on MakePerigeeCase (perigee at t = dt by construction, radius r_p)
+  // Kepler's equation from the initial state gives t = dt to 1e-6 s and the radius to 1e-6 km.
+  const PerigeeCase pc = MakePerigeeCase(20.0 * 3600.0);
+  EXPECT_NEAR(truth::NextPerigeeTime(0.0, pc.x, c::kGmEarth), pc.target.t_p0, 1e-6);
+  EXPECT_NEAR(truth::PerigeeRadiusOf(pc.x, c::kGmEarth), pc.target.r_p, 1e-6);
+}
+
+TEST(CircumlunarGuidance, PerigeeGuidanceOffTargetMatchesTwoBodyTruth) {
+  // Tolerances: t_p 1e-6 s (the law's event bisection reaches ~1e-9 s; Kepler's equation at the
+  // initial state is good to ~1e-12 relative of 20 h). A 1e-8 rad and eta 2e-8: the law takes
+  // the perigee direction from PericentreVector AT perigee, where its sin(phi) = sqrt(1 -
+  // cos^2 phi) keeps only sqrt(eps) ~ 1e-8 (measured: theta off by 4e-8 rad, A by 2.6e-9, eta by
+  // 4.3e-9; 6 cm at the perigee radius; the oracle's eccentricity vector is well conditioned);
+  // a sign or axis error in the site rotation moves A by ~0.1 rad. dv 1e-7 of |dv| (the
+  // oracle's numerical d to ~1e-10; the conic formulas lose ~1e4 eps at e ~ 0.97).
+  const GuidanceDynamics dyn = TwoBody(c::kGmEarth);
+  const PerigeeCase pc = OffTargetPerigeeCase();
+  const double t_event = truth::NextPerigeeTime(0.0, pc.x, c::kGmEarth);
+  const Vector6d x_near = PropagateKepler(pc.x, t_event, c::kGmEarth);
+  Vector3d dv_by_variant[3];
+  for (PerigeeVariant v :
+       {PerigeeVariant::kOriginal, PerigeeVariant::kAdjustedTime, PerigeeVariant::kImproved}) {
+    const int iv = static_cast<int>(v);
+    PerigeeGuidanceDetail det;
+    const Vector3d dv = PerigeeGuidance(0.0, pc.x, pc.target, v, dyn, &det);
+    const truth::Expected ex = truth::PerigeeGuidance(pc.x, t_event, x_near, pc.target, v);
+    EXPECT_NEAR(det.t_p, ex.t_p, 1e-6) << iv;
+    EXPECT_NEAR(det.A, ex.A, 1e-8) << iv;
+    EXPECT_LT((det.eta - ex.eta).norm(), 2e-8) << iv;
+    EXPECT_LT((dv - ex.dv).norm(), 1e-7 * ex.dv.norm()) << iv << "\n" << dv << "\n" << ex.dv;
+    dv_by_variant[iv] = dv;
+  }
+  // The variants differ where they should: sec. 7's time term moves t_p by k r0 (r_p - r'_p)
+  // (minutes here), hence A and dv; in two-body dynamics r0 lies in the obtained plane, so the
+  // r_p3 construction is the obtained perigee itself and the improved law equals procedure 2.
+  EXPECT_GT((dv_by_variant[1] - dv_by_variant[0]).norm(), 1e-2 * dv_by_variant[0].norm());
+  EXPECT_LT((dv_by_variant[2] - dv_by_variant[1]).norm(), 1e-9 * dv_by_variant[1].norm());
+}
+
+TEST(CircumlunarGuidance, PerigeeGuidanceOffTargetReachesTheTargetToSecondOrder) {
+  // Two-body truth of the outcome: after the original law's dv the perigee radius is r_p up to
+  // second-order terms (< 2 % of the initial error) and the orbit plane is eta to second order
+  // (< 2 % of the initial plane error), so the site rotated by A lies in the new plane.
+  const GuidanceDynamics dyn = TwoBody(c::kGmEarth);
+  const PerigeeCase pc = OffTargetPerigeeCase();
+  PerigeeGuidanceDetail det;
+  const Vector3d dv = PerigeeGuidance(0.0, pc.x, pc.target, PerigeeVariant::kOriginal, dyn, &det);
+  const double rp_error0 = std::abs(truth::PerigeeRadiusOf(pc.x, c::kGmEarth) - pc.target.r_p);
+  const Vector3d n0 = pc.x.head<3>().cross(pc.x.tail<3>()).normalized();
+  const double plane_error0 = std::acos(std::min(1.0, n0.dot(det.eta)));
+  ASSERT_GT(rp_error0, 5.0);      // km: off target
+  ASSERT_GT(plane_error0, 1e-3);  // rad
+  Vector6d y = pc.x;
+  y.tail<3>() += dv;
+  EXPECT_LT(std::abs(truth::PerigeeRadiusOf(y, c::kGmEarth) - pc.target.r_p), 0.02 * rp_error0);
+  const Vector3d n1 = y.head<3>().cross(y.tail<3>()).normalized();
+  EXPECT_LT(std::acos(std::min(1.0, n1.dot(det.eta))), 0.02 * plane_error0);
+}
+
+TEST(CircumlunarGuidance, ImprovedPerigeeGuidanceUsesTheObtainedSitePlane) {
+  // Dynamics that are not two-body: Kepler followed by a rotation of the whole state about the
+  // pole growing at 2e-8 rad/s (a crude nodal drift, ~1.4e-3 rad over the 20 h to perigee), so
+  // r0 no longer lies in the obtained orbit's plane and the improved law's r_p3 construction
+  // differs from the obtained perigee. Oracle: the construction above on the same x_near.
+  constexpr double kDriftRadPerS = 2e-8;
+  GuidanceDynamics dyn = TwoBody(c::kGmEarth);
+  const auto drift = [](double dt, const Vector6d& x) {
+    const Eigen::Matrix3d r = Eigen::AngleAxisd(kDriftRadPerS * dt, Vector3d::UnitZ()).matrix();
+    Vector6d y;
+    y << r * x.head<3>(), r * x.tail<3>();
+    return y;
+  };
+  dyn.propagate = [drift](double t0, const Vector6d& x0, double t1) {
+    return drift(t1 - t0, PropagateKepler(x0, t1 - t0, c::kGmEarth));
+  };
+  const PerigeeCase pc = OffTargetPerigeeCase();
+  // r.v is rotation invariant: the event time is two-body's.
+  const double t_event = truth::NextPerigeeTime(0.0, pc.x, c::kGmEarth);
+  const Vector6d x_near = dyn.propagate(0.0, pc.x, t_event);
+  PerigeeGuidanceDetail det;
+  const Vector3d dv_improved =
+      PerigeeGuidance(0.0, pc.x, pc.target, PerigeeVariant::kImproved, dyn, &det);
+  const Vector3d dv_adjusted =
+      PerigeeGuidance(0.0, pc.x, pc.target, PerigeeVariant::kAdjustedTime, dyn);
+  const truth::Expected ex =
+      truth::PerigeeGuidance(pc.x, t_event, x_near, pc.target, PerigeeVariant::kImproved);
+  EXPECT_NEAR(det.t_p, ex.t_p, 1e-6);
+  EXPECT_NEAR(det.A, ex.A, 1e-8);
+  EXPECT_LT((dv_improved - ex.dv).norm(), 1e-7 * ex.dv.norm()) << dv_improved << "\n" << ex.dv;
+  // The r_p3 term is not zero here (the test is not the two-body identity again).
+  EXPECT_GT((dv_improved - dv_adjusted).norm(), 1e-3 * dv_adjusted.norm());
 }
 
 }  // namespace

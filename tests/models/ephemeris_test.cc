@@ -2,8 +2,14 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
 #include "models/constants.h"
 #include "models/time_scales.h"
+#include "tests/models/low_precision_ephemeris.h"
 
 namespace lincov::models {
 namespace {
@@ -39,6 +45,93 @@ TEST(Ephemeris, ErfaVelocityMatchesPositionDerivative) {
   const double h = 60.0;
   const Vector3d fd = (MoonStateErfa(t + h).r - MoonStateErfa(t - h).r) / (2 * h);
   EXPECT_LT((fd - MoonStateErfa(t).v).norm(), 1e-5);
+}
+
+// Angle between two directions, arcsec (atan2 of cross and dot: accurate at small angles).
+double AngleArcsec(const Vector3d& a, const Vector3d& b) {
+  return std::atan2(a.cross(b).norm(), a.dot(b)) / testing::meeus::kArcsec;
+}
+
+// Epochs: the three seeds' flights (circumlunar 1968-69, lunar return 1969, Mars 1971) and the
+// ends of a wider span, every 5 h 17 min over 30 days from each (samples a lunar month).
+std::vector<double> OracleEpochs() {
+  std::vector<double> out;
+  for (const char* iso : {"1965-03-01T00:00:00", "1969-07-16T13:32:00", "1971-11-14T00:00:00"}) {
+    const double t0 = UtcIsoToTdbSeconds(iso);
+    for (double t = t0; t < t0 + 30.0 * constants::kSecondsPerDay; t += 19020.0) out.push_back(t);
+  }
+  return out;
+}
+
+// Oracle: Meeus's printed series (tests/models/low_precision_ephemeris.h, no shared code). Its
+// accuracy, measured over the epochs: Moon 47 arcsec in direction and 23 km in distance (the
+// truncation to the largest terms; the dropped ones are < 7 arcsec each), Sun 24 arcsec and
+// 6e-5 au (the low-accuracy formula ignores the Earth's motion about the Earth-Moon barycentre,
+// 3.1e-5 au alone, and the planets). Bounds about twice that: Moon 90 arcsec and 40 km, Sun 60
+// arcsec and 1e-4 au. A frame error moves the direction by far more (power check in the next
+// tests): ecliptic for equatorial axes by up to 23.4 deg, mean-of-date for J2000 by the
+// precession since 2000 (~0.4 deg in 1969), x/y swapped by tens of degrees.
+constexpr double kMoonDirectionArcsec = 90.0;
+constexpr double kMoonDistanceKm = 40.0;
+constexpr double kSunDirectionArcsec = 60.0;
+constexpr double kSunDistanceAu = 1e-4;
+
+TEST(Ephemeris, MoonAndSunDirectionsMatchMeeus) {
+  double worst_moon = 0, worst_moon_km = 0, worst_sun = 0, worst_sun_au = 0;
+  for (double t : OracleEpochs()) {
+    const Vector3d moon = MoonStateErfa(t).r, moon_m = testing::LowPrecisionMoon(t);
+    const Vector3d sun = SunStateErfa(t).r, sun_m = testing::LowPrecisionSun(t);
+    worst_moon = std::max(worst_moon, AngleArcsec(moon, moon_m));
+    worst_moon_km = std::max(worst_moon_km, std::abs(moon.norm() - moon_m.norm()));
+    worst_sun = std::max(worst_sun, AngleArcsec(sun, sun_m));
+    worst_sun_au = std::max(worst_sun_au, std::abs(sun.norm() - sun_m.norm()) / constants::kAuKm);
+  }
+  std::printf("vs Meeus: Moon %.1f arcsec %.2f km, Sun %.1f arcsec %.2e au\n", worst_moon,
+              worst_moon_km, worst_sun, worst_sun_au);
+  EXPECT_LT(worst_moon, kMoonDirectionArcsec);
+  EXPECT_LT(worst_moon_km, kMoonDistanceKm);
+  EXPECT_LT(worst_sun, kSunDirectionArcsec);
+  EXPECT_LT(worst_sun_au, kSunDistanceAu);
+}
+
+// The table the integrator queries (not only the ERFA call it is fitted to) against the same
+// independent oracle, over the lunar return's span.
+TEST(Ephemeris, ChebyshevTableDirectionsMatchMeeus) {
+  const double t0 = UtcIsoToTdbSeconds("1969-07-22T05:00:00");
+  const EphemerisTable table(t0 - constants::kSecondsPerDay, t0 + 4 * constants::kSecondsPerDay);
+  for (double t = t0 - 86000.0; t < t0 + 4 * 86400.0; t += 3917.0) {
+    EXPECT_LT(AngleArcsec(table.Position(Body::kMoon, t), testing::LowPrecisionMoon(t)),
+              kMoonDirectionArcsec);
+    EXPECT_LT(AngleArcsec(table.Position(Body::kSun, t), testing::LowPrecisionSun(t)),
+              kSunDirectionArcsec);
+  }
+}
+
+// Power: the oracle's bound rejects each frame mix-up it is meant to catch (so a bug of that kind
+// in models/ephemeris fails the test above, which takes the worst epoch): the Moon in ecliptic
+// axes, in mean axes of date (precession dropped), with x and y swapped; the Sun in ecliptic
+// axes. A mix-up is small where the body is near the rotation's axis (the equinox line for the
+// obliquity), so the assertion is on the worst epoch, as the test above is.
+TEST(Ephemeris, FrameMixUpsAreFarOutsideTheBounds) {
+  using testing::meeus::Centuries;
+  double ecliptic = 0, swapped = 0, of_date = 0, sun_ecliptic = 0;
+  for (double t : OracleEpochs()) {
+    const double T = Centuries(t);
+    // Equatorial -> ecliptic axes of date.
+    const Eigen::Matrix3d to_ecliptic =
+        Eigen::AngleAxisd(-testing::meeus::MeanObliquity(T), Vector3d::UnitX()).toRotationMatrix();
+    const Vector3d moon = MoonStateErfa(t).r;
+    const Vector3d oracle = testing::LowPrecisionMoon(t);
+    ecliptic = std::max(ecliptic, AngleArcsec(to_ecliptic * moon, oracle));
+    swapped = std::max(swapped, AngleArcsec(Vector3d(moon.y(), moon.x(), moon.z()), oracle));
+    of_date = std::max(of_date, AngleArcsec(testing::meeus::PrecessionFromJ2000(T) * moon, oracle));
+    sun_ecliptic = std::max(
+        sun_ecliptic, AngleArcsec(to_ecliptic * SunStateErfa(t).r, testing::LowPrecisionSun(t)));
+  }
+  EXPECT_GT(ecliptic, 100 * kMoonDirectionArcsec);     // ~23 deg
+  EXPECT_GT(swapped, 100 * kMoonDirectionArcsec);      // tens of deg
+  EXPECT_GT(of_date, 10 * kMoonDirectionArcsec);       // ~0.4 deg in 1969
+  EXPECT_GT(sun_ecliptic, 100 * kSunDirectionArcsec);  // ~23 deg
 }
 
 // Oracle: the direct ERFA series. Chebyshev fit of degree 14 on half-day pieces: the Moon's

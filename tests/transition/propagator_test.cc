@@ -115,7 +115,8 @@ TEST_F(FullModel, StmTableIsSymplecticAndInvertsItself) {
   }
   // The composed table equals one straight propagation.
   const StateAndStm direct = prop_->PropagateWithStm(t0_, x0_, t_end);
-  EXPECT_TRUE(CompareMatrices(table.Phi(t_end, t0_), direct.phi, 1e-8, Tolerance::kRelative));
+  EXPECT_TRUE(
+      CompareMatrices(table.Phi(t_end, t0_), direct.phi, 1e-8, Tolerance::kRelativePerBlock));
   EXPECT_TRUE(CompareMatrices(table.State(t_end), direct.x, 1e-10, Tolerance::kRelative));
   EXPECT_THROW(table.State(t0_ + 0.5), std::out_of_range);
 }
@@ -124,7 +125,8 @@ TEST_F(FullModel, StmTableIsSymplecticAndInvertsItself) {
 // (the two-body STM).
 TEST(StmTable, SymplecticInverseEqualsInverse) {
   const Matrix6d phi = models::KeplerStm(ReturnLikeState(), 3600.0 * 20, c::kGmEarth);
-  EXPECT_TRUE(CompareMatrices(SymplecticInverse(phi), phi.inverse(), 1e-9, Tolerance::kRelative));
+  EXPECT_TRUE(
+      CompareMatrices(SymplecticInverse(phi), phi.inverse(), 1e-9, Tolerance::kRelativePerBlock));
 }
 
 // Oracle: two-body perigee time from the Kepler module.

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <iostream>
 
+#include "lincov/circumlunar/circumlunar.h"
 #include "lincov/circumlunar/circumlunar_monte_carlo.h"
 #include "models/constants.h"
 #include "tests/test_util.h"
@@ -127,6 +128,38 @@ TEST(CircumlunarAnalysis, GuidanceMatrixIsStableInTheStep) {
         << "point " << k + 1;
     EXPECT_TRUE(CompareMatrices(a.rightCols<3>(), b.rightCols<3>(), kTol, Tolerance::kRelative))
         << "point " << k + 1;
+    x = run.state_after[k];
+  }
+}
+
+// The guidance matrix against the law itself (CircumlunarCorrection) along a direction that is
+// not a coordinate axis (issue 20, finding 8): g(x + eps dx) - g(x) - eps G dx must fall as
+// eps^2 (order in [1.6, 2.4]); a column swap or a wrong step leaves a first-order remainder.
+// dx: 20 km and 0.2 m/s per axis in mixed signs, eps from 4 down to 0.5 (dispersions of the
+// order of Table 1's; at smaller eps the integrator's jitter, ~1e-7 km / day in the obtained
+// conic, is comparable to the curvature term at points 4-6).
+TEST(CircumlunarAnalysis, GuidanceMatrixPassesTaylorTestAgainstTheLaw) {
+  const auto& s = Scenario();
+  const PerfectRun run = RunPerfect(s, "3");
+  double t = s.reference.tli_time;
+  Vector6d x = s.reference.tli_state;
+  const std::vector<double> eps = {4.0, 2.0, 1.0, 0.5};
+  Vector6d dx;
+  dx << 20.0, -20.0, 20.0, 2e-4, 2e-4, -2e-4;
+  for (int k = 0; k < kCircumlunarPoints; ++k) {
+    x = s.dynamics.propagator->Propagate(t, x, s.point_times[k]);
+    t = s.point_times[k];
+    const Matrix36d g =
+        CircumlunarGuidanceMatrix(s, "3", k, t, x, kGuidanceStepKm, kGuidanceStepKms);
+    const auto law = [&](const Eigen::VectorXd& y) -> Eigen::VectorXd {
+      return CircumlunarCorrection(s, "3", k, t, Vector6d(y));
+    };
+    const std::vector<double> r =
+        lincov::testing::TaylorRemainders(law, Eigen::VectorXd(x), Eigen::MatrixXd(g),
+                                          Eigen::VectorXd(dx), Eigen::VectorXd::Ones(3), eps);
+    const ::testing::AssertionResult order = lincov::testing::ExpectSecondOrder(r, eps, 1.6, 2.4);
+    std::printf("point %d:\n%s", k + 1, order.message());
+    EXPECT_TRUE(order) << "point " << k + 1;
     x = run.state_after[k];
   }
 }

@@ -37,8 +37,8 @@ TEST(ErrorBudget, SharesAddUpToTheTotal) {
         w += src.W_end;
         p += src.P_end;
       }
-      EXPECT_TRUE(CompareMatrices(w, b.total.W_end, 1e-10, Tolerance::kRelative)) << cs.id;
-      EXPECT_TRUE(CompareMatrices(p, b.total.P_end, 1e-10, Tolerance::kRelative)) << cs.id;
+      EXPECT_TRUE(CompareMatrices(w, b.total.W_end, 1e-10, Tolerance::kRelativePerBlock)) << cs.id;
+      EXPECT_TRUE(CompareMatrices(p, b.total.P_end, 1e-10, Tolerance::kRelativePerBlock)) << cs.id;
     }
   }
 }
@@ -70,9 +70,9 @@ TEST(ErrorBudget, JointPropagationReproducesTheEngine) {
         EXPECT_TRUE(CompareMatrices(b.total.C[n], run.corrections[n].C, 1e-8, Tolerance::kRelative))
             << id << " " << law->id() << " correction " << n + 1;
       }
-      EXPECT_TRUE(CompareMatrices(b.total.W_end, run.W_c4_end, 1e-4, Tolerance::kRelative));
-      EXPECT_TRUE(CompareMatrices(b.total.P_end, run.P_end, 1e-4, Tolerance::kRelative));
-      EXPECT_TRUE(CompareMatrices(b.cross_end, run.P_end, 1e-4, Tolerance::kRelative));
+      EXPECT_TRUE(CompareMatrices(b.total.W_end, run.W_c4_end, 1e-4, Tolerance::kRelativePerBlock));
+      EXPECT_TRUE(CompareMatrices(b.total.P_end, run.P_end, 1e-4, Tolerance::kRelativePerBlock));
+      EXPECT_TRUE(CompareMatrices(b.cross_end, run.P_end, 1e-4, Tolerance::kRelativePerBlock));
     }
   }
 }

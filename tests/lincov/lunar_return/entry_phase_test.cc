@@ -247,6 +247,39 @@ TEST_F(EntryPhaseTest, JacobianIsInsensitiveToItsSteps) {
   }
 }
 
+// The Jacobian against the landing model itself along directions that are not its coordinate
+// axes (issue 20, finding 8): LandingDeviationFromState(x + eps dx) - J eps dx must fall as eps^2
+// (order in [1.6, 2.4]); a wrong column, a swapped pair or a step in the wrong unit leaves a
+// first-order remainder (order ~1). dx: 1 km and 1 m/s per axis in mixed signs (a few times the
+// steps of kEntryJacobian*, so the curvature term, ~1e-4 km at eps = 1, dominates the
+// model's round-off, ~1e-7 km); eps from 8 down to 1 (below, round-off wins). Outputs weighted
+// by 1/(km, km, km, s) into one scale.
+TEST_F(EntryPhaseTest, JacobianPassesTaylorTestAgainstTheLandingModel) {
+  const double t3 = Case("1a").fta.engine.corrections.back().t;
+  const Vector6d x = sc().table->State(t3);
+  const Matrix46d j = EntryJacobian(t3, x, earth(), site());
+  const auto f = [&](const Eigen::VectorXd& y) -> Eigen::VectorXd {
+    const LandingDeviations d = LandingDeviationFromState(t3, Vector6d(y), x, earth(), site());
+    EXPECT_TRUE(d.ok) << d.failure;
+    return d.AsVector();
+  };
+  const std::vector<double> eps = {8.0, 4.0, 2.0, 1.0};
+  Vector6d dx_a, dx_b;
+  dx_a << 1.0, -1.0, 1.0, 1e-3, 1e-3, -1e-3;
+  dx_b << -1.0, 0.5, 1.0, -1e-3, 0.5e-3, 1e-3;
+  for (const Vector6d& dx : {dx_a, dx_b}) {
+    const std::vector<double> r =
+        testing::TaylorRemainders(f, Eigen::VectorXd(x), Eigen::MatrixXd(j), Eigen::VectorXd(dx),
+                                  Eigen::VectorXd::Ones(4), eps);
+    const ::testing::AssertionResult order = testing::ExpectSecondOrder(r, eps, 1.6, 2.4);
+    fmt::print("{}", order.message());
+    EXPECT_TRUE(order);
+    // And the directional derivative itself: the remainder at the smallest eps is a small part
+    // of the first-order change.
+    EXPECT_LT(r.back(), 1e-2 * (j * dx).norm() * eps.back());
+  }
+}
+
 // Monte Carlo vs linearized values at k_sigma = 1 (cases 1a, 1b), where the dispersions are small
 // enough for linear theory. 4 quantities x 2 cases x 3 W (FTA; FLS (C5); FLS (C4)) = 24 intervals:
 // each is asserted at the Bonferroni level 1 - 0.05/24 (z = 3.08), so that the whole family holds

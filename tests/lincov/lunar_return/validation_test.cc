@@ -21,13 +21,19 @@ namespace {
 // Gaussian scalar).
 constexpr int kSamples = 1000;
 constexpr std::uint64_t kSeed = 20240601;
-// The bound of each figure: the 99.9 % interval of its RMS (chi-square with the effective degrees
-// of freedom, see validation.h; at nu = 1000 that is about -7 % / +8 % of the RMS), widened by
-// the 5 % model allowance of issue 6 (linear theory neglects second-order terms: O(dispersion /
-// scale) ~ 1e-3 at k_sigma = 1, and S is first order in the 1 deg pointing error, ~1e-4; the
-// allowance covers them many times). 99.9 % and not 95 %: the test checks ~20 figures at once,
-// and with 95 % one of them would fall outside by chance about two times in three.
-constexpr double kTestConfidence = 0.999;
+// The bound of each figure: its RMS interval from sampling theory (chi-square with the effective
+// degrees of freedom, see validation.h; the Table II total a delta-method normal interval) at a
+// per-figure level chosen by Bonferroni so that the 20 checked figures together fail by chance
+// with probability <= kFamilyFalseFailure, widened by the model error of the linear theory and
+// nothing more. Model error: linear theory neglects second-order terms, O(dispersion / scale)
+// ~ 1e-3 at k_sigma = 1, and S is first order in the 1 deg pointing error, ~1e-4; so the
+// allowance is kModelError = 1e-3. At N = 1000 and the per-figure level 1 - 0.01/20 the interval
+// is about -8 % / +9 % of the RMS for a Gaussian figure (z = 3.48 on a relative standard error
+// of ~2.2 %), wider for heavy-tailed ones (TEST BoundRejectsATenPercentError).
+constexpr double kFamilyFalseFailure = 0.01;
+constexpr int kCheckedFigures = 20;
+constexpr double kTestConfidence = 1.0 - kFamilyFalseFailure / kCheckedFigures;
+constexpr double kModelError = 1e-3;
 
 const LunarReturnResults& Linear() {
   static const LunarReturnResults r = RunLunarReturn(testing::ShippedScenario(), 2);
@@ -63,8 +69,7 @@ bool IsAdjustmentBookkeeping(const std::string& name) {
 }
 
 bool InsideBound(const ValidationFigure& f, double linear) {
-  return linear >= f.ci_lo * (1.0 - kValidationModelAllowance) &&
-         linear <= f.ci_hi * (1.0 + kValidationModelAllowance);
+  return linear >= f.ci_lo * (1.0 - kModelError) && linear <= f.ci_hi * (1.0 + kModelError);
 }
 
 TEST(Validation, Case1bAgreesWithLinearTheoryWithinSamplingBounds) {
@@ -83,9 +88,10 @@ TEST(Validation, Case1bAgreesWithLinearTheoryWithinSamplingBounds) {
     ++checked;
     EXPECT_TRUE(InsideBound(f, f.linear))
         << f.law << " " << f.name << ": linear " << f.linear << " MC " << f.monte_carlo
-        << " 99.9 % interval [" << f.ci_lo << ", " << f.ci_hi << "] (+-5 %)";
+        << " interval at " << kTestConfidence << ": [" << f.ci_lo << ", " << f.ci_hi << "] (+-"
+        << kModelError << ")";
   }
-  EXPECT_EQ(checked, 20);
+  EXPECT_EQ(checked, kCheckedFigures);
 }
 
 // The seed's (C13) sums psi* W psi*^T with W just before each correction, but a correction adjusts
@@ -107,7 +113,7 @@ TEST(Validation, SeedC13OverstatesTheAdjustments) {
     const std::string unit = q == "entry_range" ? "km" : "s";
     const ValidationFigure& c13 = find(q + "_adjustment_rms_" + unit);
     const ValidationFigure& wp = find(q + "_adjustment_c13_w_minus_p_rms_" + unit);
-    EXPECT_GT(c13.linear, c13.ci_hi * (1.0 + kValidationModelAllowance))
+    EXPECT_GT(c13.linear, c13.ci_hi * (1.0 + kModelError))
         << c13.name << ": linear " << c13.linear << " MC " << c13.monte_carlo;
     EXPECT_LT(std::abs(wp.rel_diff), 0.5 * std::abs(c13.rel_diff)) << wp.name;
   }
@@ -129,6 +135,21 @@ TEST(Validation, BoundRejectsTheWrongCase) {
     if (!InsideBound(f, lr.corrections_rms_mps[0])) ++rejected;
   }
   EXPECT_EQ(rejected, 2);
+}
+
+// Power: the bound of every Table II figure (RMS corrections and total: |v_a| has ~3 degrees of
+// freedom per sample) excludes the linear value made 10 % larger or smaller, so a 10 % error in
+// the linear theory there is caught. The entry figures are heavier-tailed (Satterthwaite nu_1 <
+// 1: perigee altitude and entry range, whose intervals reach +14 % / +15 % of the linear value at
+// this seed) and reject a 20 % error.
+TEST(Validation, BoundRejectsATenPercentError) {
+  for (const ValidationFigure& f : Report1b().figures) {
+    if (IsAdjustmentBookkeeping(f.name)) continue;
+    const bool table2 = f.name.rfind("corrections_rms_mps", 0) == 0 || f.name == "total_rms_mps";
+    const double error = table2 ? 0.10 : 0.20;
+    EXPECT_FALSE(InsideBound(f, f.linear * (1.0 + error))) << f.law << " " << f.name;
+    EXPECT_FALSE(InsideBound(f, f.linear * (1.0 - error))) << f.law << " " << f.name;
+  }
 }
 
 TEST(Validation, SameSeedSameNumbersForAnyThreadCount) {

@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 
 #include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
@@ -19,6 +20,7 @@
 #include "models/kepler.h"
 #include "models/time_scales.h"
 #include "reports/figure.h"
+#include "tests/models/low_precision_ephemeris.h"
 #include "tests/test_util.h"
 
 namespace lincov {
@@ -91,14 +93,52 @@ TEST(MarsApproachConfigTest, OneLineErrorsWithPositions) {
 
 // --- Ephemeris addition ---
 
-// eraEpv00's heliocentric Earth is minus SunStateErfa's geocentric Sun (same series: 1e-12
-// relative); eraPlan94's Mars lies between perihelion 1.381 and aphelion 1.666 AU.
+// Independent oracles (no ERFA): the heliocentric Earth is minus Meeus's low-accuracy geometric
+// Sun (tests/models/low_precision_ephemeris.h: ~40 arcsec, bound 60 arcsec and 3e-5 au); Mars
+// from Standish's approximate Keplerian elements for 1800-2050 (JPL "Approximate Positions of the
+// Planets", Table 1, J2000 ecliptic; errors for Mars up to ~1 arcmin heliocentric), bound 3
+// arcmin; and Mars between perihelion 1.381 and aphelion 1.666 AU. (The former check, eraEpv00
+// against -SunStateErfa, compared one ERFA call with itself.) A frame error in
+// PlanetHeliocentricErfa (ecliptic axes, as eraPlan94 is not) moves Mars by degrees.
 TEST(MarsApproachTest, PlanetHeliocentricErfa) {
   const double t = models::UtcIsoToTdbSeconds("1971-11-14T00:00:00");
+  const auto angle_arcmin = [](const Vector3d& a, const Vector3d& b) {
+    return std::atan2(a.cross(b).norm(), a.dot(b)) / c::kDegToRad * 60.0;
+  };
   const models::BodyState earth = models::PlanetHeliocentricErfa(3, t);
-  EXPECT_TRUE(lincov::testing::CompareMatrices(earth.r, -models::SunStateErfa(t).r, 1e-12,
-                                               lincov::testing::Tolerance::kRelative));
-  const double r_mars = models::PlanetHeliocentricErfa(4, t).r.norm() / c::kAuKm;
+  const Vector3d earth_meeus = -lincov::testing::LowPrecisionSun(t);
+  EXPECT_LT(angle_arcmin(earth.r, earth_meeus), 1.0);
+  EXPECT_NEAR(earth.r.norm() / c::kAuKm, earth_meeus.norm() / c::kAuKm, 3e-5);
+
+  // Standish's elements: a (au), e, I, L, long. perihelion, long. node (deg), and rates per
+  // Julian century.
+  const double T = lincov::testing::meeus::Centuries(t);
+  const double a = 1.52371034 + 0.00001847 * T;
+  const double e = 0.09339410 + 0.00007882 * T;
+  const double inc = (1.84969142 - 0.00813131 * T) * c::kDegToRad;
+  const double mean_lon = (-4.55343205 + 19140.30268499 * T) * c::kDegToRad;
+  const double peri = (-23.94362959 + 0.44441088 * T) * c::kDegToRad;
+  const double node = (49.55953891 - 0.29257343 * T) * c::kDegToRad;
+  const double m_anom = std::remainder(mean_lon - peri, 2.0 * c::kPi);
+  double big_e = m_anom + e * std::sin(m_anom);
+  for (int i = 0; i < 30; ++i) {  // Newton on Kepler's equation: converged to 1e-16 in < 6
+    big_e -= (big_e - e * std::sin(big_e) - m_anom) / (1.0 - e * std::cos(big_e));
+  }
+  const Vector3d orbital(a * (std::cos(big_e) - e), a * std::sqrt(1 - e * e) * std::sin(big_e),
+                         0.0);
+  const Eigen::Matrix3d to_ecliptic =
+      (Eigen::AngleAxisd(node, Vector3d::UnitZ()) * Eigen::AngleAxisd(inc, Vector3d::UnitX()) *
+       Eigen::AngleAxisd(peri - node, Vector3d::UnitZ()))
+          .toRotationMatrix();
+  constexpr double kObliquityJ2000Arcsec = 84381.448;  // IAU 1976, J2000 (Standish's frame)
+  const Vector3d mars_standish =
+      Eigen::AngleAxisd(kObliquityJ2000Arcsec * lincov::testing::meeus::kArcsec,
+                        Vector3d::UnitX()) *
+      (to_ecliptic * orbital);
+  const Vector3d mars = models::PlanetHeliocentricErfa(4, t).r;
+  EXPECT_LT(angle_arcmin(mars, mars_standish), 3.0);
+  const double r_mars = mars.norm() / c::kAuKm;
+  EXPECT_NEAR(r_mars, mars_standish.norm(), 1e-3);
   EXPECT_GT(r_mars, 1.38);
   EXPECT_LT(r_mars, 1.67);
   EXPECT_THROW(models::PlanetHeliocentricErfa(9, t), std::invalid_argument);

@@ -8,9 +8,9 @@
 // eq. 21.3). No code is shared with models/ephemeris (which calls ERFA): a frame mix-up there
 // (ecliptic for equatorial, mean-of-date for J2000, swapped axes) moves a direction by degrees.
 //
-// Accuracy (the tests measure it against ERFA): Sun ~10-40 arcsec in direction, ~1e-5 au in
-// distance; Moon ~20-40 arcsec in direction (the dropped terms each < 7 arcsec) and a few km in
-// distance.
+// Accuracy against ERFA (measured by ephemeris_test over 1965-1971): Sun 24 arcsec in direction
+// and 6e-5 au in distance (the low-accuracy formula ignores the Earth's motion about the
+// Earth-Moon barycentre and the planets); Moon 47 arcsec and 23 km (the truncation).
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <cmath>

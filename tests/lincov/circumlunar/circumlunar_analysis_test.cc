@@ -4,12 +4,14 @@
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <boost/math/distributions/normal.hpp>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
 
 #include "lincov/circumlunar/circumlunar.h"
 #include "lincov/circumlunar/circumlunar_monte_carlo.h"
+#include "lincov/sampling/statistics.h"
 #include "models/constants.h"
 #include "tests/test_util.h"
 
@@ -175,41 +177,71 @@ TEST(CircumlunarAnalysis, FilterCovarianceIsTheJointEstimateBlock) {
 }
 
 // Linear theory against the Monte Carlo of the nonlinear laws and the extended Kalman filter in
-// the linear regime: every error source of Table 1 scaled by 0.03 (initial errors, sextant and
-// horizon errors). Every RMS correction and terminal quantity must lie within the Monte Carlo's
-// 95 % interval widened by 5 % of the linear value (the "95 % interval or 5 %").
-// At the seed's full errors they differ, and shrink together as the errors shrink (measured,
-// procedure 1 point 6: MC/linear 2.4 at 0.1 of the initial errors, 1.09 at 0.03; the filter's
-// estimation error 1.4x its linear sigma at the seed's sextant errors, 1.0x at 1/100): the
-// nonlinearity the closing note and the report describe.
+// the linear regime: every error source of Table 1 scaled by kErrorScale (initial errors,
+// sextant and horizon errors). At the seed's full errors they differ, and shrink together as the
+// errors shrink (measured, procedure 1 point 6: MC/linear 2.4 at 0.1 of the initial errors, 1.09
+// at 0.03; the filter's estimation error 1.4x its linear sigma at the seed's sextant errors, 1.0x
+// at 1/100): the nonlinearity the closing note and the report describe. The bias is second order
+// in the errors (2.4 -> 1.09 from 0.1 to 0.03 is (0.3)^2 of 1.4 ~ 0.13), so at 0.01 it is ~1 %:
+// kErrorScale = 0.01 and the allowance kNonlinearBias = 2 %. Every RMS correction and terminal
+// quantity (15 x 4 procedures = 60 figures) must lie within its Monte Carlo interval at the
+// Bonferroni level for a family false-failure rate of 1 % (z = 3.77 on the mean square, the
+// normal interval of lincov/sampling/statistics.h, whose standard error is recovered from the
+// reported 95 % upper end), widened by kNonlinearBias of the linear value.
+// Power at N = 400: an RMS has a relative standard error of ~2-4 %, so one figure's bound is
+// +-8-14 %; a 10 % error common to the linear theory (every figure x 1.1 or x 0.9) must be
+// rejected by at least kPowerFigures of the 60. Per-figure power at 10 % needs N ~ 1500 (4x this
+// test's ~90 s), beyond the suite's time budget.
 TEST(CircumlunarAnalysis, LinearMatchesMonteCarloInTheLinearRegime) {
+  constexpr double kFamilyFalseFailure = 0.01;
+  constexpr int kFigures = 4 * (kCircumlunarPoints + kTerminalQuantities);
+  constexpr double kNonlinearBias = 0.02;
+  constexpr int kPowerFigures = 10;
+  const boost::math::normal unit;
+  const double z95 = boost::math::quantile(unit, 0.5 + 0.5 * kConfidence95);
+  const double z = boost::math::quantile(unit, 1.0 - kFamilyFalseFailure / (2.0 * kFigures));
   const CircumlunarScenario s = BuildCircumlunarScenario(LoadCircumlunarConfig(
       "configs/levine1963.yaml",
-      {"initial_errors.scale=0.03", "navigation.sextant_arcsec=0.3",
-       "navigation.earth_horizon_mi=0.03", "navigation.moon_horizon_mi=0.015"}));
+      {"initial_errors.scale=0.01", "navigation.sextant_arcsec=0.1",
+       "navigation.earth_horizon_mi=0.01", "navigation.moon_horizon_mi=0.005"}));
   const InitialCovariances ic = CircumlunarInitialCovariances(s);
   const std::vector<Sighting> plan = PlanSightings(s, ic);
   constexpr int kSamples = 400;
+  // linear inside the figure's bound, for the linear value scaled by `error`.
+  const auto inside = [&](const SampleStatistic& st, double linear) {
+    const double ms = st.rms * st.rms;
+    const double se = (st.hi * st.hi - ms) / z95;
+    const double lo = std::sqrt(std::max(0.0, ms - z * se)), hi = std::sqrt(ms + z * se);
+    return linear * (1.0 + kNonlinearBias) >= lo && linear * (1.0 - kNonlinearBias) <= hi;
+  };
+  int figures = 0, rejected_high = 0, rejected_low = 0;
+  const auto check = [&](const SampleStatistic& st, double linear, const std::string& what) {
+    ++figures;
+    EXPECT_TRUE(inside(st, linear)) << what << ": linear " << linear << ", MC " << st.rms;
+    rejected_high += inside(st, 1.1 * linear) ? 0 : 1;
+    rejected_low += inside(st, 0.9 * linear) ? 0 : 1;
+    std::printf("%s: linear %.4g, MC %.4g (ratio %.3f) [%.4g, %.4g]\n", what.c_str(), linear,
+                st.rms, st.rms / linear, st.lo, st.hi);
+  };
   for (const char* id : {"1", "2", "3", "4"}) {
     const CircumlunarLinear lin = AnalyseCircumlunarLinear(s, id, ic, plan);
     const CircumlunarMonteCarlo mc =
         RunCircumlunarMonteCarlo(s, id, ic, plan, lin, kSamples, 1963, Threads(2));
     EXPECT_EQ(mc.failed, 0) << mc.first_failure;
     for (int k = 0; k < kCircumlunarPoints; ++k) {
-      std::printf("procedure %s point %d: linear %.3f, MC %.3f [%.3f, %.3f] mph\n", id, k + 1,
-                  lin.rms_mph[k], mc.dv_mph[k].rms, mc.dv_mph[k].lo, mc.dv_mph[k].hi);
-      const double slack = 0.05 * lin.rms_mph[k];
-      EXPECT_GE(lin.rms_mph[k], mc.dv_mph[k].lo - slack) << id << " point " << k + 1;
-      EXPECT_LE(lin.rms_mph[k], mc.dv_mph[k].hi + slack) << id << " point " << k + 1;
+      check(mc.dv_mph[k], lin.rms_mph[k],
+            std::string("procedure ") + id + " point " + std::to_string(k + 1));
     }
     for (int q = 0; q < kTerminalQuantities; ++q) {
-      std::printf("procedure %s %s: linear %.4g, MC %.4g [%.4g, %.4g]\n", id, TerminalKeys()[q],
-                  lin.terminal_rms(q), mc.terminal[q].rms, mc.terminal[q].lo, mc.terminal[q].hi);
-      const double slack = 0.05 * lin.terminal_rms(q);
-      EXPECT_GE(lin.terminal_rms(q), mc.terminal[q].lo - slack) << id << " " << TerminalKeys()[q];
-      EXPECT_LE(lin.terminal_rms(q), mc.terminal[q].hi + slack) << id << " " << TerminalKeys()[q];
+      check(mc.terminal[q], lin.terminal_rms(q),
+            std::string("procedure ") + id + " " + TerminalKeys()[q]);
     }
   }
+  EXPECT_EQ(figures, kFigures);
+  std::printf("a 10 %% linear error rejected by %d (x 1.1) and %d (x 0.9) of %d figures\n",
+              rejected_high, rejected_low, figures);
+  EXPECT_GE(rejected_high, kPowerFigures);
+  EXPECT_GE(rejected_low, kPowerFigures);
 }
 
 // With ten times Table 1's errors some flights fail (measured: 27 % of procedure 1's; the

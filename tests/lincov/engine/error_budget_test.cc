@@ -14,7 +14,8 @@ using lincov::testing::ShippedScenario;
 using lincov::testing::Tolerance;
 
 // Oracle: linearity. The shares of all sources add up to the joint propagation of all sources
-// together to rounding (1e-10 relative, the bound): same operations, summed.
+// together to rounding (1e-10 relative, the bound, per 3x3 block for W and P): same
+// operations, summed.
 TEST(ErrorBudget, SharesAddUpToTheTotal) {
   const LunarReturnScenario& s = ShippedScenario();
   const FixedTimeOfArrival fta(*s.table, s.t_perigee());
@@ -48,7 +49,9 @@ TEST(ErrorBudget, SharesAddUpToTheTotal) {
 // the two use different algebra on covariances whose eigenvalues span ~1e10 (km^2 vs
 // km^2/s^2), so rounding of 1e-16 in the largest appears at ~1e-9 in C_n (measured 2e-9).
 // W and P carried to entry (where Phi(entry, 49 h) amplifies the velocity directions, which
-// are the least well determined by rounding) agree to 1e-4 relative (measured 7e-6); and the
+// are the least well determined by rounding) agree to 1e-4 relative in each 3x3 block against
+// that block's own scale (km^2, km^2/s, km^2/s^2: one scale for the whole matrix would leave the
+// velocity block, ~1e-7 of the position block, unchecked); and the
 // cross-covariance E[x e^T] equals P (orthogonality of the optimal estimate and its error).
 TEST(ErrorBudget, JointPropagationReproducesTheEngine) {
   const LunarReturnScenario& s = ShippedScenario();

@@ -75,10 +75,10 @@ TEST(LinearMonteCarlo, EngineRmsCorrectionsAgreeWithinFourStandardErrors) {
 // engine's W ((C4) recursion) and P just before and after each correction and at entry, entry by
 // entry in standard-error units (SE from the samples). 21 distinct entries x 2 matrices x 7
 // times = 294 comparisons at the Bonferroni level for a family false-failure rate of 1 %
-// (|z| < 4.6). Model differences the engine makes (S first order in the pointing angle, ~3e-4
-// relative; (C4)'s neglect of -B S_M B^T, < 0.5 %) are below one SE at N = 6000 (~2-3 % of a
-// variance). Power (next test): Q off by 2 or a wrong H column in the engine's measurements moves
-// some entries by many SE.
+// (|z| < 4.14; measured worst 2.2). Model differences the engine makes (S first order in the
+// pointing angle, ~3e-4 relative; (C4)'s neglect of -B S_M B^T, < 0.5 %) are below one SE at N =
+// 6000 (~2-3 % of a variance). Power (next test): Q off by 2 or a wrong H column in the engine's
+// measurements moves some entries by many SE.
 namespace own {
 
 using lincov::constants::kPi;

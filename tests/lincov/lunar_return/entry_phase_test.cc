@@ -250,10 +250,10 @@ TEST_F(EntryPhaseTest, JacobianIsInsensitiveToItsSteps) {
 // The Jacobian against the landing model itself along directions that are not its coordinate
 // axes (issue 20, finding 8): LandingDeviationFromState(x + eps dx) - J eps dx must fall as eps^2
 // (order in [1.6, 2.4]); a wrong column, a swapped pair or a step in the wrong unit leaves a
-// first-order remainder (order ~1). dx: 1 km and 1 m/s per axis in mixed signs (a few times the
-// steps of kEntryJacobian*, so the curvature term, ~1e-4 km at eps = 1, dominates the
-// model's round-off, ~1e-7 km); eps from 8 down to 1 (below, round-off wins). Outputs weighted
-// by 1/(km, km, km, s) into one scale.
+// first-order remainder (order ~1). dx: the Jacobian's own steps (kEntryJacobianStep*) per axis
+// in mixed signs, eps from 8 down to 1: the map 8.6 h before entry is strongly curved (at 1 km
+// and 1 m/s per axis the remainder is 7 % of the change, order 1.6-1.8 as the cubic term still
+// shows), and below eps = 1 round-off (~1e-7 km) takes over. Outputs in km, km, km, s.
 TEST_F(EntryPhaseTest, JacobianPassesTaylorTestAgainstTheLandingModel) {
   const double t3 = Case("1a").fta.engine.corrections.back().t;
   const Vector6d x = sc().table->State(t3);
@@ -265,8 +265,10 @@ TEST_F(EntryPhaseTest, JacobianPassesTaylorTestAgainstTheLandingModel) {
   };
   const std::vector<double> eps = {8.0, 4.0, 2.0, 1.0};
   Vector6d dx_a, dx_b;
-  dx_a << 1.0, -1.0, 1.0, 1e-3, 1e-3, -1e-3;
-  dx_b << -1.0, 0.5, 1.0, -1e-3, 0.5e-3, 1e-3;
+  dx_a << Vector3d(1.0, -1.0, 1.0) * kEntryJacobianStepKm,
+      Vector3d(1.0, 1.0, -1.0) * kEntryJacobianStepKms;
+  dx_b << Vector3d(-1.0, 0.5, 1.0) * kEntryJacobianStepKm,
+      Vector3d(-1.0, 0.5, 1.0) * kEntryJacobianStepKms;
   for (const Vector6d& dx : {dx_a, dx_b}) {
     const std::vector<double> r =
         testing::TaylorRemainders(f, Eigen::VectorXd(x), Eigen::MatrixXd(j), Eigen::VectorXd(dx),

@@ -7,6 +7,7 @@
 #include <Eigen/Geometry>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <random>
@@ -94,12 +95,13 @@ TEST(MarsApproachConfigTest, OneLineErrorsWithPositions) {
 // --- Ephemeris addition ---
 
 // Independent oracles (no ERFA): the heliocentric Earth is minus Meeus's low-accuracy geometric
-// Sun (tests/models/low_precision_ephemeris.h: ~40 arcsec, bound 60 arcsec and 3e-5 au); Mars
-// from Standish's approximate Keplerian elements for 1800-2050 (JPL "Approximate Positions of the
-// Planets", Table 1, J2000 ecliptic; errors for Mars up to ~1 arcmin heliocentric), bound 3
-// arcmin; and Mars between perihelion 1.381 and aphelion 1.666 AU. (The former check, eraEpv00
-// against -SunStateErfa, compared one ERFA call with itself.) A frame error in
-// PlanetHeliocentricErfa (ecliptic axes, as eraPlan94 is not) moves Mars by degrees.
+// Sun (tests/models/low_precision_ephemeris.h: 24 arcsec and 6e-5 au at worst over 1965-1971;
+// bounds 1 arcmin and 1e-4 au as in ephemeris_test); Mars from Standish's approximate Keplerian
+// elements for 1800-2050 (JPL "Approximate Positions of the Planets", Table 1, J2000 ecliptic;
+// errors for Mars up to ~1 arcmin heliocentric), bound 3 arcmin; and Mars between perihelion 1.381
+// and aphelion 1.666 AU. (The former check, eraEpv00 against -SunStateErfa, compared one ERFA call
+// with itself.) A frame error in PlanetHeliocentricErfa (ecliptic axes, as eraPlan94 is not) moves
+// Mars by degrees.
 TEST(MarsApproachTest, PlanetHeliocentricErfa) {
   const double t = models::UtcIsoToTdbSeconds("1971-11-14T00:00:00");
   const auto angle_arcmin = [](const Vector3d& a, const Vector3d& b) {
@@ -108,7 +110,7 @@ TEST(MarsApproachTest, PlanetHeliocentricErfa) {
   const models::BodyState earth = models::PlanetHeliocentricErfa(3, t);
   const Vector3d earth_meeus = -lincov::testing::LowPrecisionSun(t);
   EXPECT_LT(angle_arcmin(earth.r, earth_meeus), 1.0);
-  EXPECT_NEAR(earth.r.norm() / c::kAuKm, earth_meeus.norm() / c::kAuKm, 3e-5);
+  EXPECT_NEAR(earth.r.norm() / c::kAuKm, earth_meeus.norm() / c::kAuKm, 1e-4);
 
   // Standish's elements: a (au), e, I, L, long. perihelion, long. node (deg), and rates per
   // Julian century.
@@ -136,6 +138,8 @@ TEST(MarsApproachTest, PlanetHeliocentricErfa) {
                         Vector3d::UnitX()) *
       (to_ecliptic * orbital);
   const Vector3d mars = models::PlanetHeliocentricErfa(4, t).r;
+  std::printf("Earth vs Meeus %.2f arcmin, Mars vs Standish %.2f arcmin\n",
+              angle_arcmin(earth.r, earth_meeus), angle_arcmin(mars, mars_standish));
   EXPECT_LT(angle_arcmin(mars, mars_standish), 3.0);
   const double r_mars = mars.norm() / c::kAuKm;
   EXPECT_NEAR(r_mars, mars_standish.norm(), 1e-3);

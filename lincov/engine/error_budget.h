@@ -1,8 +1,8 @@
 #pragma once
 // Error budget by linear superposition (issue 3, item 6). With the Kalman gains K_k, guidance
 // gains G_n and mechanization covariances S_n of a full run held fixed, every event is a linear
-// map (lincov/engine/joint_covariance.h) of the joint vector z = [x; e] (x: deviation of the actual trajectory, e = x - x_hat: the
-// estimation error, both 6x1, km and km/s):
+// map (lincov/engine/joint_covariance.h) of the joint vector z = [x; e] (x: deviation of the actual
+// trajectory, e = x - x_hat: the estimation error, both 6x1, km and km/s):
 //   propagation    z <- diag(Phi, Phi) z
 //   observation    e <- (I - K H) e - K nu,                   nu ~ (0, Q)
 //   correction     x <- x + B (G (x - e) + eta),  e <- e - B mu,  eta ~ (0, S_n), mu ~ (0, S_M)

@@ -28,7 +28,6 @@ struct ScheduleConfig {
   std::vector<CorrectionConfig> corrections;
 };
 
-
 enum class EventKind { kObservation, kCorrection };
 
 struct Event {

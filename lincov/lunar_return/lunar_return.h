@@ -5,8 +5,8 @@
 #include <memory>
 #include <vector>
 
-#include "lincov/lunar_return/scenario_config.h"
 #include "lincov/engine/schedule.h"
+#include "lincov/lunar_return/scenario_config.h"
 #include "models/arrival_map.h"
 #include "models/earth_rotation.h"
 #include "models/mechanization.h"

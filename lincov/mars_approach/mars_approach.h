@@ -266,5 +266,4 @@ ScenarioReport MarsApproachReport(const MarsApproachConfig& config,
                                   const MarsApproachResults& results,
                                   const ReportFormats& formats = {});
 
-
 }  // namespace lincov

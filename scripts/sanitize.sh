@@ -17,9 +17,12 @@ bash scripts/setup_clang.sh
 # -O2 -g1 -DNDEBUG: the optimisation and assertions of the Release build, with line tables
 # for file:line in the reports.
 cxx="${LINCOV_SANITIZE_CXX:-clang++}"
+# Without MPI and the Python module: Open MPI's own allocations are reported by LeakSanitizer,
+# and an ASan-instrumented extension cannot be loaded by an uninstrumented python3. The serial
+# rank layer (ranks_serial.cc) is the one sanitized here.
 cmake -S . -B build-asan -DCMAKE_CXX_COMPILER="$cxx" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -g1 -DNDEBUG" -DLINCOV_SANITIZE=ON \
-  -DLINCOV_BUILD_BENCH=OFF >/dev/null
+  -DLINCOV_BUILD_BENCH=OFF -DLINCOV_WITH_MPI=OFF -DLINCOV_BUILD_PYTHON=OFF >/dev/null
 cmake --build build-asan -j"$jobs"
 
 export ASAN_OPTIONS=detect_leaks=1:halt_on_error=1

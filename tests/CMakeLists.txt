@@ -64,6 +64,11 @@ lincov_add_test(lincov/lunar_return numerical_stress)
 lincov_add_test(lincov/sampling covariance_root)
 lincov_add_test(lincov/sampling statistics)
 lincov_add_test(lincov/sampling sample_stream)
+lincov_add_test(models earth_rotation)
+lincov_add_test(lincov/engine schedule)
+lincov_add_test(models circumlunar_guidance_off_nominal)
+lincov_add_test(lincov/engine engine_numerical_errors)
+lincov_add_test(lincov/circumlunar circumlunar_sighting_plan)
 
 # Includes point downward only (DESIGN.md): a checker with its own self-test. Debian's python3
 # (a pyenv shim first on PATH may lack what other tests need; this one needs only the stdlib).

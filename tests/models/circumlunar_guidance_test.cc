@@ -144,20 +144,35 @@ TEST(CircumlunarGuidance, PeriluneGuidanceZeroOnTarget) {
 }
 
 TEST(CircumlunarGuidance, PeriluneGuidanceCorrectsToSecondOrder) {
-  // Off target by 20 km of perilune radius and 0.5 deg of plane: after Delta v, the two-body
-  // perilune radius equals r_p up to second-order terms (the d-projection is first-order exact):
-  // the residual must be < 1 % of the initial 20 km error; the plane normal within 1e-3 rad.
+  // Off target by 20 km of perilune radius and 0.5 deg of plane (tilted about r0, so eta is
+  // perpendicular to r0), and by half of both. Two-body truth after Delta v:
+  //  - the plane is exact: the obtained conic velocity is the actual one (Kepler propagation to
+  //    the event, bisected to rounding), so v + dv is the desired conic's velocity less a
+  //    component along u_d, both in the plane of r0 and the desired perilune, whose normal is
+  //    eta. Bound 1e-11 rad: the perilune direction from the propagated state carries ~1e-13
+  //    relative rounding (PropagateKepler over 5 h), amplified by r0 / r_p ~ 30 (measured
+  //    ~1e-13 rad); the memo's laws would leave a first-order 8.7e-3 rad if the plane were wrong;
+  //  - the perilune radius is r_p up to second-order terms (the d-projection is first-order
+  //    exact): < 1 % of the initial error, and halving the error divides the miss by 4 (ratio in
+  //    [3.5, 4.5]: third-order terms are ~ error / r_p ~ 1 % of it; first order would give 2).
   const GuidanceDynamics dyn = TwoBody(c::kGmMoon);
-  const Vector6d x = LunarHyperbola(1907.4, 1.0, 5.0 * 3600.0);
-  const Vector3d n0 = x.head<3>().cross(x.tail<3>()).normalized();
-  const Vector3d tilt = n0.cross(x.head<3>().normalized());
-  const Vector3d eta = (n0 + 0.5 * c::kDegToRad * tilt).normalized();
-  const Vector3d dv = PeriluneGuidance(0.0, x, 1887.4, eta, dyn);
-  Vector6d y = x;
-  y.tail<3>() += dv;
-  EXPECT_NEAR(PerigeeRadius(y, c::kGmMoon), 1887.4, 0.2);
-  const Vector3d n1 = y.head<3>().cross(y.tail<3>()).normalized();
-  EXPECT_NEAR(n1.dot(eta), 1.0, 1e-6);  // 1 - cos(1.4e-3 rad)
+  double miss[2];
+  for (int k = 0; k < 2; ++k) {
+    const double s = k == 0 ? 1.0 : 0.5;
+    const Vector6d x = LunarHyperbola(1887.4 + 20.0 * s, 1.0, 5.0 * 3600.0);
+    const Vector3d n0 = x.head<3>().cross(x.tail<3>()).normalized();
+    const Vector3d tilt = n0.cross(x.head<3>().normalized());
+    const Vector3d eta = (n0 + std::tan(0.5 * s * c::kDegToRad) * tilt).normalized();
+    const Vector3d dv = PeriluneGuidance(0.0, x, 1887.4, eta, dyn);
+    Vector6d y = x;
+    y.tail<3>() += dv;
+    miss[k] = std::abs(PerigeeRadius(y, c::kGmMoon) - 1887.4);
+    EXPECT_LT(miss[k], 0.01 * 20.0 * s) << s;
+    const Vector3d n1 = y.head<3>().cross(y.tail<3>()).normalized();
+    EXPECT_LT((n1 - eta).norm(), 1e-11) << s;
+  }
+  EXPECT_GT(miss[0] / miss[1], 3.5) << miss[0] << " " << miss[1];
+  EXPECT_LT(miss[0] / miss[1], 4.5) << miss[0] << " " << miss[1];
 }
 
 TEST(CircumlunarGuidance, PositionGuidanceHitsTarget) {

@@ -120,7 +120,11 @@ TEST(Guidance, FlsCorrectedStateIsInTheLandingFamily) {
 
 // Oracle: nonlinear two-body flight and the landing model. A deviation corrected by the FLS law
 // at 20 h before perigee, flown to entry with Kepler, lands at the site with crossrange and
-// perigee-radius error second order in the deviation (deviation 0.1 km / 1e-5 km/s scale).
+// perigee-radius error second order in the deviation. Convergence order: one random deviation
+// direction at scales 4e-2, 2e-2, 1e-2 (position ~0.4 km, velocity ~4e-5 km/s at the largest):
+// each halving must divide the miss by 4 (ratio in [3, 5]: third-order terms are ~ scale x 1 %
+// of it, and the rounding floor of Kepler + landing, ~1e-9 km, is 1e-3 of the smallest miss);
+// a first-order error in G would give ratio 2. Absolute bound as before: < 0.05 x scale.
 TEST(Guidance, FlsCorrectionLandsAtTheSiteNonlinear) {
   const Geometry geo;
   const EarthRotation earth(0.0);
@@ -134,9 +138,11 @@ TEST(Guidance, FlsCorrectionLandsAtTheSiteNonlinear) {
   const FlsGuidance fls = ComputeFlsGuidance(KeplerStm(x_p, dt, g.mu), psi_p);
   const Vector6d x_ref = PropagateKepler(x_p, dt, g.mu);
   std::mt19937_64 rng(3);
-  for (double scale : {1e-2, 1e-1}) {
-    Vector6d x = scale * RandomDeviation(rng);
-    x.tail<3>() *= 1.0;
+  const Vector6d direction = RandomDeviation(rng);
+  const double scales[] = {4e-2, 2e-2, 1e-2};
+  double crossrange[3], radius[3];
+  for (int k = 0; k < 3; ++k) {
+    const Vector6d x = scales[k] * direction;
     Vector6d actual = x_ref + x;
     actual.tail<3>() += fls.G * x;
     const auto to_entry = TimeToRadius(actual, g.entry_radius, g.mu);
@@ -144,9 +150,16 @@ TEST(Guidance, FlsCorrectionLandsAtTheSiteNonlinear) {
     const Vector6d xe = PropagateKepler(actual, *to_entry, g.mu);
     const LandingConditions lc =
         EvaluateLanding(g.perigee_time_ref + dt + *to_entry, xe, earth, site);
-    // First-order zero; second order ~ (0.1 km)^2/ 1e3 km scale: well below 1e-2 km.
-    EXPECT_LT(std::abs(lc.crossrange_km), 0.05 * scale) << scale;
-    EXPECT_LT(std::abs(PerigeeRadius(xe, g.mu) - g.perigee_radius), 0.05 * scale) << scale;
+    crossrange[k] = std::abs(lc.crossrange_km);
+    radius[k] = std::abs(PerigeeRadius(xe, g.mu) - g.perigee_radius);
+    EXPECT_LT(crossrange[k], 0.05 * scales[k]) << scales[k];
+    EXPECT_LT(radius[k], 0.05 * scales[k]) << scales[k];
+  }
+  for (int k = 0; k + 1 < 3; ++k) {
+    EXPECT_GT(crossrange[k] / crossrange[k + 1], 3.0) << crossrange[k] << " " << crossrange[k + 1];
+    EXPECT_LT(crossrange[k] / crossrange[k + 1], 5.0) << crossrange[k] << " " << crossrange[k + 1];
+    EXPECT_GT(radius[k] / radius[k + 1], 3.0) << radius[k] << " " << radius[k + 1];
+    EXPECT_LT(radius[k] / radius[k + 1], 5.0) << radius[k] << " " << radius[k + 1];
   }
 }
 

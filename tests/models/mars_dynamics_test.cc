@@ -1,9 +1,11 @@
 #include "models/mars_dynamics.h"
 
+#include <erfa.h>
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <cstdio>
 #include <memory>
 
 #include "models/constants.h"
@@ -24,6 +26,14 @@ double PeriapsisRadius(const Vector6d& x) {
   const Vector3d h = r.cross(v);
   const Vector3d e = v.cross(h) / c::kGmMars - r.normalized();
   return h.squaredNorm() / c::kGmMars / (1.0 + e.norm());
+}
+
+/// The Sun from Mars, km, GCRS axes: minus the heliocentric Mars of eraPlan94 (called here, not
+/// through models/ephemeris), TDB as a two-part Julian date.
+Vector3d SunFromMarsByHand(double t_tdb) {
+  double pv[2][3];
+  eraPlan94(c::kJ2000Jd, t_tdb / c::kSecondsPerDay, 4, pv);  // 4: Mars
+  return -c::kAuKm * Vector3d(pv[0][0], pv[0][1], pv[0][2]);
 }
 
 /// A seed-like approach hyperbola at periapsis (r_p 4388 km, V_inf 2.9 km/s), tilted so that the
@@ -89,12 +99,45 @@ TEST(MarsDynamicsTest, TwoBodyPropagationMatchesKepler) {
   EXPECT_LT((x - xk).head<3>().norm(), 0.1);
 }
 
-// Sun on: the periapsis-radius change over the 10 days from the final midcourse is finite and
-// small compared with the approach geometry. Estimate: the tidal acceleration ~ 2 mu_S r / d^3
-// with r ~ V_inf t gives a velocity change mu_S V_inf T^2 / d^3 ~ 30 m/s and a b-plane shift
-// ~ mu_S V_inf T^3 / (3 d^3) ~ 9000 km over T = 10 days at d = 1.4 AU: an upper bound; the shift
-// along the (in-plane) direction that changes r_p is less.
-TEST(MarsDynamicsTest, SunChangesThePeriapsisRadiusFinitelyOver10Days) {
+// The approach hyperbola's B-plane vector B = (|h| / V_inf) (S x h_hat) and V_inf (test's own
+// formulas): S = e_hat / e + sqrt(1 - 1/e^2) (h_hat x e_hat) is the incoming asymptote. Both are
+// constants of two-body motion, and the periapsis radius follows from them exactly:
+// r_p = (mu / V_inf^2) (sqrt(1 + b^2 V_inf^4 / mu^2) - 1).
+struct BPlane {
+  Vector3d B;
+  double v_inf;
+};
+BPlane BPlaneOf(const Vector6d& x) {
+  const Vector3d r = x.head<3>(), v = x.tail<3>();
+  const Vector3d h = r.cross(v);
+  const Vector3d e_vec = v.cross(h) / c::kGmMars - r.normalized();
+  const double e = e_vec.norm();
+  const Vector3d e_hat = e_vec / e, h_hat = h.normalized();
+  const Vector3d s = e_hat / e + std::sqrt(1.0 - 1.0 / (e * e)) * h_hat.cross(e_hat);
+  const double v_inf = std::sqrt(v.squaredNorm() - 2.0 * c::kGmMars / r.norm());
+  return {h.norm() / v_inf * s.cross(h_hat), v_inf};
+}
+double PeriapsisFromBPlane(double b, double v_inf) {
+  const double m = c::kGmMars / (v_inf * v_inf);
+  return m * (std::sqrt(1.0 + b * b / (m * m)) - 1.0);
+}
+
+// Sun on: the periapsis-radius change over the 10 days from the final midcourse, against an
+// independent first-order (Gauss variational) oracle. B and V_inf are two-body constants, so
+// under the Sun's tidal acceleration a_S (written here, with the Sun from eraPlan94 called here,
+// not the interpolating table)
+//   dB/dt = (dB/dv) a_S,   dV_inf/dt = (v . a_S) / V_inf,
+// integrated along the two-body reference (PropagateKepler, not RKF78) by composite Simpson over
+// 2400 intervals (6 min); dB/dv by central differences of BPlaneOf (1e-6 km/s: truncation
+// ~1e-12 relative). The perturbation is not small in r_p (the b-plane moves by a sizeable
+// fraction of b ~ 8600 km over 10 days at 2.5e6 km), but it is linear in B, and r_p follows from
+// (B, V_inf) exactly. Neglected: the second-order terms, a_S and dB/dv evaluated on the reference
+// rather than the perturbed path. Their size: the path is displaced by up to |dB| ~ 1.4e4 km
+// where a_S acts (r ~ 1e6 km), and a_S ~ r and dB/dv ~ (time to periapsis) change by ~ that
+// displacement over r: ~1 % of |dB| (measured: 0.96 %, 131 km of 13655 km). Bound 2 % of |dB| in
+// the B-plane and 1 % of dV_inf; the r_p prediction within (d r_p / d b) x the B bound (190 km of
+// the 2586 km effect). A Sun 10 % off (gm, or the indirect term's share) moves B by 1365 km.
+TEST(MarsDynamicsTest, SunChangesThePeriapsisRadiusAsFirstOrderTheoryPredicts) {
   const double tp = ArrivalTdb(), t10 = 10 * c::kSecondsPerDay;
   const auto table = std::make_shared<const SunFromMarsTable>(
       tp - t10 - c::kSecondsPerDay, tp + c::kSecondsPerDay, 0.25 * c::kSecondsPerDay);
@@ -104,10 +147,47 @@ TEST(MarsDynamicsTest, SunChangesThePeriapsisRadiusFinitelyOver10Days) {
   const Vector6d xb = two.Propagate(tp - t10, x_mc, tp, 1e-12, 1e-9);
   const double drp = PeriapsisRadius(xa) - PeriapsisRadius(xb);
   RecordProperty("drp_km", std::to_string(drp));
-  EXPECT_TRUE(std::isfinite(drp));
-  EXPECT_GT(std::abs(drp), 1.0);     // the Sun is not negligible at 2.5e6 km from Mars
-  EXPECT_LT(std::abs(drp), 9000.0);  // the upper bound above
   EXPECT_NEAR(PeriapsisRadius(xb), 4388.0, 1e-3);
+
+  // The oracle.
+  const BPlane ref = BPlaneOf(x_mc);
+  const auto rates = [&](double tau) {
+    const Vector6d x = PropagateKepler(x_mc, tau - (tp - t10), c::kGmMars);
+    const Vector3d r = x.head<3>();
+    const Vector3d rs = SunFromMarsByHand(tau);
+    const Vector3d a =
+        c::kGmSun * ((rs - r) / std::pow((rs - r).norm(), 3) - rs / std::pow(rs.norm(), 3));
+    Eigen::Matrix<double, 4, 1> out;
+    constexpr double kStep = 1e-6;  // km/s
+    Vector3d db = Vector3d::Zero();
+    for (int i = 0; i < 3; ++i) {
+      Vector6d e = Vector6d::Zero();
+      e(3 + i) = kStep;
+      db += (BPlaneOf(x + e).B - BPlaneOf(x - e).B) / (2 * kStep) * a(i);
+    }
+    out << db, x.tail<3>().dot(a) / BPlaneOf(x).v_inf;
+    return out;
+  };
+  constexpr int kIntervals = 2400;  // even, for Simpson
+  const double h = t10 / kIntervals;
+  Eigen::Matrix<double, 4, 1> sum = rates(tp - t10) + rates(tp);
+  for (int i = 1; i < kIntervals; ++i) sum += (i % 2 == 1 ? 4.0 : 2.0) * rates(tp - t10 + i * h);
+  sum *= h / 3.0;
+  const Vector3d b_lin = ref.B + sum.head<3>();
+  const double v_inf_lin = ref.v_inf + sum(3);
+  const BPlane actual = BPlaneOf(xa);
+  const double drp_linear = PeriapsisFromBPlane(b_lin.norm(), v_inf_lin) - PeriapsisRadius(xb);
+  RecordProperty("drp_linear_km", std::to_string(drp_linear));
+  std::printf("Sun: dr_p %.6f km, first order %.6f km; |dB| %.3f km, B miss %.3f km\n", drp,
+              drp_linear, sum.head<3>().norm(), (actual.B - b_lin).norm());
+  const double tol_b = 0.02 * sum.head<3>().norm();
+  EXPECT_LT((actual.B - b_lin).norm(), tol_b);
+  EXPECT_NEAR(actual.v_inf, v_inf_lin, 0.01 * std::abs(sum(3)) + 1e-9);
+  const double drp_db = (PeriapsisFromBPlane(b_lin.norm() + 1.0, v_inf_lin) -
+                         PeriapsisFromBPlane(b_lin.norm() - 1.0, v_inf_lin)) /
+                        2.0;
+  EXPECT_NEAR(drp, drp_linear, std::abs(drp_db) * tol_b);
+  EXPECT_GT(std::abs(drp), 1.0);  // the Sun is not negligible at 2.5e6 km
 }
 
 }  // namespace

@@ -74,7 +74,28 @@ TEST(CircumlunarAnalysis, ReferenceHasZeroTerminalChanges) {
   // At the reference perigee every "change" is zero by construction and r.v = 0 there (the
   // event finder's 1e-9 s gives |v_r| < 1e-8 km/s); the heading error is the reference's own
   // plane error at the site (crossrange < 1e-3 km at 200 km range: < 1e-3 deg).
-  for (int q : {0, 1, 4, 5, 6, 7}) EXPECT_EQ(t(q), 0.0) << TerminalKeys()[q];
+  // (Those zeros are differences of one computation with itself and cannot fail; the
+  // differences are checked against independent oracles instead.) The reference's perigee
+  // position raised radially by 10 km: the radius change is 10 km = 6.21371 mi, and time, plane,
+  // latitude and longitude (the same direction at the same t) do not change (rounding: 1e-9).
+  // The same inertial state one hour later: perigee time +1 h, and the Earth has turned under it
+  // by omega x 3600 s = 15.0411 deg (IERS omega 7.2921151467e-5 rad/s; the seed's 7.292115e-5
+  // differs by 3e-7 deg): longitude change -15.0411 deg (1e-6 deg), latitude and inclination
+  // unchanged (the Earth's pole is fixed over the flight in the model: 1e-9 deg).
+  {
+    Vector6d up = s.reference.perigee_state;
+    up.head<3>() += 10.0 * up.head<3>().normalized();
+    const TerminalVector d = TerminalConditions(s, s.reference.perigee_time, up);
+    EXPECT_NEAR(d(1), 10.0 / 1.609344, 1e-9);  // km per statute mile, exact
+    for (int q : {0, 5, 6, 7}) EXPECT_NEAR(d(q), 0.0, 1e-9) << TerminalKeys()[q];
+    const TerminalVector later =
+        TerminalConditions(s, s.reference.perigee_time + 3600.0, s.reference.perigee_state);
+    EXPECT_NEAR(later(0), 1.0, 1e-12);
+    EXPECT_NEAR(later(7), -7.2921151467e-5 * 3600.0 * lincov::constants::kRadToDeg, 1e-6);
+    EXPECT_NEAR(later(6), 0.0, 1e-9);
+    EXPECT_NEAR(later(5), 0.0, 1e-9);
+    EXPECT_NEAR(later(1), 0.0, 1e-12);
+  }
   EXPECT_LT(std::abs(t(2)), 1e-4);
   EXPECT_LT(std::abs(t(3)), 1e-2);
   EXPECT_LT(std::abs(t(8)), 1e-3);  // crossrange, mi: the site is in the reference's plane

@@ -9,26 +9,28 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <limits>
 
 #include "lincov/sampling/psd_check.h"
 #include "models/constants.h"
 #include "models/kepler.h"
+#include "tests/test_random.h"
 #include "tests/test_util.h"
 
 namespace lincov {
 namespace {
 
 using testing::CompareMatrices;
+using testing::RandomMatrix;
+using testing::SeedTestRandom;
 using testing::Tolerance;
 
 constexpr double kEps = std::numeric_limits<double>::epsilon();
 
-/// A random rotation (orthogonal 6x6) from the QR of a random matrix (Eigen's Random draws from
-/// std::rand, which each test seeds).
+/// A random rotation (orthogonal 6x6) from the QR of a random matrix (tests/test_random.h:
+/// deterministic on every C library).
 Matrix6d RandomRotation() {
-  return Eigen::HouseholderQR<Matrix6d>(Matrix6d::Random()).householderQ();
+  return Eigen::HouseholderQR<Matrix6d>(RandomMatrix<Matrix6d>()).householderQ();
 }
 
 /// V diag(lambda) V^T with a random rotation V: a covariance with known eigenvalues.
@@ -42,8 +44,8 @@ template <int N>
 Eigen::Matrix<double, N, N> RandomSpd(double lo, double hi) {
   using M = Eigen::Matrix<double, N, N>;
   using V = Eigen::Matrix<double, N, 1>;
-  const M q = Eigen::HouseholderQR<M>(M::Random()).householderQ();
-  const V lambda = lo + (hi - lo) * 0.5 * (V::Random().array() + 1.0);
+  const M q = Eigen::HouseholderQR<M>(RandomMatrix<M>()).householderQ();
+  const V lambda = lo + (hi - lo) * 0.5 * (RandomMatrix<V>().array() + 1.0);
   const M m = q * lambda.asDiagonal() * q.transpose();
   return 0.5 * (m + m.transpose());
 }
@@ -61,8 +63,8 @@ double MaxEigenvalue(const Matrix6d& m) {
 // (C1) propagation.
 
 TEST(CovarianceEventsTest, PropagateIsPhiMPhiTransposeBySums) {
-  std::srand(11);
-  const Matrix6d phi = Matrix6d::Random() * 3.0;
+  SeedTestRandom(11);
+  const Matrix6d phi = RandomMatrix<Matrix6d>() * 3.0;
   const Matrix6d m0 = RandomSpd<6>(0.1, 10.0);
   // Oracle: the double sum (Phi M Phi^T)_ij = sum_kl Phi_ik M_kl Phi_jl written out.
   Matrix6d expected = Matrix6d::Zero();
@@ -82,9 +84,9 @@ TEST(CovarianceEventsTest, PropagateIsPhiMPhiTransposeBySums) {
 // (C2) observation.
 
 TEST(CovarianceEventsTest, JosephEqualsStandardFormWhenWellConditioned) {
-  std::srand(21);
+  SeedTestRandom(21);
   const Matrix6d p0 = RandomSpd<6>(0.5, 5.0);
-  const Matrix36d H = Matrix36d::Random();
+  const Matrix36d H = RandomMatrix<Matrix36d>();
   const Matrix3d Q = RandomSpd<3>(0.2, 2.0);
   Matrix6d p_joseph = p0, p_standard = p0;
   const Matrix63d K = ObserveJoseph(H, Q, &p_joseph);
@@ -98,9 +100,9 @@ TEST(CovarianceEventsTest, JosephEqualsStandardFormWhenWellConditioned) {
 }
 
 TEST(CovarianceEventsTest, JosephMatchesInformationForm) {
-  std::srand(22);
+  SeedTestRandom(22);
   const Matrix6d p0 = RandomSpd<6>(0.3, 3.0);
-  const Matrix36d H = Matrix36d::Random() * 2.0;
+  const Matrix36d H = RandomMatrix<Matrix36d>() * 2.0;
   const Matrix3d Q = RandomSpd<3>(0.1, 1.0);
   Matrix6d p = p0;
   ObserveJoseph(H, Q, &p);
@@ -149,7 +151,7 @@ TEST(CovarianceEventsTest, JosephStaysPsdWhereStandardFormFails) {
   int standard_failures = 0;
   double standard_worst = 1.0, standard_worst_asymmetry = 0.0;
   for (unsigned seed = 100; seed < 120; ++seed) {
-    std::srand(seed);
+    SeedTestRandom(seed);
     const Matrix6d v = RandomRotation();
     const Matrix6d p0 = Symmetrize(v * lambda.asDiagonal() * v.transpose());
     const Matrix36d H = v.leftCols<3>().transpose();
@@ -184,16 +186,16 @@ TEST(CovarianceEventsTest, JosephStaysPsdOverRandomIllConditionedCases) {
   // eigenvalues by ~ n eps x its largest, 1e-15 relative, 3 orders inside the tolerance).
   int checked = 0;
   for (unsigned seed = 1000; seed < 1500; ++seed) {
-    std::srand(seed);
+    SeedTestRandom(seed);
     Vector6d lambda;
-    const Vector6d exponent = 8.0 * Vector6d::Random();
+    const Vector6d exponent = 8.0 * RandomMatrix<Vector6d>();
     for (int i = 0; i < 6; ++i) lambda(i) = std::pow(10.0, exponent(i));
     const Matrix6d v = RandomRotation();
     const Matrix6d p0 = Symmetrize(v * lambda.asDiagonal() * v.transpose());
-    const Matrix36d H = (seed % 2)
-                            ? Matrix36d(v.leftCols<3>().transpose() + 1e-6 * Matrix36d::Random())
-                            : Matrix36d(Matrix36d::Random());
-    const double q = std::pow(10.0, -14.0 + 6.0 * Eigen::Matrix<double, 1, 1>::Random()(0));
+    const Matrix36d H =
+        (seed % 2) ? Matrix36d(v.leftCols<3>().transpose() + 1e-6 * RandomMatrix<Matrix36d>())
+                   : Matrix36d(RandomMatrix<Matrix36d>());
+    const double q = std::pow(10.0, -14.0 + 6.0 * RandomMatrix<Eigen::Matrix<double, 1, 1>>()(0));
     Matrix6d P = p0;
     ObserveJoseph(H, q * Matrix3d::Identity(), &P);
     EXPECT_GE(MinEigenvalue(P), -kPsdRelativeTolerance * MaxEigenvalue(P)) << "seed " << seed;
@@ -214,9 +216,9 @@ TEST(CovarianceEventsTest, ObservationRejectsSingularInnovation) {
 TEST(CovarianceEventsTest, ObservationRejectsIndefiniteP) {
   Vector6d lambda;
   lambda << -1e-3, 1.0, 1.0, 1.0, 1.0, 1.0;
-  std::srand(24);
+  SeedTestRandom(24);
   Matrix6d P = CovarianceWithEigenvalues(lambda);
-  EXPECT_THROW(ObserveJoseph(Matrix36d::Random(), Matrix3d::Identity(), &P), NumericalError);
+  EXPECT_THROW(ObserveJoseph(RandomMatrix<Matrix36d>(), Matrix3d::Identity(), &P), NumericalError);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -230,12 +232,12 @@ struct CorrectionCase {
 };
 
 CorrectionCase MakeCorrectionCase(unsigned seed) {
-  std::srand(seed);
+  SeedTestRandom(seed);
   CorrectionCase c;
   c.P = RandomSpd<6>(0.1, 2.0);
   c.D = RandomSpd<6>(0.5, 5.0);
   c.W = c.P + c.D;
-  c.in.G = Matrix36d::Random();
+  c.in.G = RandomMatrix<Matrix36d>();
   c.in.S = RandomSpd<3>(0.01, 0.1);
   c.in.S_M = RandomSpd<3>(0.001, 0.01);
   return c;
@@ -315,8 +317,8 @@ TEST(CovarianceEventsTest, C14IsTheCovarianceOfTheCorrectionMade) {
 }
 
 TEST(CovarianceEventsTest, PostCorrectionMapBlocks) {
-  std::srand(34);
-  const Matrix36d G = Matrix36d::Random();
+  SeedTestRandom(34);
+  const Matrix36d G = RandomMatrix<Matrix36d>();
   const Matrix6d A = PostCorrectionMap(G);
   // [I 0; G1 (G2 + I)] entry by entry (exact: only one addition, G2 + 1 on the diagonal).
   EXPECT_TRUE(CompareMatrices(A.topLeftCorner<3, 3>(), Matrix3d::Identity(), 0.0));
@@ -456,9 +458,9 @@ TEST(CovarianceEventsTest, PreviousCorrectionTermIsTheShareOfSnm1InCn) {
   const Matrix6d phi =
       models::KeplerStm(x1, hours_between * constants::kSecondsPerHour, constants::kGmEarth);
   CorrectionCase c = MakeCorrectionCase(51);
-  std::srand(52);
-  const Matrix36d G_n = Matrix36d::Random() * 1e-3;
-  const Matrix36d H = Matrix36d::Random();
+  SeedTestRandom(52);
+  const Matrix36d G_n = RandomMatrix<Matrix36d>() * 1e-3;
+  const Matrix36d H = RandomMatrix<Matrix36d>();
   const Matrix3d Q = RandomSpd<3>(0.1, 1.0);
   const Matrix3d S_n = RandomSpd<3>(1e-3, 1e-2);
   const Matrix3d term = PreviousCorrectionTerm(G_n, phi, c.in.S);

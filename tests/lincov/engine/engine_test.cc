@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "lincov/lunar_return/lunar_return_run.h"
 #include "lincov/sampling/psd_check.h"
 #include "tests/lincov/lunar_return/scenario_fixture.h"
@@ -57,8 +59,56 @@ TEST(Engine, HistoryIsConsistent) {
           return m;
         }(),
         1e-20));
-    EXPECT_NEAR(c.rms_kms * c.rms_kms, c.C.trace(), 1e-18);
+    // The RMS correction from the recorded inputs by the seed's (C14), recomputed here:
+    // tr(G (W - P) G^T + S) (rms = sqrt(tr C) is the definition; this checks that C is built
+    // from the W and P just before the correction). 1e-12 relative: a few roundings of a sum of
+    // terms of one sign.
+    const Matrix3d c14 = c.G * (c.W_before - c.P_before) * c.G.transpose() + c.S;
+    EXPECT_NEAR(c.rms_kms * c.rms_kms, c14.trace(), 1e-12 * c14.trace()) << c.number;
   }
+}
+
+// Observations never change W (seed 001 App. C: the dispersions are those of the actual state,
+// which a measurement does not move; only the estimate, hence P, changes). Oracle: the same run
+// with one observation left out: up to the next correction every W (the history's dispersion
+// RMS, and W just before that correction) is the same, while P is not. Tolerance 1e-12 relative:
+// leaving an event out replaces two segment propagations by one (Phi products in a different
+// order: ~10 roundings of entries up to 1e4 x the result).
+TEST(Engine, ObservationsNeverChangeW) {
+  const LunarReturnScenario& s = ShippedScenario();
+  const FixedTimeOfArrival fta(*s.table, s.t_perigee());
+  const EngineSetup full = MakeEngineSetup(s, s.config.cases[3], WUpdate::kC4);
+  const EngineResult r = RunLinearCovariance(full, fta);
+  int checked = 0;
+  for (std::size_t k = 0; k < full.events.size(); ++k) {
+    if (full.events[k].kind != EventKind::kObservation) continue;
+    EngineSetup less = full;
+    less.events.erase(less.events.begin() + static_cast<std::ptrdiff_t>(k));
+    const EngineResult q = RunLinearCovariance(less, fta);
+    // History records: r has one more; align them by time and compare until a correction.
+    std::size_t j = 0;
+    for (const HistoryRecord& h : r.history) {
+      while (j < q.history.size() && q.history[j].t < h.t) ++j;
+      if (h.event == "correction" || h.event == "end") break;
+      if (j == q.history.size() || q.history[j].t != h.t) continue;  // the left-out one
+      EXPECT_NEAR(h.disp_pos_rms_km, q.history[j].disp_pos_rms_km, 1e-12 * h.disp_pos_rms_km)
+          << "without observation " << full.events[k].number << " at " << h.t_h << " h";
+      EXPECT_NEAR(h.disp_vel_rms_kms, q.history[j].disp_vel_rms_kms, 1e-12 * h.disp_vel_rms_kms);
+      ++checked;
+    }
+    // W just before the next correction, as a matrix.
+    const auto next =
+        std::find_if(r.corrections.begin(), r.corrections.end(),
+                     [&](const CorrectionRecord& c) { return c.t >= full.events[k].t; });
+    if (next != r.corrections.end()) {
+      const auto index = static_cast<std::size_t>(next - r.corrections.begin());
+      EXPECT_TRUE(CompareMatrices(next->W_c4_before, q.corrections[index].W_c4_before, 1e-12,
+                                  Tolerance::kRelative))
+          << "without observation " << full.events[k].number;
+      EXPECT_FALSE(next->P_before == q.corrections[index].P_before);  // the observation counted
+    }
+  }
+  EXPECT_GT(checked, 100);
 }
 
 // A correction scheduled at perigee: Phi2 of Phi(t_p, t) is zero, the FTA law is undefined:

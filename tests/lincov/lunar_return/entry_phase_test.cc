@@ -23,6 +23,7 @@
 #include "lincov/sampling/psd_check.h"
 #include "models/constants.h"
 #include "models/kepler.h"
+#include "tests/test_random.h"
 #include "tests/test_util.h"
 
 namespace lincov {
@@ -38,8 +39,9 @@ constexpr char kConfig[] = "configs/mclean1966.yaml";
 // Pieces that need no scenario.
 
 TEST(SamplingFactor, ReproducesFullRankAndSingularCovariances) {
-  std::srand(7);
-  const Matrix6d q = Eigen::HouseholderQR<Matrix6d>(Matrix6d::Random()).householderQ();
+  lincov::testing::SeedTestRandom(7);
+  const Matrix6d q =
+      Eigen::HouseholderQR<Matrix6d>(lincov::testing::RandomMatrix<Matrix6d>()).householderQ();
   // Mixed scales as in W (km^2 and km^2/s^2): D C D with D = diag(1 km, 1e-3 km/s).
   Vector6d d;
   d << 1, 1, 1, 1e-3, 1e-3, 1e-3;
@@ -166,8 +168,30 @@ TEST_F(EntryPhaseTest, ReferenceAgainstItselfHasZeroDeviationsAndTwoBodyStaysClo
   const Vector6d x = sc().table->State(t3);
   const LandingDeviations d = LandingDeviationFromState(t3, x, x, earth(), site());
   ASSERT_TRUE(d.ok) << d.failure;
-  // Same input, same arithmetic: exactly zero.
-  EXPECT_EQ(d.AsVector(), Vector4d::Zero());
+  // (The reference against itself is zero by construction, a check that cannot fail.) Oracles:
+  //  - perigee altitude: speed raised by 1e-6 relative; the deviation must equal the change of
+  //    the conic's perigee radius h^2 / (mu (1 + e)) computed here from (r, v) (rounding of the
+  //    two formulas: ~1e-12 relative of 6400 km, bound 1e-7 km);
+  //  - time: the same conic 60 s further along (PropagateKepler, models/kepler): the same
+  //    perigee (1e-7 km) and entry reached 60 s sooner (1e-6 s: the entry root's tolerance).
+  const auto perigee_radius = [](const Vector6d& s) {
+    const Vector3d h = s.head<3>().cross(s.tail<3>());
+    const Vector3d e = s.tail<3>().cross(h) / c::kGmEarth - s.head<3>().normalized();
+    return h.squaredNorm() / c::kGmEarth / (1.0 + e.norm());
+  };
+  Vector6d faster = x;
+  faster.tail<3>() *= 1.0 + 1e-6;
+  const LandingDeviations df = LandingDeviationFromState(t3, faster, x, earth(), site());
+  ASSERT_TRUE(df.ok) << df.failure;
+  const double drp = perigee_radius(faster) - perigee_radius(x);
+  EXPECT_GT(std::abs(drp), 1e-3);  // not vacuous
+  EXPECT_NEAR(df.perigee_altitude_km, drp, 1e-7);
+  const Vector6d ahead = models::PropagateKepler(x, 60.0, c::kGmEarth);
+  const EntryLanding e0 = LandingFromState(t3, x, earth(), site());
+  const EntryLanding e60 = LandingFromState(t3, ahead, earth(), site());
+  ASSERT_TRUE(e0.ok && e60.ok);
+  EXPECT_NEAR(e60.perigee_radius_km, e0.perigee_radius_km, 1e-7);
+  EXPECT_NEAR(e60.time_to_entry_s, e0.time_to_entry_s - 60.0, 1e-6);
   // Two-body from the final correction versus the integrated (Moon, Sun) reference: the
   // third-body perturbation over the last 8.6 h (tidal acceleration ~1e-4 of the Earth's at
   // 80000 km) moves the entry point and time by at most tens of km and s. Only differences are

@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -148,15 +149,44 @@ TEST(LunarReturnReport, EntryTablesHoldTheEntryPhaseResults) {
 }
 
 TEST(LunarReturnReport, ScheduleComparisonShowsBothAndTheSeedFinding) {
-  const ScheduleComparison cmp{"standard", "same", &testing::ShippedScenario(), &Results()};
+  // Oracle: a compared run whose numbers differ from the base by known factors (final
+  // correction x2, perigee altitude x3, total x5) and which lacks case 2a: every cell must be the
+  // base's or the compared run's own number in its column (a swap of the two runs, or of two
+  // quantities, fails), the last column the compared total over the base FTA total, and 2a
+  // skipped. (Comparing the results with themselves, as before, could not see a swap.)
+  LunarReturnResults other = Results();
+  for (CaseResult& c : other.cases) {
+    for (LawResult* l : {&c.fta, &c.fls}) {
+      l->corrections_rms_mps.back() *= 2.0;
+      l->entry.perigee_altitude_rms_km *= 3.0;
+      l->total_rms_mps *= 5.0;
+    }
+  }
+  other.cases.erase(other.cases.begin() + 1);  // 2a
+  ASSERT_EQ(Results().cases[1].config.id, "2a");
+  const ScheduleComparison cmp{"standard", "scaled", &testing::ShippedScenario(), &other};
   const Table t = ScheduleComparisonTable(Results(), cmp);
   t.Validate();
-  // Compared with itself: each pair of columns is equal.
-  for (const auto& row : t.rows) {
-    if (row.label == "1b FLS (seed)") continue;
-    EXPECT_EQ(std::get<double>(row.cells[0]), std::get<double>(row.cells[1])) << row.label;
-    EXPECT_EQ(std::get<double>(row.cells[2]), std::get<double>(row.cells[3])) << row.label;
+  std::size_t rows = 0;
+  for (const CaseResult& c : Results().cases) {
+    for (bool fls : {false, true}) {
+      const std::string label = c.config.id + (fls ? " FLS" : " FTA");
+      const bool listed = std::any_of(t.rows.begin(), t.rows.end(),
+                                      [&](const auto& r) { return r.label == label; });
+      EXPECT_EQ(listed, c.config.id != "2a") << label;
+      if (!listed) continue;
+      ++rows;
+      const LawResult& l = fls ? c.fls : c.fta;
+      EXPECT_EQ(NumberAt(t, label, 0), l.corrections_rms_mps.back()) << label;
+      EXPECT_EQ(NumberAt(t, label, 1), 2.0 * l.corrections_rms_mps.back()) << label;
+      EXPECT_EQ(NumberAt(t, label, 2), l.entry.perigee_altitude_rms_km) << label;
+      EXPECT_EQ(NumberAt(t, label, 3), 3.0 * l.entry.perigee_altitude_rms_km) << label;
+      EXPECT_EQ(NumberAt(t, label, 4), l.total_rms_mps) << label;
+      EXPECT_EQ(NumberAt(t, label, 5), 5.0 * l.total_rms_mps) << label;
+      EXPECT_DOUBLE_EQ(NumberAt(t, label, 6), 5.0 * l.total_rms_mps / c.fta.total_rms_mps) << label;
+    }
   }
+  EXPECT_EQ(rows, 2 * (Results().cases.size() - 1));
   // The seed's finding (001, "Effect of changing observation and velocity correction schedule").
   EXPECT_EQ(NumberAt(t, "1b FLS (seed)", 0), 0.26);
   EXPECT_EQ(NumberAt(t, "1b FLS (seed)", 1), 0.53);

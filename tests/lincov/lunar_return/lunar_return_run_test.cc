@@ -5,6 +5,7 @@
 #include <cmath>
 #include <map>
 
+#include "tests/baseline.h"
 #include "tests/lincov/lunar_return/scenario_fixture.h"
 
 namespace lincov {
@@ -72,9 +73,10 @@ TEST(LunarReturnRun, Figure1RatioIsWellBelowTen) {
   EXPECT_LT(f.back().ratio_3a_over_1a, f.front().ratio_3a_over_1a);
 }
 
-// Mechanization errors only add to the corrections (Table II, a vs b rows), and the totals are
-// the sum of the per-correction RMS values (as Table II adds them).
-TEST(LunarReturnRun, MechanizationErrorsAddAndTotalsSum) {
+// Mechanization errors only add to the corrections (Table II, a vs b rows), and FLS requires
+// less corrective velocity than FTA (the seed's central finding, Table II). (The totals' sum and
+// ratio are pinned, with every other Table II number, by DeterministicTablesMatchBaseline.)
+TEST(LunarReturnRun, MechanizationErrorsAddAndFlsNeedsLess) {
   for (const char* pair : {"1", "2", "3"}) {
     const CaseResult& a = Case(std::string(pair) + "a");
     const CaseResult& b = Case(std::string(pair) + "b");
@@ -84,13 +86,54 @@ TEST(LunarReturnRun, MechanizationErrorsAddAndTotalsSum) {
     }
   }
   for (const CaseResult& c : Results().cases) {
-    double sum = 0.0;
-    for (double v : c.fls.corrections_rms_mps) sum += v;
-    EXPECT_DOUBLE_EQ(sum, c.fls.total_rms_mps);
-    EXPECT_DOUBLE_EQ(c.fls_to_fta_total_ratio, c.fls.total_rms_mps / c.fta.total_rms_mps);
-    // FLS requires less corrective velocity than FTA (seed's central finding, Table II).
-    EXPECT_LT(c.fls_to_fta_total_ratio, 1.0) << c.config.id;
+    EXPECT_LT(c.fls.total_rms_mps, c.fta.total_rms_mps) << c.config.id;
   }
+}
+
+// The deterministic linear tables, pinned: Table II (every case, both laws, each correction, the
+// total and the FLS/FTA ratio), the FLS (C13) adjustments, and the linearized values of
+// Tables IV-VII (J W J^T from the law's W after the final correction; not the App. D Monte Carlo,
+// whose sampling is tested in entry_phase_test). Baseline: tests/data/baselines/
+// lunar_return_tables.json; regenerate when a change is meant with
+//   scripts/update_baselines.sh
+// (which runs the baseline tests from the source root with LINCOV_UPDATE_BASELINES=1).
+// Tolerance 1e-8 relative: re-targeting the reference from an epoch guess moved by 10 min (the
+// only numerical noise in these numbers: the targeting's convergence and the integrator's
+// tolerance-limited error, both deterministic for one binary) changes them by at most 3e-10
+// relative (measured, see scripts/update_baselines.sh); a 1 % change of any input moves them by
+// > 1e-4. Table II prints 3 digits: 1e-8 is far below any change the tables would show.
+TEST(LunarReturnRun, DeterministicTablesMatchBaseline) {
+  lincov::testing::BaselineValues v;
+  const auto put_law = [&v](const std::string& prefix, const LawResult& r) {
+    for (std::size_t n = 0; n < r.corrections_rms_mps.size(); ++n) {
+      v[prefix + "correction_" + std::to_string(n + 1) + "_rms_mps"] = r.corrections_rms_mps[n];
+    }
+    v[prefix + "total_rms_mps"] = r.total_rms_mps;
+    const EntryTables& e = r.entry;
+    v[prefix + "perigee_altitude_rms_km_linear"] = e.perigee_altitude_rms_km_linear;
+    v[prefix + "crossrange_rms_km_linear"] = e.crossrange_rms_km_linear;
+    v[prefix + "entry_range_deviation_rms_km_linear"] = e.entry_range_deviation_rms_km_linear;
+    v[prefix + "entry_range_total_rms_km_linear"] = e.entry_range_total_rms_km_linear;
+    v[prefix + "landing_time_deviation_rms_s_linear"] = e.landing_time_deviation_rms_s_linear;
+    v[prefix + "landing_time_total_rms_s_linear"] = e.landing_time_total_rms_s_linear;
+    const auto put_opt = [&](const char* key, const std::optional<double>& x) {
+      if (x) v[prefix + key] = *x;
+    };
+    put_opt("entry_range_adjustment_rms_km", r.entry_range_adjustment_rms_km);
+    put_opt("landing_time_adjustment_rms_s", r.landing_time_adjustment_rms_s);
+    put_opt("first_correction_entry_range_adjustment_rms_km",
+            r.first_correction_entry_range_adjustment_rms_km);
+    put_opt("first_correction_landing_time_adjustment_rms_s",
+            r.first_correction_landing_time_adjustment_rms_s);
+  };
+  for (const CaseResult& c : Results().cases) {
+    put_law(c.config.id + ".fta.", c.fta);
+    put_law(c.config.id + ".fls.", c.fls);
+    v[c.config.id + ".fls_to_fta_total_ratio"] = c.fls_to_fta_total_ratio;
+  }
+  EXPECT_GE(v.size(), 6u * 2u * 10u);  // six cases, two laws, >= 10 numbers each
+  EXPECT_TRUE(
+      lincov::testing::MatchesBaseline(v, "tests/data/baselines/lunar_return_tables.json", 1e-8));
 }
 
 // Same inputs, 1 or 2 threads: identical numbers (cases are independent; no shared state).

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "models/types.h"
+#include "tests/test_random.h"
 
 namespace lincov {
 namespace {
@@ -17,7 +18,7 @@ template <int N>
 Eigen::Matrix<double, N, N> Constructed(const Eigen::Matrix<double, N, 1>& lambda,
                                         const Eigen::Matrix<double, N, 1>& d) {
   using Mat = Eigen::Matrix<double, N, N>;
-  const Mat q = Eigen::HouseholderQR<Mat>(Mat::Random()).householderQ();
+  const Mat q = Eigen::HouseholderQR<Mat>(lincov::testing::RandomMatrix<Mat>()).householderQ();
   const Mat m = d.asDiagonal() * q * lambda.asDiagonal() * q.transpose() * d.asDiagonal();
   return 0.5 * (m + m.transpose());
 }

@@ -7,6 +7,7 @@
 #include <limits>
 #include <string>
 
+#include "tests/test_random.h"
 #include "tests/test_util.h"
 
 namespace lincov {
@@ -15,7 +16,8 @@ namespace {
 /// Q diag(lambda) Q^T with a fixed rotation Q: a symmetric matrix whose eigenvalues are known
 /// exactly by construction (the oracle for CheckCovariance).
 Matrix6d WithEigenvalues(const Vector6d& lambda) {
-  const Matrix6d q = Eigen::HouseholderQR<Matrix6d>(Matrix6d::Random()).householderQ();
+  const Matrix6d q =
+      Eigen::HouseholderQR<Matrix6d>(lincov::testing::RandomMatrix<Matrix6d>()).householderQ();
   return Symmetrize(q * lambda.asDiagonal() * q.transpose());
 }
 
@@ -30,7 +32,7 @@ std::string RequirePsdMessage(const Eigen::MatrixXd& m, const std::string& what)
 }
 
 TEST(PsdCheckTest, ReportsConstructedEigenvaluesAndAsymmetry) {
-  std::srand(1);
+  lincov::testing::SeedTestRandom(1);
   Vector6d lambda;
   lambda << 3.0e-7, 2.0e-3, 0.5, 1.0, 7.0, 4.0e2;
   Matrix6d m = WithEigenvalues(lambda);
@@ -46,7 +48,7 @@ TEST(PsdCheckTest, ReportsConstructedEigenvaluesAndAsymmetry) {
 }
 
 TEST(PsdCheckTest, AcceptsPsdIncludingSingularAndZero) {
-  std::srand(2);
+  lincov::testing::SeedTestRandom(2);
   Vector6d lambda;
   lambda << 0.0, 1e-12, 1e-6, 1.0, 2.0, 1e2;
   EXPECT_NO_THROW(RequirePsd(WithEigenvalues(lambda), "W (singular)"));
@@ -55,7 +57,7 @@ TEST(PsdCheckTest, AcceptsPsdIncludingSingularAndZero) {
 }
 
 TEST(PsdCheckTest, ToleranceIsOnePartIn1e12OfTheLargestEigenvalue) {
-  std::srand(3);
+  lincov::testing::SeedTestRandom(3);
   // Margins of 2x either side of the threshold -1e-12 x 1e2 = -1e-10; eigenvalue rounding here
   // is ~ few eps x 1e2 ~ 1e-13, far below the 5e-11 margin, so the two verdicts are sharp.
   Vector6d inside, outside;
@@ -66,7 +68,7 @@ TEST(PsdCheckTest, ToleranceIsOnePartIn1e12OfTheLargestEigenvalue) {
 }
 
 TEST(PsdCheckTest, RejectsIndefiniteWithEigenvaluesInMessage) {
-  std::srand(4);
+  lincov::testing::SeedTestRandom(4);
   Vector6d lambda;
   lambda << -3.25e-2, 1e-3, 1.0, 2.0, 3.0, 4.5e2;
   const std::string what = "W after correction 2 (FLS) at t = 33.0 h";
@@ -109,8 +111,8 @@ TEST(PsdCheckTest, WorksForOtherSizes) {
 }
 
 TEST(PsdCheckTest, SymmetrizeIsTheSymmetricPart) {
-  std::srand(5);
-  const Matrix6d m = Matrix6d::Random();
+  lincov::testing::SeedTestRandom(5);
+  const Matrix6d m = lincov::testing::RandomMatrix<Matrix6d>();
   const Matrix6d s = Symmetrize(m);
   // Exactly symmetric: s(i,j) and s(j,i) are the same floating-point sum.
   EXPECT_EQ((s - s.transpose()).cwiseAbs().maxCoeff(), 0.0);

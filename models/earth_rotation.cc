@@ -28,7 +28,10 @@ EarthRotation::EarthRotation(double t_ref_tdb) : t_ref_(t_ref_tdb) {
   const JulianDate tt = TdbSecondsToJd(t_ref_tdb);      // TT ~ TDB for the slowly varying NPB
   const JulianDate ut1 = TdbSecondsToUtcJd(t_ref_tdb);  // UT1 ~ UTC
   double rnpb[3][3];
-  eraPnm06a(tt.jd1, tt.jd2, rnpb);
+  // The CIO-based GCRS -> CIRS matrix: the Earth rotation angle is measured from the CIO, so it
+  // pairs with this matrix. (The equinox-based eraPnm06a pairs with GAST instead; with the ERA it
+  // misplaced the Greenwich meridian by the equation of the origins, 0.39 deg in 1969.)
+  eraC2i06a(tt.jd1, tt.jd2, rnpb);
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j) npb_(i, j) = rnpb[i][j];
   era_ref_ = eraEra00(ut1.jd1, ut1.jd2);

@@ -1,7 +1,8 @@
 #pragma once
 // Earth orientation for the landing site: GCRS <- Earth-fixed rotation as
 //   r_gcrs(t) = NPB(t_ref)^T R3(-ERA(t)) r_itrs,   ERA(t) = ERA(t_ref) + omega (t - t_ref),
-// with NPB the IAU 2006/2000A bias-precession-nutation matrix (eraPnm06a) frozen at the reference
+// with NPB the IAU 2006/2000A CIO-based bias-precession-nutation matrix (eraC2i06a, GCRS -> CIRS:
+// the ERA is measured from the CIO) frozen at the reference
 // epoch (it changes by ~0.05"/day, i.e. < 2 m at the Earth's surface over a flight) and the Earth
 // rotation angle advancing at the seed's constant omega (seed 001 (A13), (D4)). Polar motion is
 // neglected and UT1 is taken as UTC (|UT1-UTC| < 0.9 s: < 0.4 km of site motion; both are well

@@ -63,7 +63,11 @@ EngineResult RunLinearCovariance(const EngineSetup& setup, const GuidanceLaw& la
     t = e.t;
     if (e.kind == EventKind::kObservation) {
       const models::AngleMeasurement& m = setup.measurements.at(e.number - 1);
-      out.kalman_gains.push_back(ObserveJoseph(m.H, m.Q, &P));
+      try {
+        out.kalman_gains.push_back(ObserveJoseph(m.H, m.Q, &P));
+      } catch (const NumericalError& err) {  // name the event (engine.h)
+        throw NumericalError(where(e, "P") + ": " + err.what());
+      }
       ++obs;
       Check(P, where(e, "P"), &out.psd_warnings);
       out.history.push_back(Snapshot(t, e.t_h, "observation", obs, W4, P));
@@ -83,10 +87,14 @@ EngineResult RunLinearCovariance(const EngineSetup& setup, const GuidanceLaw& la
     rec.W_before = W;
     rec.W_c4_before = W4;
     rec.P_before = P;
-    rec.commanded = CorrectionCovariance(W, P, rec.G, Matrix3d::Zero());
-    rec.S = setup.mechanization_errors
-                ? models::MechanizationCovariance(rec.commanded, setup.mechanization)
-                : Matrix3d::Zero();
+    try {
+      rec.commanded = CorrectionCovariance(W, P, rec.G, Matrix3d::Zero());
+      rec.S = setup.mechanization_errors
+                  ? models::MechanizationCovariance(rec.commanded, setup.mechanization)
+                  : Matrix3d::Zero();
+    } catch (const std::exception& err) {  // e.g. a non-finite W or P: name the event (engine.h)
+      throw NumericalError(where(e, "correction statistics") + ": " + err.what());
+    }
     rec.C = rec.commanded + rec.S;
     rec.rms_kms = std::sqrt(rec.C.trace());
     if (previous_S) {

@@ -193,7 +193,8 @@ TEST(PerigeeGuidance, OffNominalRadiusCorrectedToSecondOrderInEveryVariant) {
 TEST(PerigeeGuidance, ThrowsWithoutPerigeeWithinFiveDays) {
   // An outbound geocentric hyperbola (1 h after perigee): r.v > 0 for ever, no perigee ahead.
   const GuidanceDynamics dyn = TwoBody(c::kGmEarth);
-  const Vector6d x = Conic(6600.0, -c::kGmEarth / 4.0, Vector3d::UnitZ(), 3600.0, c::kGmEarth);
+  const Vector6d x =
+      Conic(6600.0, -c::kGmEarth / 4.0, Vector3d(0.1, 0.2, 1.0), 3600.0, c::kGmEarth);
   try {
     PerigeeGuidance(0.0, x, MakePerigeeCase(6416.137, 3600.0).target, PerigeeVariant::kOriginal,
                     dyn);
@@ -207,7 +208,7 @@ TEST(PerigeeGuidance, ThrowsWithoutPerigeeWithinFiveDays) {
 TEST(PeriluneGuidance, ThrowsWithoutPeriluneWithinFourDays) {
   // An outbound selenocentric hyperbola (1 h after perilune): no perilune ahead.
   const GuidanceDynamics dyn = TwoBody(c::kGmMoon);
-  const Vector6d x = Conic(1900.0, -c::kGmMoon, Vector3d::UnitZ(), 3600.0, c::kGmMoon);
+  const Vector6d x = Conic(1900.0, -c::kGmMoon, Vector3d(0.1, 0.2, 1.0), 3600.0, c::kGmMoon);
   try {
     PeriluneGuidance(0.0, x, 1887.4, Vector3d::UnitZ(), dyn);
     ADD_FAILURE() << "no throw";

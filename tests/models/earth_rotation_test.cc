@@ -85,17 +85,19 @@ const Epoch kEpochs[] = {
 };
 
 TEST(EarthRotation, RotationAngleMatchesIersFormula) {
-  // NPB (from ERFA's eraPnm06a, called here) times ItrsToGcrs must be the pure rotation R3(-ERA):
-  // this checks the frame order (a transposed NPB leaves a tilt of twice the precession) and the
-  // ERA against the IERS formula. Tolerance 2e-8 rad at t_ref: UT1 = UTC on both sides; the
-  // omitted TDB - TT terms are ~22 us (1.6e-9 rad); the rest is rounding of 2 pi x 1e4 days.
-  // At t_ref + 3 days the model advances at the seed's constant omega = 7.292115e-5 rad/s, the
-  // IERS rate being 7.2921151467e-5: (1.47e-12 rad/s)(259200 s) = 3.8e-7 rad, bound 5e-7.
+  // C2I (ERFA's CIO-based GCRS -> CIRS matrix eraC2i06a, called here) times ItrsToGcrs must be
+  // the pure rotation R3(-ERA): this checks the frame order (a transposed matrix leaves a tilt of
+  // twice the precession) and the ERA against the IERS formula. (That the ERA is paired with the
+  // CIO-based matrix, not the equinox-based one, is GreenwichMeridianAtGmst's check.) Tolerance
+  // 2e-8 rad at t_ref: UT1 = UTC on both sides; the omitted TDB - TT terms are ~22 us (1.6e-9 rad);
+  // the rest is rounding of 2 pi x 1e4 days. At t_ref + 3 days the model advances at the seed's
+  // constant omega = 7.292115e-5 rad/s, the IERS rate being 7.2921151467e-5: (1.47e-12
+  // rad/s)(259200 s) = 3.8e-7 rad, bound 5e-7.
   for (const Epoch& ep : kEpochs) {
     const double t_ref = TdbFromUtc(ep.jd_utc, ep.tai_minus_utc);
     const EarthRotation earth(t_ref);
     double rnpb[3][3];
-    eraPnm06a(c::kJ2000Jd, t_ref / c::kSecondsPerDay, rnpb);
+    eraC2i06a(c::kJ2000Jd, t_ref / c::kSecondsPerDay, rnpb);
     Matrix3d npb;
     for (int i = 0; i < 3; ++i)
       for (int j = 0; j < 3; ++j) npb(i, j) = rnpb[i][j];

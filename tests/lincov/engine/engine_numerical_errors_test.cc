@@ -1,7 +1,7 @@
 // The engine's numerical-error paths (lincov/engine/engine.cc Check and the RMS check): a NaN or
 // Inf anywhere stops the run with a NumericalError naming the event and the quantity; a
-// covariance that loses definiteness stops a debug build the same way and is counted in
-// psd_warnings by a release build. Oracle: setups broken by hand at a known event.
+// covariance that loses definiteness at an observation stops the run the same way. Oracle: setups
+// broken by hand at a known event.
 #include <gtest/gtest.h>
 
 #include <limits>
@@ -30,7 +30,7 @@ std::string ErrorOf(const EngineSetup& setup, const GuidanceLaw& law) {
   return "";
 }
 
-EngineSetup Setup() {
+EngineSetup CaseSetup() {
   return MakeEngineSetup(ShippedScenario(), ShippedScenario().config.cases[3], WUpdate::kC4);
 }
 
@@ -43,7 +43,7 @@ int NumberOfFirst(const EngineSetup& s, EventKind kind) {
 TEST(EngineNumericalErrors, NaNInAMeasurementNamesThatObservation) {
   const LunarReturnScenario& s = ShippedScenario();
   const FixedTimeOfArrival fta(*s.table, s.t_perigee());
-  EngineSetup setup = Setup();
+  EngineSetup setup = CaseSetup();
   setup.measurements.at(2).Q(1, 1) = kNaN;  // observation 3
   const std::string what = ErrorOf(setup, fta);
   EXPECT_NE(what.find("P after observation 3 "), std::string::npos) << what;
@@ -51,39 +51,32 @@ TEST(EngineNumericalErrors, NaNInAMeasurementNamesThatObservation) {
 }
 
 TEST(EngineNumericalErrors, InfInTheInjectionDispersionNamesTheFirstCorrection) {
-  // W is checked after corrections (observations leave it alone): an Inf in W0 is found after
-  // the first correction, and named so.
+  // W is first used at a correction (observations leave it alone): an Inf in W0 is found there,
+  // and named so.
   const LunarReturnScenario& s = ShippedScenario();
   const FixedTimeOfArrival fta(*s.table, s.t_perigee());
-  EngineSetup setup = Setup();
+  EngineSetup setup = CaseSetup();
   setup.W0(0, 0) = kInf;
   const std::string what = ErrorOf(setup, fta);
   const std::string first =
       "correction " + std::to_string(NumberOfFirst(setup, EventKind::kCorrection));
   EXPECT_NE(what.find("after " + first + " "), std::string::npos) << what;
-  EXPECT_EQ(what.rfind("W", 0), 0u) << what;  // "W after ..." or "W (C4) after ..."
+  EXPECT_NE(what.find(setup.label), std::string::npos) << what;
 }
 
-TEST(EngineNumericalErrors, LossOfDefinitenessIsCountedOrStopsTheRun) {
-  // P0 made diagonal with its last (z velocity) variance negated: an eigenvalue of
-  // -P0(5,5) ~ -1e-8 km^2/s^2 against a largest ~1e1 km^2, -1e-9 relative, far beyond
-  // kPsdRelativeTolerance = 1e-12; observations (position columns of H only) cannot restore it,
-  // and W - P stays positive, so no NaN follows. The first observation's check fires.
+TEST(EngineNumericalErrors, LossOfDefinitenessStopsTheRunAtThatEvent) {
+  // P0 made diagonal with its last (z velocity) variance negated: far beyond
+  // kPsdRelativeTolerance. The observation update refuses an indefinite P (ObserveJoseph), in
+  // every build: the error names the first observation.
   const LunarReturnScenario& s = ShippedScenario();
   const FixedTimeOfArrival fta(*s.table, s.t_perigee());
-  EngineSetup setup = Setup();
+  EngineSetup setup = CaseSetup();
   setup.P0 = Matrix6d(setup.P0.diagonal().asDiagonal());
   setup.P0(5, 5) = -setup.P0(5, 5);
-#ifdef NDEBUG
-  EngineResult r;
-  ASSERT_NO_THROW(r = RunLinearCovariance(setup, fta));
-  EXPECT_GT(r.psd_warnings, 0);
-  // The intact setup has none.
-  EXPECT_EQ(RunLinearCovariance(Setup(), fta).psd_warnings, 0);
-#else
   const std::string what = ErrorOf(setup, fta);
   EXPECT_NE(what.find("P after observation 1 "), std::string::npos) << what;
-#endif
+  // The intact setup runs clean.
+  EXPECT_EQ(RunLinearCovariance(CaseSetup(), fta).psd_warnings, 0);
 }
 
 }  // namespace

@@ -5,10 +5,8 @@
 #
 #   scripts/update_baselines.sh [BUILD_DIR]      (default: build; run from anywhere)
 #
-# The pinned tests compare to 1e-8 relative. Measured noise of those numbers (targeting
-# convergence and integrator tolerance, one binary): re-targeting from a TEI epoch guess moved by
-# 10 min changes the lunar-return tables by at most the figure quoted in
-# tests/lincov/lunar_return/lunar_return_run_test.cc (DeterministicTablesMatchBaseline).
+# The pinned tests compare to 1e-8 relative; the measured targeting noise behind that choice is
+# in tests/lincov/lunar_return/lunar_return_run_test.cc (DeterministicTablesMatchBaseline).
 set -eu
 root=$(cd "$(dirname "$0")/.." && pwd)
 build=${1:-build}

@@ -97,11 +97,15 @@ TEST(LunarReturnRun, MechanizationErrorsAddAndFlsNeedsLess) {
 // lunar_return_tables.json; regenerate when a change is meant with
 //   scripts/update_baselines.sh
 // (which runs the baseline tests from the source root with LINCOV_UPDATE_BASELINES=1).
-// Tolerance 1e-8 relative: re-targeting the reference from an epoch guess moved by 10 min (the
-// only numerical noise in these numbers: the targeting's convergence and the integrator's
-// tolerance-limited error, both deterministic for one binary) changes them by at most 3e-10
-// relative (measured, see scripts/update_baselines.sh); a 1 % change of any input moves them by
-// > 1e-4. Table II prints 3 digits: 1e-8 is far below any change the tables would show.
+// Tolerance 1e-8 relative: for one binary and config the numbers are deterministic (threads do
+// not change them: ThreadCountDoesNotChangeResults); 1e-8 allows for the last-digit differences
+// of another build of the same code. Measured noise of the targeting (Ceres convergence and the
+// integrator's tolerance-limited error): re-targeting from a TEI epoch guess moved by 10 min
+// (--set reference.epoch_utc=1969-07-22T05:10:00) moves Table II by <= 6.6e-8 relative, the
+// linear Tables IV-V by <= 9e-9 and the FLS first-correction adjustments by <= 1.9e-6; so any
+// change of the targeting's start or tolerances, or a platform whose rounding sends the solver
+// along another path, is a meant change here: regenerate and review. A 1 % change of any input
+// moves these numbers by > 1e-4.
 TEST(LunarReturnRun, DeterministicTablesMatchBaseline) {
   lincov::testing::BaselineValues v;
   const auto put_law = [&v](const std::string& prefix, const LawResult& r) {

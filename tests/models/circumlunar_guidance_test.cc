@@ -150,8 +150,8 @@ TEST(CircumlunarGuidance, PeriluneGuidanceCorrectsToSecondOrder) {
   //    the event, bisected to rounding), so v + dv is the desired conic's velocity less a
   //    component along u_d, both in the plane of r0 and the desired perilune, whose normal is
   //    eta. Bound 1e-11 rad: the perilune direction from the propagated state carries ~1e-13
-  //    relative rounding (PropagateKepler over 5 h), amplified by r0 / r_p ~ 30 (measured
-  //    ~1e-13 rad); the memo's laws would leave a first-order 8.7e-3 rad if the plane were wrong;
+  //    relative rounding (PropagateKepler over 5 h), amplified by r0 / r_p ~ 30: ~3e-12 at
+  //    most. (The old bound, 1.4e-3 rad, was 16 % of the commanded 8.7e-3 rad tilt.);
   //  - the perilune radius is r_p up to second-order terms (the d-projection is first-order
   //    exact): < 1 % of the initial error, and halving the error divides the miss by 4 (ratio in
   //    [3.5, 4.5]: third-order terms are ~ error / r_p ~ 1 % of it; first order would give 2).

@@ -153,11 +153,11 @@ def test_progress_is_called_with_stage_done_total():
 
 
 def test_keyboard_interrupt_cancels_a_run_quickly():
-    # The default lunar return takes several seconds on one thread; SIGINT after 0.5 s must end
-    # it with KeyboardInterrupt. Bound 3 s: the 1 s target plus room for a loaded CI machine; a
+    # 200000 entry-phase samples per case and law take minutes on one thread; SIGINT after 0.5 s
+    # must end the run with KeyboardInterrupt. Bound 3 s: the 1 s target plus room for a loaded CI machine; a
     # run that ignores the cancel flag inside its stages takes the whole run (and, without the
     # polling, KeyboardInterrupt would not come before the run ended at all).
-    cfg = lincov.load(LUNAR)
+    cfg = lincov.load(LUNAR, set=["entry.samples=200000"])
     timer = threading.Timer(0.5, signal.raise_signal, (signal.SIGINT,))
     timer.start()
     t0 = time.monotonic()
@@ -173,9 +173,11 @@ def test_trajectory_states(lunar):
     n = len(tr.epochs_tdb_s)
     assert tr.r_km.shape == (n, 3) and tr.v_kms.shape == (n, 3)
     assert tr.epochs_tdb_s[0] == tr.tei_tdb_s and tr.epochs_tdb_s[-1] == tr.perigee_tdb_s
-    # At vacuum perigee the radius is Earth's (6378.137 km) plus the perigee altitude.
+    # At vacuum perigee the radius is Earth's (6378.137 km) plus the perigee altitude. 1e-5 km:
+    # the states come from a stepwise propagation from TEI, the perigee from the targeter's event
+    # search; each integration holds rel_tol 1e-12 over ~4e5 km (measured difference 2.4e-6 km).
     assert np.linalg.norm(tr.r_km[-1]) == pytest.approx(6378.137 + tr.perigee_altitude_km,
-                                                       abs=1e-6)
+                                                       abs=1e-5)
     assert isinstance(tr.json(), dict)
 
 

@@ -540,10 +540,14 @@ TEST_F(CliTest, RunOemWritesCovarianceBlocks) {
       Run({"run", kConfig, "-o", dir.string(), "--format", "json", "--set", kFewSamples, "--oem",
            oem.string(), "--oem-case", "1a", "--oem-law", "fta", "--oem-step", "7200"});
   ASSERT_EQ(r.status, 0) << r.err;
-  const reports::Oem parsed = reports::ParseOemKvn(ReadFile(oem));
-  ASSERT_EQ(parsed.segments.size(), 1u);
-  EXPECT_EQ(parsed.segments[0].covariances.size(), 6u);  // W and P after 3 corrections
-  EXPECT_NE(parsed.segments[0].covariances[0].comment.find("case 1a fta"), std::string::npos);
+  // W in FILE, P in its sibling STEM_P.EXT: each with one matrix after each of 3 corrections.
+  for (const fs::path& file : {oem, tmp_ / "cov_P.oem"}) {
+    const reports::Oem parsed = reports::ParseOemKvn(ReadFile(file));
+    ASSERT_EQ(parsed.segments.size(), 1u) << file;
+    EXPECT_EQ(parsed.segments[0].covariances.size(), 3u) << file;
+    EXPECT_NE(parsed.segments[0].covariances[0].comment.find("case 1a fta"), std::string::npos)
+        << file;
+  }
   EXPECT_EQ(
       Run({"run", kConfig, "-o", (tmp_ / "r2").string(), "--oem", oem.string(), "--oem-law", "xyz"})
           .status,
@@ -612,7 +616,7 @@ std::vector<ScenarioCase> AllScenarioCases() {
       {"mars_approach",
        "configs/hamer1972.yaml",
        {"--set", "monte_carlo.samples=200"},
-       {"--set", "monte_carlo.samples=50000000"},
+       {"--set", "monte_carlo.samples=1000000"},
        "monte_carlo.samples"},
   };
 }

@@ -63,7 +63,7 @@ TEST(Engine, HistoryIsConsistent) {
     // tr(G (W - P) G^T + S) (rms = sqrt(tr C) is the definition; this checks that C is built
     // from the W and P just before the correction). 1e-12 relative: a few roundings of a sum of
     // terms of one sign.
-    const Matrix3d c14 = c.G * (c.W_before - c.P_before) * c.G.transpose() + c.S;
+    const Matrix3d c14 = c.G * (c.W_before.matrix - c.P_before.matrix) * c.G.transpose() + c.S;
     EXPECT_NEAR(c.rms_kms * c.rms_kms, c14.trace(), 1e-12 * c14.trace()) << c.number;
   }
 }

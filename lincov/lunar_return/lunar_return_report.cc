@@ -702,13 +702,7 @@ reports::HtmlReport LunarReturnHtml(const LunarReturnScenario& scenario,
   reports::Section fs{"Figures", {}};
   for (const Figure& f : figures) fs.blocks.push_back(reports::SvgFigureRef(f.name, f.title));
   page.sections.push_back(std::move(fs));
-  std::string files;
-  if (formats.md) files += "tables.md, ";
-  if (formats.csv) files += "tables.csv (one tidy long-format file), ";
-  if (formats.tex) files += "tables.tex (booktabs), ";
-  if (formats.json) files += "results.json, ";
-  files += "figures/*.svg.";
-  page.sections.push_back({"Files", {reports::Paragraph{"In this directory: " + files}}});
+  page.sections.push_back({"Files", {reports::Paragraph{ReportFilesText(formats)}}});
   return page;
 }
 

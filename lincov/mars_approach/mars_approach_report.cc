@@ -562,13 +562,8 @@ reports::HtmlReport MarsApproachHtml(const MarsApproachConfig& cfg,
     fs.blocks.push_back(reports::SvgFigureRef(f.name, f.title));
   }
   page.sections.push_back(std::move(fs));
-  std::string files;
-  if (formats.md) files += "tables.md, ";
-  if (formats.csv) files += "tables.csv (one tidy long-format file), ";
-  if (formats.tex) files += "tables.tex (booktabs), ";
-  if (formats.json) files += "results.json, ";
-  files += "figures/*.svg (when gnuplot is installed).";
-  page.sections.push_back({"Files", {reports::Paragraph{"In this directory: " + files}}});
+  page.sections.push_back(
+      {"Files", {reports::Paragraph{ReportFilesText(formats, " (when gnuplot is installed)")}}});
   return page;
 }
 

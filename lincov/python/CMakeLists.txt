@@ -31,7 +31,9 @@ message(STATUS "lincov python module: ${Python3_EXECUTABLE} ${Python3_VERSION}, 
                "${pybind11_VERSION}")
 
 set(LINCOV_PYTHON_PACKAGE_DIR ${PROJECT_BINARY_DIR}/python/lincov)
-pybind11_add_module(_lincov MODULE module.cc bind_lunar_return.cc run_guard.cc)
+# THIN_LTO off (NO_EXTRAS): the rest of the tree is not LTO-built, and the LTO link only adds
+# "serial compilation" warnings; the module is a thin layer over the libraries.
+pybind11_add_module(_lincov MODULE NO_EXTRAS module.cc bind_lunar_return.cc run_guard.cc)
 target_link_libraries(_lincov PRIVATE lincov::core lincov_warnings)
 target_include_directories(_lincov PRIVATE ${PROJECT_SOURCE_DIR})
 set_target_properties(_lincov PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${LINCOV_PYTHON_PACKAGE_DIR})

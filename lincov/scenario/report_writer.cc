@@ -34,6 +34,15 @@ ReportFormats ParseReportFormats(const std::string& comma_list) {
   return f;
 }
 
+std::string ReportFilesText(const ReportFormats& formats, const std::string& figures_note) {
+  std::string files;
+  if (formats.md) files += "tables.md, ";
+  if (formats.csv) files += "tables.csv (one tidy long-format file), ";
+  if (formats.tex) files += "tables.tex (booktabs), ";
+  if (formats.json) files += "results.json, ";
+  return "In this directory: " + files + "figures/*.svg" + figures_note + ".";
+}
+
 void CheckCancel(const std::atomic<bool>* cancel) {
   if (cancel != nullptr && cancel->load()) throw Interrupted();
 }

@@ -40,6 +40,11 @@ class Interrupted : public std::runtime_error {
 /// Throws Interrupted when `cancel` is set (a null flag never is).
 void CheckCancel(const std::atomic<bool>* cancel);
 
+/// The "Files" paragraph of a report's index.html: "In this directory: tables.md, ... " for the
+/// table files `formats` writes, then "figures/*.svg" and `figures_note` (e.g. " (when gnuplot
+/// is installed)"), ending with a full stop.
+std::string ReportFilesText(const ReportFormats& formats, const std::string& figures_note = "");
+
 /// Everything of a report directory, in memory.
 struct ScenarioReport {
   std::string title;  ///< when non-empty, tables.md starts with "# title" and a blank line

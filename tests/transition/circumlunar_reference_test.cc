@@ -28,10 +28,16 @@ CircumlunarSpec LevineSpec() {
 }
 
 TEST(CircumlunarReference, LaplaceSphereOfInfluence) {
-  // Oracle: the textbook value 66,100-66,200 km for the mean distance 384,400 km (Bate, Mueller
-  // & White, Fundamentals of Astrodynamics, Table 7.1: 66,300 km with their masses); 1 % covers
-  // the differing mass ratios.
-  EXPECT_NEAR(LaplaceSphereOfInfluence(384400.0), 66200.0, 662.0);
+  // Oracle: Laplace's r = D (m_Moon / m_Earth)^(2/5) with the mass ratio 0.0123000371 (IAU 2009
+  // best estimate, independent of the GM constants the code uses): 66,182.9 km at the mean
+  // distance 384,400 km. The code's GM ratio 4902.800066 / 398600.4418 = 0.0123000367 differs by
+  // 3.3e-8 (1.3e-8 in r), so 1e-7 relative catches any other formula: the m_M / (m_E + m_M)
+  // variant is 0.49 % smaller, an exponent 2/5 in integer arithmetic (0) gives D.
+  constexpr double kMoonEarthMassRatio = 0.0123000371;
+  const double expected = 384400.0 * std::pow(kMoonEarthMassRatio, 0.4);
+  EXPECT_NEAR(LaplaceSphereOfInfluence(384400.0), expected, 1e-7 * expected);
+  // The textbook check (Bate, Mueller & White Table 7.1: ~66,000 km with their masses).
+  EXPECT_NEAR(expected, 66200.0, 662.0);
 }
 
 TEST(CircumlunarReference, TargetsFreeReturn) {

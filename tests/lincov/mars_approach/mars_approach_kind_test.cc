@@ -99,8 +99,11 @@ TEST(MarsApproachKindTest, SetCancelFlagInterrupts) {
 }
 
 // A cancel raised during the run stops it within 1 s (the flag is checked before every sample
-// and every sweep point, each a few ms at most). With 20 000 samples (10x the shipped config's)
-// the Monte Carlo alone takes several seconds, so the flag set 0.2 s in lands inside it.
+// and every sweep point, each a few ms at most; measured 0.005-0.03 s). The bound is 3 s, as the
+// CLI's Ctrl-C tests: room for a loaded 2-core CI machine and the sanitizer build (~2-3x slower),
+// while a run that ignored the flag would take the whole Monte Carlo (several seconds more). With
+// 20 000 samples (10x the shipped config's) the Monte Carlo alone takes several seconds, so the
+// flag set 0.2 s in lands inside it.
 TEST(MarsApproachKindTest, CancelDuringRunStopsWithinOneSecond) {
   std::atomic<bool> cancel{false};
   RunContext c;
@@ -124,7 +127,8 @@ TEST(MarsApproachKindTest, CancelDuringRunStopsWithinOneSecond) {
   const auto stopped_at = std::chrono::steady_clock::now();
   canceller.join();
   ASSERT_TRUE(interrupted) << "the run ended before the flag was set";
-  EXPECT_LT(std::chrono::duration<double>(stopped_at - set_at).count(), 1.0);
+  constexpr double kBoundS = 3.0;
+  EXPECT_LT(std::chrono::duration<double>(stopped_at - set_at).count(), kBoundS);
 }
 
 TEST(MarsApproachKindTest, ProgressIsReported) {

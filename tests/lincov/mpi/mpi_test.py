@@ -109,8 +109,12 @@ def rank_wrapper(status_dir, cmd):
     SIGTERM/SIGINT itself (lincov installs its own handlers)."""
     signal.signal(signal.SIGTERM, signal.SIG_IGN)
     signal.signal(signal.SIGINT, signal.SIG_IGN)
-    rc = subprocess.call(cmd)
     rank = os.environ.get("OMPI_COMM_WORLD_RANK", "x")
+    child = subprocess.Popen(cmd)
+    # The test interrupts only once every rank's lincov has started (a loaded CI machine once
+    # took over 4 s to start the second rank, which then was not running when the signal came).
+    Path(status_dir, f"started{rank}").write_text(str(child.pid))
+    rc = child.wait()
     Path(status_dir, f"rank{rank}").write_text(str(rc))
     return rc
 
@@ -123,19 +127,28 @@ def case_interrupt(lincov, src, tmp):
     before = tree(f"{tmp}/rep")
     status = Path(tmp, "status")
     status.mkdir()
-    long_sweep = base + ["--vary", "errors.cutoff_sigma_mps=0.01:1:0.01"]  # 100 points
+    # 1000 points: minutes of work even at 20+ points/s, so the interrupt lands mid-sweep.
+    long_sweep = base + ["--vary", "errors.cutoff_sigma_mps=0.001:1:0.001"]
     p = subprocess.Popen(MPIRUN + ["-n", "2", sys.executable, __file__, "--rank-wrapper",
                                    str(status), lincov] + long_sweep,
                          stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    time.sleep(4)  # the ranks are computing points (MPI_Init takes < 1 s here)
+    deadline = time.monotonic() + TIMEOUT_S
+    while not all(Path(status, f"started{r}").exists() for r in (0, 1)):
+        if p.poll() is not None or time.monotonic() > deadline:
+            sys.exit(f"FAIL: the ranks did not start (mpirun status {p.poll()})")
+        time.sleep(0.1)
+    # Both ranks run lincov; 2 s more puts them past MPI_Init (< 1 s here) and into the points
+    # (the sweep takes minutes), where the interrupt has to reach the computation.
+    time.sleep(2)
     p.send_signal(signal.SIGINT)
     try:
         out, err = p.communicate(timeout=60)
     except subprocess.TimeoutExpired:
         p.kill()
         sys.exit("FAIL: mpirun did not end within 60 s of SIGINT")
-    ranks = {f.name: f.read_text() for f in status.iterdir()}
-    check(ranks == {"rank0": "130", "rank1": "130"}, f"every rank ends with 130, got {ranks}\n{err}")
+    ranks = {f.name: f.read_text() for f in status.iterdir() if f.name.startswith("rank")}
+    check(ranks == {"rank0": "130", "rank1": "130"},
+          f"every rank ends with 130, got {ranks} (mpirun {p.returncode})\n{err}")
     # Open MPI 4.1's mpirun itself exits 1 after it forwarded the interrupt as SIGTERM.
     check(p.returncode != 0, "mpirun exits non-zero")
     check(tree(f"{tmp}/rep") == before, "the previous report is intact")

@@ -29,6 +29,9 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Boost 1.74 REQUIRED)
 find_package(Threads REQUIRED)
+# NLopt (Debian libnlopt-cxx-dev): the constrained optimizer of `lincov optimize` (issue 18).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(NLOPT REQUIRED IMPORTED_TARGET nlopt)
 # MPI (Open MPI from Debian): sweeps and Monte Carlo over ranks (lincov/sampling/ranks.h). On
 # when found; without it everything builds and runs as one process.
 find_package(MPI COMPONENTS CXX QUIET)

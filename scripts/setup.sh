@@ -9,7 +9,7 @@ set -euo pipefail
 main_packages=(
   build-essential cmake pkg-config
   libeigen3-dev libceres-dev libsuitesparse-dev libyaml-cpp-dev liberfa-dev libboost-dev
-  libcli11-dev libfmt-dev nlohmann-json3-dev
+  libcli11-dev libfmt-dev nlohmann-json3-dev libnlopt-cxx-dev
   gnuplot-nox
 )
 # Only for the tests and benchmarks (scripts/test.sh, scripts/sanitize.sh, bench/).

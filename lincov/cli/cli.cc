@@ -26,6 +26,9 @@
 #include "lincov/lunar_return/lunar_return_kind.h"
 #include "lincov/lunar_return/lunar_return_report.h"
 #include "lincov/lunar_return/oem_export.h"
+#include "lincov/lunar_return/optimize.h"
+#include "lincov/lunar_return/optimize_config.h"
+#include "lincov/lunar_return/optimize_report.h"
 #include "lincov/lunar_return/results_json.h"
 #include "lincov/lunar_return/sweep.h"
 #include "lincov/lunar_return/validation.h"
@@ -118,6 +121,8 @@ struct Options {
   std::string oem_case{"1b"};
   std::string oem_law{"fls"};
   int samples{2000};
+  std::vector<std::string> scenario_set;
+  bool no_pareto{false};
 };
 
 /// The scenario of a config, or a UsageError when `command` handles only the lunar return.
@@ -247,6 +252,45 @@ int DoSweep(const Options& o) {
     return kExitNumerical;
   }
   return kExitOk;
+}
+
+/// `lincov optimize PROBLEM`: the problem file's search, then full runs of the optimum and the
+/// seeds, then the report directory. Bad input (problem, scenario, -o) fails before any work.
+int DoOptimize(const Options& o) {
+  const ReportFormats formats = FormatsOrUsage(o.formats);
+  CheckOutputDirectory(o.out_dir);
+  const OptimizeConfig problem = LoadOptimizeConfig(o.config, o.set, o.scenario_set);
+  OptimizeOptions oo;
+  oo.threads = o.threads;
+  oo.cancel = &g_interrupted;
+  oo.progress_bar = true;
+  oo.pareto = !o.no_pareto;
+  const auto [result, confirmed] = Interruptible([&] {
+    OptimizeResult r = RunOptimize(problem, oo);
+    std::vector<ConfirmedSchedule> c = ConfirmSchedules(problem, r, MakeContext(o.threads));
+    return std::make_pair(std::move(r), std::move(c));
+  });
+  if (!ranks::IsRoot()) return kExitOk;
+  ReportOptions ro;
+  ro.formats = formats;
+  ro.cancel = &g_interrupted;
+  ro.threads = o.threads;
+  WriteOptimizeReport(o.out_dir, problem, result, confirmed, ro);
+  for (const SeedEvaluation& s : result.seeds) {
+    fmt::print("seed {}: objective {:.4f} m/s, feasible {}\n", s.path, s.evaluation.objective_mps,
+               s.evaluation.feasible() ? "yes" : "no");
+  }
+  if (result.found) {
+    fmt::print("optimum: objective {:.4f} m/s, corrections at", result.optimal_evaluation.objective_mps);
+    for (const CorrectionConfig& c : result.optimal_schedule.corrections) fmt::print(" {:.3f}", c.time_h);
+    fmt::print(" h\n");
+  } else {
+    fmt::print("no feasible schedule found\n");
+  }
+  fmt::print("{} evaluations; report written to {}/ (open {}/index.html; optimal.yaml is the "
+             "schedule's config)\n",
+             result.total_evaluations(), o.out_dir, o.out_dir);
+  return result.found ? kExitOk : kExitNumerical;
 }
 
 }  // namespace
@@ -388,6 +432,31 @@ CLI::App* AddSweepCommand(CLI::App& app, Options& o) {
   return cmd;
 }
 
+CLI::App* AddOptimizeCommand(CLI::App& app, Options& o) {
+  auto* cmd = app.add_subcommand(
+      "optimize",
+      "Lunar return: the schedule of observations and corrections with the least total RMS "
+      "correction that meets terminal-accuracy constraints (an `optimize:` problem file, e.g. "
+      "configs/mclean1966_optimize.yaml); writes the optimum, its config, the Pareto front and "
+      "the trace");
+  cmd->add_option("config", o.config, "Problem YAML file with an optimize: section")
+      ->required()
+      ->check(CLI::ExistingFile);
+  cmd->add_option("-o,--output", o.out_dir, "Report directory (replaced atomically)")
+      ->default_val("optimize");
+  cmd->add_option("--format", o.formats, "Table files, comma list of md, csv, tex, json")
+      ->default_val(kAllFormats);
+  AddThreads(cmd, o);
+  cmd->add_option("--set", o.set,
+                  "Override a problem value by its YAML path, validated like the file; repeatable "
+                  "(e.g. optimize.constraints.perigee_altitude_rms_km=2.0, optimize.law=fta)");
+  cmd->add_option("--scenario-set", o.scenario_set,
+                  "Override a value of the scenario and of every seed (as run --set; e.g. "
+                  "errors.cutoff_sigma_mps=0.05)");
+  cmd->add_flag("--no-pareto", o.no_pareto, "Skip the Pareto front (the main problem only)");
+  return cmd;
+}
+
 /// Runs one subcommand; every failure becomes one line on stderr and the one exit status of
 /// lincov/scenario/exit_status.h.
 int Guarded(const std::function<int()>& command, const std::string& config_path) {
@@ -415,11 +484,12 @@ int RunCli(int argc, char** argv) {
   // One Options per subcommand: CLI11 writes an option's default into its variable when the
   // option is defined, so two subcommands sharing a variable (run's -o "report", sweep's -o
   // "sweep") would leave the last definition's default for both.
-  Options ot, orun, oval, osw;
+  Options ot, orun, oval, osw, oopt;
   CLI::App* traj = AddTrajectoryCommand(app, ot);
   CLI::App* run = AddRunCommand(app, orun);
   CLI::App* validate = AddValidateCommand(app, oval);
-  AddSweepCommand(app, osw);
+  CLI::App* sweep = AddSweepCommand(app, osw);
+  AddOptimizeCommand(app, oopt);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -430,7 +500,8 @@ int RunCli(int argc, char** argv) {
   if (traj->parsed()) return Guarded([&] { return DoTrajectory(ot); }, ot.config);
   if (run->parsed()) return Guarded([&] { return DoRun(orun); }, orun.config);
   if (validate->parsed()) return Guarded([&] { return DoValidate(oval); }, oval.config);
-  return Guarded([&] { return DoSweep(osw); }, osw.config);
+  if (sweep->parsed()) return Guarded([&] { return DoSweep(osw); }, osw.config);
+  return Guarded([&] { return DoOptimize(oopt); }, oopt.config);
 }
 
 }  // namespace lincov

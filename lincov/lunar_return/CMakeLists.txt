@@ -1,5 +1,5 @@
 # The lunar return of seed 001 (McLean & Cicolani): config schema, setup, cases, entry phase,
-# whole-flight validation, sweeps, tables/figures/JSON/OEM.
+# whole-flight validation, sweeps, schedule optimization, tables/figures/JSON/OEM.
 add_library(lincov_lunar_return STATIC
   config_loader.cc
   lunar_return.cc
@@ -11,8 +11,11 @@ add_library(lincov_lunar_return STATIC
   results_json.cc
   lunar_return_report.cc
   lunar_return_kind.cc
+  optimize_config.cc
+  optimize.cc
+  optimize_report.cc
 )
 add_library(lincov::lunar_return ALIAS lincov_lunar_return)
 target_link_libraries(lincov_lunar_return PUBLIC lincov::engine lincov::scenario lincov::config lincov::reports yaml-cpp fmt::fmt
                                           nlohmann_json::nlohmann_json
-                                          PRIVATE lincov_warnings)
+                                          PRIVATE lincov_warnings PkgConfig::NLOPT)

@@ -40,6 +40,46 @@ transition::LunarReturnSpec MakeLunarReturnSpec(const ScenarioConfig& config) {
   return spec;
 }
 
+void ApplySchedule(const ScheduleConfig& schedule, LunarReturnScenario* scenario) {
+  LunarReturnScenario& s = *scenario;
+  std::vector<Event> events = BuildSchedule(schedule, s.reference.tei_time);
+  for (const Event& e : events) {
+    if (e.t >= s.reference.perigee_time) {
+      throw std::invalid_argument(
+          EventName(e) + " at " + std::to_string(e.t_h) + " h is not before reference perigee (" +
+          std::to_string(s.HoursAfterTei(s.reference.perigee_time)) + " h after TEI)");
+    }
+  }
+  std::vector<double> nodes;
+  for (const Event& e : events) nodes.push_back(e.t);
+  nodes.push_back(s.reference.entry_time);
+  nodes.push_back(s.reference.perigee_time);
+  auto table = std::make_unique<transition::StmTable>(*s.dynamics.propagator, s.reference.tei_time,
+                                                      s.reference.tei_state, nodes);
+
+  // Observation geometry at the reference (H, Q of App. B).
+  models::ObservationNoise noise = s.observation_noise;
+  noise.base_sigma_arcsec = s.config.errors.observation_base_sigma_arcsec;
+  noise.gamma_coefficient = s.config.errors.observation_subtense_coeff;
+  std::vector<models::BodyChoice> bodies;
+  std::vector<models::AngleMeasurement> measurements;
+  for (const Event& e : events) {
+    if (e.kind != EventKind::kObservation) continue;
+    const Vector3d r = table->State(e.t).head<3>();
+    const Vector3d moon_r = s.dynamics.ephemeris->Position(models::Body::kMoon, e.t);
+    const models::BodyChoice body = models::ResolveBody(e.body, r, moon_r);
+    bodies.push_back(body);
+    measurements.push_back(models::ObserveChosenBody(body, r, moon_r, noise));
+  }
+  // Commit (nothing above changed the scenario).
+  s.config.schedule = schedule;
+  s.events = std::move(events);
+  s.table = std::move(table);
+  s.observation_noise = noise;
+  s.observed_bodies = std::move(bodies);
+  s.measurements = std::move(measurements);
+}
+
 LunarReturnScenario BuildLunarReturn(const ScenarioConfig& config) {
   LunarReturnScenario s;
   s.config = config;
@@ -53,32 +93,7 @@ LunarReturnScenario BuildLunarReturn(const ScenarioConfig& config) {
   s.dynamics = transition::MakeLunarReturnDynamics(s.spec, options, moon, sun);
   s.reference = transition::TargetLunarReturn(s.spec, s.dynamics);
 
-  s.events = BuildSchedule(config.schedule, s.reference.tei_time);
-  for (const Event& e : s.events) {
-    if (e.t >= s.reference.perigee_time) {
-      throw std::invalid_argument(
-          EventName(e) + " at " + std::to_string(e.t_h) + " h is not before reference perigee (" +
-          std::to_string(s.HoursAfterTei(s.reference.perigee_time)) + " h after TEI)");
-    }
-  }
-  std::vector<double> nodes;
-  for (const Event& e : s.events) nodes.push_back(e.t);
-  nodes.push_back(s.reference.entry_time);
-  nodes.push_back(s.reference.perigee_time);
-  s.table = std::make_unique<transition::StmTable>(*s.dynamics.propagator, s.reference.tei_time,
-                                                   s.reference.tei_state, nodes);
-
-  // Observation geometry at the reference (H, Q of App. B).
-  s.observation_noise.base_sigma_arcsec = config.errors.observation_base_sigma_arcsec;
-  s.observation_noise.gamma_coefficient = config.errors.observation_subtense_coeff;
-  for (const Event& e : s.events) {
-    if (e.kind != EventKind::kObservation) continue;
-    const Vector3d r = s.table->State(e.t).head<3>();
-    const Vector3d moon_r = s.dynamics.ephemeris->Position(models::Body::kMoon, e.t);
-    const models::BodyChoice body = models::ResolveBody(e.body, r, moon_r);
-    s.observed_bodies.push_back(body);
-    s.measurements.push_back(models::ObserveChosenBody(body, r, moon_r, s.observation_noise));
-  }
+  ApplySchedule(config.schedule, &s);
 
   // Arrival parameters and psi_p (A9) at the reference.
   s.arrival.site_unit_ref = s.reference.landing_site_unit_gcrs;

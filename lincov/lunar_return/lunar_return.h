@@ -45,6 +45,13 @@ struct LunarReturnScenario {
 /// std::invalid_argument (a correction at or after reference perigee, schedule errors).
 LunarReturnScenario BuildLunarReturn(const ScenarioConfig& config);
 
+/// Re-times the events of `scenario` to `schedule` on its reference (no re-targeting): sets
+/// config.schedule, events, the STM table (rebuilt: nodes TEI, every event, entry, perigee) and the
+/// observation geometry, as BuildLunarReturn does. The optimizer (lincov/lunar_return/optimize.h)
+/// calls it once per evaluated schedule. On a throw the scenario is unchanged.
+/// @throws std::invalid_argument (an event at or after reference perigee, duplicate times).
+void ApplySchedule(const ScheduleConfig& schedule, LunarReturnScenario* scenario);
+
 /// The spec of the reference from the config (unit conversion only).
 transition::LunarReturnSpec MakeLunarReturnSpec(const ScenarioConfig& config);
 

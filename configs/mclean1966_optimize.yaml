@@ -31,5 +31,5 @@ optimize:
     # No later than the revised schedule's final correction (53.0 h, 4.6 h before entry).
     final_correction_before_entry_h: 4.6
   # The front: the least total correction for 12 perigee-altitude limits.
-  pareto: {perigee_altitude_rms_km_min: 1.2, perigee_altitude_rms_km_max: 2.8, points: 12}
+  pareto: {perigee_altitude_rms_km_min: 1.45, perigee_altitude_rms_km_max: 2.25, points: 12}
   local: {max_evaluations: 300, xtol_h: 0.001}

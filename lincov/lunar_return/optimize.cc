@@ -27,6 +27,8 @@ constexpr double kKmsToMps = c::kMetersPerKm;
 /// [0, 1]): large enough to see the constraint's slope, small enough to stay in the start's
 /// basin.
 constexpr double kInitialStepFraction = 0.1;
+/// The initial step of the second pass from the best point (see RunLocal).
+constexpr double kRestartStepFraction = 0.02;
 /// The objective of a schedule that cannot be evaluated (m/s): far above any total correction
 /// of seed 001 (tens of m/s at k_sigma = 100), so COBYLA steps back; its constraints are set to
 /// kFailedViolation.
@@ -61,6 +63,34 @@ bool Better(const Evaluation& a, const Evaluation& b) {
   if (a.ok != b.ok) return a.ok;
   return a.max_violation < b.max_violation;
 }
+
+/// The number of constraint values per case before the schedule's two (see Evaluate).
+std::size_t PerCaseConstraints(const OptimizeConfig& p, double perigee_limit_km) {
+  return (perigee_limit_km > 0.0 ? 1 : 0) + (p.constraints.crossrange_rms_km ? 1 : 0) +
+         (p.constraints.landing_time_rms_s ? 1 : 0);
+}
+
+}  // namespace
+
+Evaluation Relimit(const OptimizeConfig& p, const Evaluation& e, double perigee_limit_km) {
+  if (!e.ok || !(perigee_limit_km > 0.0) || e.perigee_limit_km == perigee_limit_km) return e;
+  Evaluation r = e;
+  const std::size_t per_case = PerCaseConstraints(p, e.perigee_limit_km);
+  std::vector<double> g;
+  for (std::size_t c = 0; c < e.cases.size(); ++c) {
+    g.push_back(e.cases[c].perigee_altitude_rms_km / perigee_limit_km - 1.0);
+    const std::size_t first = c * per_case + (e.perigee_limit_km > 0.0 ? 1 : 0);
+    for (std::size_t k = first; k < (c + 1) * per_case; ++k) g.push_back(e.g[k]);
+  }
+  for (std::size_t k = e.cases.size() * per_case; k < e.g.size(); ++k) g.push_back(e.g[k]);
+  r.g = std::move(g);
+  r.perigee_limit_km = perigee_limit_km;
+  r.max_violation = 0.0;
+  for (double v : r.g) r.max_violation = std::max(r.max_violation, v);
+  return r;
+}
+
+namespace {
 
 /// The discrete combinations: mixed-radix enumeration, the first variable slowest.
 std::vector<std::vector<int>> Combinations(const OptimizeConfig& p) {
@@ -117,8 +147,7 @@ LocalRun RunLocal(const OptimizeConfig& p, ScheduleEvaluator& evaluator, LocalRu
     last = evaluator.Evaluate(q, run.perigee_limit_km);
     last_u = u;
     ++run.evaluations;
-    run.trace.push_back({run.evaluations, q.x, last.ok ? last.objective_mps : kFailedObjectiveMps,
-                         last.ok ? last.max_violation : kFailedViolation, last.ok});
+    run.trace.push_back({run.evaluations, q, last});
     if (!have_best || Better(last, run.best_evaluation)) {
       run.best = q;
       run.best_evaluation = last;
@@ -178,15 +207,28 @@ LocalRun RunLocal(const OptimizeConfig& p, ScheduleEvaluator& evaluator, LocalRu
         }
       },
       &data, std::vector<double>(m, 0.0));
-  double f = 0.0;
-  try {
-    run.nlopt_result = NloptResultName(opt.optimize(u, f));
-  } catch (const nlopt::forced_stop&) {
-    run.nlopt_result = "FORCED_STOP";
-  } catch (const nlopt::roundoff_limited&) {
-    run.nlopt_result = "ROUNDOFF_LIMITED";
+  // Two passes: COBYLA from the start, then once more from the best point with a fresh
+  // simplex (kRestartStepFraction): its trust region only shrinks, so a first pass that stopped
+  // on a curved constraint boundary often ends short of the local minimum.
+  for (int pass = 0; pass < 2; ++pass) {
+    if (pass == 1) {
+      if (run.evaluations >= p.local.max_evaluations) break;
+      for (std::size_t i = 0; i < n; ++i) u[i] = (run.best.x[i] - lo[i]) / span[i];
+      opt.set_initial_step(std::vector<double>(n, kRestartStepFraction));
+      opt.set_maxeval(p.local.max_evaluations - run.evaluations);
+    }
+    double f = 0.0;
+    std::string result;
+    try {
+      result = NloptResultName(opt.optimize(u, f));
+    } catch (const nlopt::forced_stop&) {
+      result = "FORCED_STOP";
+    } catch (const nlopt::roundoff_limited&) {
+      result = "ROUNDOFF_LIMITED";
+    }
+    if (error) std::rethrow_exception(error);
+    run.nlopt_result += (pass > 0 ? ", " : "") + result;
   }
-  if (error) std::rethrow_exception(error);
   return run;
 }
 
@@ -282,6 +324,10 @@ ScheduleEvaluator::ScheduleEvaluator(const OptimizeConfig& problem)
 Evaluation ScheduleEvaluator::Evaluate(const ScheduleConfig& schedule, double perigee_limit_km) {
   Evaluation e;
   const OptimizeConfig& p = problem_;
+  const double perigee_limit = perigee_limit_km > 0.0
+                                   ? perigee_limit_km
+                                   : p.constraints.perigee_altitude_rms_km.value_or(0.0);
+  e.perigee_limit_km = perigee_limit;
   const double entry_h = p.scenario.reference.tei_to_entry_h;
   // Schedule constraints (computable without the engine).
   double final_h = 0.0;
@@ -321,9 +367,6 @@ Evaluation ScheduleEvaluator::Evaluate(const ScheduleConfig& schedule, double pe
       if (is_fls) lt2 += r.zeta_total(2, 2);  // (C13) landing-time adjustment, s^2
       ce.landing_time_rms_s = std::sqrt(lt2);
       e.objective_mps += wc.weight * ce.total_rms_mps;
-      const double perigee_limit =
-          perigee_limit_km > 0.0 ? perigee_limit_km
-                                 : p.constraints.perigee_altitude_rms_km.value_or(0.0);
       if (perigee_limit > 0.0) e.g.push_back(ce.perigee_altitude_rms_km / perigee_limit - 1.0);
       if (p.constraints.crossrange_rms_km) {
         e.g.push_back(ce.crossrange_rms_km / *p.constraints.crossrange_rms_km - 1.0);
@@ -341,10 +384,7 @@ Evaluation ScheduleEvaluator::Evaluate(const ScheduleConfig& schedule, double pe
     e.error = ex.what();
     e.objective_mps = kFailedObjectiveMps;
     // As many constraint values as a successful evaluation has.
-    const std::size_t per_case =
-        ((perigee_limit_km > 0.0 || p.constraints.perigee_altitude_rms_km) ? 1 : 0) +
-        (p.constraints.crossrange_rms_km ? 1 : 0) + (p.constraints.landing_time_rms_s ? 1 : 0);
-    e.g.assign(per_case * p.cases.size(), kFailedViolation);
+    e.g.assign(PerCaseConstraints(p, perigee_limit) * p.cases.size(), kFailedViolation);
   }
   // Hours: (t_final - (t_entry - T)) and (t_last_event - t_entry), both <= 0.
   e.g.push_back(final_h - (entry_h - p.constraints.final_correction_before_entry_h));
@@ -391,7 +431,7 @@ OptimizeResult RunOptimize(const OptimizeConfig& p, const OptimizeOptions& optio
   const int pareto_points = options.pareto ? p.pareto.points : 0;
   const int n_seeds = static_cast<int>(p.seed_schedules.size());
   const int total_runs =
-      n_seeds + static_cast<int>(main_runs.size()) + pareto_points * static_cast<int>(combos.size());
+      n_seeds + static_cast<int>(main_runs.size()) + pareto_points * static_cast<int>(main_runs.size());
   ProgressBar bar("optimize: local runs", options.progress_bar, total_runs);
 
   // One evaluator per worker (ParallelFor's static stride: worker w takes w, w + workers, ...).
@@ -420,47 +460,59 @@ OptimizeResult RunOptimize(const OptimizeConfig& p, const OptimizeOptions& optio
   }
 
   run_all(main_runs);
-  const LocalRun* best = nullptr;
-  for (const LocalRun& r : main_runs) {
-    if (best == nullptr || Better(r.best_evaluation, best->best_evaluation)) best = &r;
-  }
-  out.found = best != nullptr && best->best_evaluation.feasible();
-  if (best != nullptr) {
-    out.optimum = best->best;
-    out.optimal_schedule = ScheduleAt(p, best->best);
-    out.optimal_evaluation = best->best_evaluation;
-  }
-
-  // Pareto: per limit and combination, from the combination's best main point.
+  const double main_limit = p.constraints.perigee_altitude_rms_km.value_or(0.0);
+  // The best evaluation of `runs` under `limit` and its point.
+  auto best_of = [&](const std::vector<const LocalRun*>& runs, double limit, DecisionPoint* at) {
+    Evaluation best;
+    bool have = false;
+    for (const LocalRun* r : runs) {
+      for (const TraceEntry& t : r->trace) {
+        const Evaluation e = Relimit(p, t.evaluation, limit);
+        if (!have || Better(e, best)) {
+          best = e;
+          *at = t.point;
+          have = true;
+        }
+      }
+    }
+    return best;
+  };
+  // Pareto: per limit, one run from every main run's best point.
   std::vector<LocalRun> pareto_runs;
   for (int k = 0; k < pareto_points; ++k) {
     const double limit =
         pareto_points == 1
             ? p.pareto.min_km
             : p.pareto.min_km + (p.pareto.max_km - p.pareto.min_km) * k / (pareto_points - 1);
-    for (std::size_t ci = 0; ci < combos.size(); ++ci) {
-      const LocalRun* from = nullptr;
-      for (std::size_t s = 0; s < starts.size(); ++s) {
-        const LocalRun& r = main_runs[ci * starts.size() + s];
-        if (from == nullptr || Better(r.best_evaluation, from->best_evaluation)) from = &r;
-      }
+    for (std::size_t i = 0; i < main_runs.size(); ++i) {
       LocalRun r;
-      r.label = fmt::format("pareto {:.4g} km: {}", limit, ChoiceLabel(p, combos[ci]));
-      r.start = from->best;
+      r.label = fmt::format("pareto {:.4g} km: from main run {}", limit, i + 1);
+      r.start = main_runs[i].best;
       r.perigee_limit_km = limit;
       r.pareto_index = k;
       pareto_runs.push_back(std::move(r));
     }
   }
   run_all(pareto_runs);
+  // Every evaluated schedule of every run is a candidate: one feasible for a limit is feasible
+  // for any looser one, so the optimum and each front point are the best evaluation over all
+  // runs under that limit (the front is monotone by construction; ties: the first in run and
+  // evaluation order).
+  std::vector<const LocalRun*> all;
+  for (const LocalRun& r : main_runs) all.push_back(&r);
+  for (const LocalRun& r : pareto_runs) all.push_back(&r);
+  {
+    DecisionPoint at;
+    out.optimal_evaluation = best_of(all, main_limit, &at);
+    out.found = out.optimal_evaluation.feasible();
+    out.optimum = at;
+    out.optimal_schedule = ScheduleAt(p, at);
+  }
   for (int k = 0; k < pareto_points; ++k) {
-    const LocalRun* b = nullptr;
-    for (std::size_t ci = 0; ci < combos.size(); ++ci) {
-      const LocalRun& r = pareto_runs[k * combos.size() + ci];
-      if (b == nullptr || Better(r.best_evaluation, b->best_evaluation)) b = &r;
-    }
-    out.pareto.push_back({b->perigee_limit_km, b->best_evaluation.feasible(), b->best,
-                          b->best_evaluation});
+    DecisionPoint at;
+    const double limit = pareto_runs[k * main_runs.size()].perigee_limit_km;
+    const Evaluation e = best_of(all, limit, &at);
+    out.pareto.push_back({limit, e.feasible(), at, e});
   }
   bar.Finish();
   out.runs = std::move(main_runs);

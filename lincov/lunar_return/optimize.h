@@ -19,16 +19,17 @@
 // penalty outer loop only multiplies the evaluations. Variables are scaled to [0, 1] of their
 // bounds; initial step 0.1. Discrete variables (counts, bodies): every combination of their
 // values is enumerated, each with one COBYLA run from every start (each seed schedule's values,
-// clamped to the bounds, then the middle of the box). The best feasible end point over all
-// runs is the optimum (ties: the first in run order).
+// clamped to the bounds, then the middle of the box). Each run makes a second COBYLA pass from
+// its best point with a small fresh simplex (the first pass's trust region only shrinks).
 //
 // Constraints (each g <= 0): sigma/limit - 1 for each statistic limit and case; (t_final -
 // (t_entry - T)) / 1 h for the final correction; (t_last_event - t_entry) / 1 h for the schedule.
 // A point is feasible if every g <= kFeasibilityTolerance.
 //
-// Pareto front: for each of pareto.points perigee-altitude limits, one COBYLA run per discrete
-// combination, started from that combination's best feasible point of the main problem (else
-// its first start); the front is the best feasible end point per limit.
+// Pareto front: for each of pareto.points perigee-altitude limits, one COBYLA run from the best
+// point of every main run (each combination and start). The optimum and every front point are the
+// best of ALL evaluations (main and Pareto runs) under their limit (Relimit): a schedule that
+// meets a tighter limit meets every looser one, so the front is monotone by construction.
 //
 // Determinism: runs are independent, each with its own result slot, executed over `threads`
 // workers each owning a ScheduleEvaluator built from the same config (identical scenarios);
@@ -73,8 +74,13 @@ struct Evaluation {
   std::vector<CaseEvaluation> cases;
   std::vector<double> g;       ///< constraint values, <= 0 met (see the file comment)
   double max_violation{0.0};   ///< max(0, max g)
+  double perigee_limit_km{0.0};  ///< the perigee-altitude limit of g (0: none)
   bool feasible() const { return ok && max_violation <= kFeasibilityTolerance; }
 };
+
+/// `e` with its perigee-altitude constraints re-formed for another limit (> 0; the same
+/// statistics, the other constraints unchanged): a schedule's feasibility for any limit.
+Evaluation Relimit(const OptimizeConfig& problem, const Evaluation& e, double perigee_limit_km);
 
 /// The template schedule with a point's values set; blocks with count 0 are dropped.
 ScheduleConfig ScheduleAt(const OptimizeConfig& problem, const DecisionPoint& p);
@@ -106,11 +112,9 @@ class ScheduleEvaluator {
 
 /// One NLopt evaluation in a run's trace.
 struct TraceEntry {
-  int evaluation{0};  ///< 1-based within the run
-  std::vector<double> x;
-  double objective_mps{0.0};
-  double max_violation{0.0};
-  bool ok{false};
+  int number{0};  ///< 1-based within the run
+  DecisionPoint point;
+  Evaluation evaluation;  ///< under the run's perigee-altitude limit
 };
 
 /// One local COBYLA run.

@@ -187,8 +187,9 @@ reports::Table ParetoTable(const OptimizeConfig& p, const OptimizeResult& r) {
               CorrectionTimes(s), BlocksText(s)});
   }
   t.notes.push_back(
-      "One COBYLA run per limit and discrete combination, from the combination's best point of "
-      "the main problem; the other constraints as in the main problem. Perigee altitude of the "
+      "One COBYLA run per limit and main run, from the main run's best point; "
+      "each point is the best of all evaluations of all runs under its limit (so the front is "
+      "monotone). The other constraints as in the main problem. Perigee altitude of the "
       "first objective case, linearized.");
   return t;
 }
@@ -198,7 +199,7 @@ reports::Table RunsTable(const OptimizeConfig& p, const OptimizeResult& r) {
   t.id = "runs";
   t.title = "Optimizer trace: the local COBYLA runs";
   t.stub_header = "Run";
-  t.columns = {{"Run", "", 0},           {"Evaluations", "", 0},
+  t.columns = {{"Discrete values; start", "", 0}, {"Evaluations", "", 0},
                {"NLopt result", "", 0},  {"Start objective", "m/s", 4},
                {"Best objective", "m/s", 4}, {"Best max violation", "", 6},
                {"Feasible", "", 0}};
@@ -206,7 +207,7 @@ reports::Table RunsTable(const OptimizeConfig& p, const OptimizeResult& r) {
     const LocalRun& run = r.runs[i];
     t.AddRow(std::to_string(i + 1),
              {run.label, static_cast<double>(run.evaluations), run.nlopt_result,
-              run.trace.empty() ? reports::Cell{} : reports::Cell{run.trace.front().objective_mps},
+              run.trace.empty() ? reports::Cell{} : reports::Cell{run.trace.front().evaluation.objective_mps},
               run.best_evaluation.objective_mps, run.best_evaluation.max_violation,
               std::string(run.best_evaluation.feasible() ? "yes" : "no")});
   }
@@ -274,12 +275,15 @@ reports::Figure ParetoFigure(const OptimizeConfig& p, const OptimizeResult& r) {
 std::string TraceCsv(const OptimizeConfig& p, const OptimizeResult& r) {
   std::string out = "run,evaluation";
   for (const ContinuousVariable& v : p.continuous) out += "," + v.key.text;
+  for (const DiscreteVariable& v : p.discrete) out += "," + v.key.text + " (value index)";
   out += ",objective_mps,max_violation,ok\n";
   for (std::size_t i = 0; i < r.runs.size(); ++i) {
     for (const TraceEntry& e : r.runs[i].trace) {
-      out += fmt::format("{},{}", i + 1, e.evaluation);
-      for (double x : e.x) out += fmt::format(",{}", x);
-      out += fmt::format(",{},{},{}\n", e.objective_mps, e.max_violation, e.ok ? 1 : 0);
+      out += fmt::format("{},{}", i + 1, e.number);
+      for (double x : e.point.x) out += fmt::format(",{}", x);
+      for (int k : e.point.choice) out += fmt::format(",{}", k);
+      out += fmt::format(",{},{},{}\n", e.evaluation.objective_mps, e.evaluation.max_violation,
+                         e.evaluation.ok ? 1 : 0);
     }
   }
   return out;

@@ -205,8 +205,9 @@ TEST(RunOptimize, ResultsDoNotDependOnTheThreadCount) {
   for (std::size_t i = 0; i < a.runs.size(); ++i) {
     ASSERT_EQ(a.runs[i].trace.size(), b.runs[i].trace.size()) << i;
     for (std::size_t k = 0; k < a.runs[i].trace.size(); ++k) {
-      EXPECT_EQ(a.runs[i].trace[k].x, b.runs[i].trace[k].x);
-      EXPECT_EQ(a.runs[i].trace[k].objective_mps, b.runs[i].trace[k].objective_mps);
+      EXPECT_EQ(a.runs[i].trace[k].point.x, b.runs[i].trace[k].point.x);
+      EXPECT_EQ(a.runs[i].trace[k].evaluation.objective_mps,
+                b.runs[i].trace[k].evaluation.objective_mps);
     }
   }
   EXPECT_EQ(TraceCsv(p, a), TraceCsv(p, b));

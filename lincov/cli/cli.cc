@@ -281,15 +281,18 @@ int DoOptimize(const Options& o) {
                s.evaluation.feasible() ? "yes" : "no");
   }
   if (result.found) {
-    fmt::print("optimum: objective {:.4f} m/s, corrections at", result.optimal_evaluation.objective_mps);
-    for (const CorrectionConfig& c : result.optimal_schedule.corrections) fmt::print(" {:.3f}", c.time_h);
+    fmt::print("optimum: objective {:.4f} m/s, corrections at",
+               result.optimal_evaluation.objective_mps);
+    for (const CorrectionConfig& c : result.optimal_schedule.corrections)
+      fmt::print(" {:.3f}", c.time_h);
     fmt::print(" h\n");
   } else {
     fmt::print("no feasible schedule found\n");
   }
-  fmt::print("{} evaluations; report written to {}/ (open {}/index.html; optimal.yaml is the "
-             "schedule's config)\n",
-             result.total_evaluations(), o.out_dir, o.out_dir);
+  fmt::print(
+      "{} evaluations; report written to {}/ (open {}/index.html; optimal.yaml is the "
+      "schedule's config)\n",
+      result.total_evaluations(), o.out_dir, o.out_dir);
   return result.found ? kExitOk : kExitNumerical;
 }
 

@@ -43,15 +43,24 @@ std::string FileStem(const std::string& path) {
 
 std::string NloptResultName(nlopt::result r) {
   switch (r) {
-    case nlopt::SUCCESS: return "SUCCESS";
-    case nlopt::STOPVAL_REACHED: return "STOPVAL_REACHED";
-    case nlopt::FTOL_REACHED: return "FTOL_REACHED";
-    case nlopt::XTOL_REACHED: return "XTOL_REACHED";
-    case nlopt::MAXEVAL_REACHED: return "MAXEVAL_REACHED";
-    case nlopt::MAXTIME_REACHED: return "MAXTIME_REACHED";
-    case nlopt::ROUNDOFF_LIMITED: return "ROUNDOFF_LIMITED";
-    case nlopt::FORCED_STOP: return "FORCED_STOP";
-    default: return fmt::format("NLOPT_{}", static_cast<int>(r));
+    case nlopt::SUCCESS:
+      return "SUCCESS";
+    case nlopt::STOPVAL_REACHED:
+      return "STOPVAL_REACHED";
+    case nlopt::FTOL_REACHED:
+      return "FTOL_REACHED";
+    case nlopt::XTOL_REACHED:
+      return "XTOL_REACHED";
+    case nlopt::MAXEVAL_REACHED:
+      return "MAXEVAL_REACHED";
+    case nlopt::MAXTIME_REACHED:
+      return "MAXTIME_REACHED";
+    case nlopt::ROUNDOFF_LIMITED:
+      return "ROUNDOFF_LIMITED";
+    case nlopt::FORCED_STOP:
+      return "FORCED_STOP";
+    default:
+      return fmt::format("NLOPT_{}", static_cast<int>(r));
   }
 }
 
@@ -244,11 +253,21 @@ ScheduleConfig ScheduleAt(const OptimizeConfig& p, const DecisionPoint& q) {
   ScheduleConfig s = p.scenario.schedule;
   auto set = [&](const ScheduleKey& k, double v, int count, ObservedBody body) {
     switch (k.field) {
-      case ScheduleField::kCorrectionTime: s.corrections[k.index].time_h = v; break;
-      case ScheduleField::kBlockStart: s.observations[k.index].start_h = v; break;
-      case ScheduleField::kBlockStep: s.observations[k.index].step_h = v; break;
-      case ScheduleField::kBlockCount: s.observations[k.index].count = count; break;
-      case ScheduleField::kBlockBody: s.observations[k.index].body = body; break;
+      case ScheduleField::kCorrectionTime:
+        s.corrections[k.index].time_h = v;
+        break;
+      case ScheduleField::kBlockStart:
+        s.observations[k.index].start_h = v;
+        break;
+      case ScheduleField::kBlockStep:
+        s.observations[k.index].step_h = v;
+        break;
+      case ScheduleField::kBlockCount:
+        s.observations[k.index].count = count;
+        break;
+      case ScheduleField::kBlockBody:
+        s.observations[k.index].body = body;
+        break;
     }
   };
   for (std::size_t i = 0; i < p.continuous.size(); ++i) {
@@ -270,10 +289,9 @@ ScheduleConfig ScheduleAt(const OptimizeConfig& p, const DecisionPoint& q) {
   s.observations = std::move(kept);
   // Correction numbers follow time order (BuildSchedule); keep the list sorted as the config
   // schema requires of a file.
-  std::stable_sort(s.corrections.begin(), s.corrections.end(),
-                   [](const CorrectionConfig& a, const CorrectionConfig& b) {
-                     return a.time_h < b.time_h;
-                   });
+  std::stable_sort(
+      s.corrections.begin(), s.corrections.end(),
+      [](const CorrectionConfig& a, const CorrectionConfig& b) { return a.time_h < b.time_h; });
   return s;
 }
 
@@ -358,8 +376,8 @@ Evaluation ScheduleEvaluator::Evaluate(const ScheduleConfig& schedule, double pe
       const CorrectionRecord& last = r.corrections.back();
       ce.final_rms_mps = last.rms_kms * kKmsToMps;
       // Tables IV, V, VII linear values: W just after the final correction, J there.
-      const Matrix46d J = EntryJacobian(last.t, sc.table->State(last.t), *sc.dynamics.earth,
-                                        sc.spec.site);
+      const Matrix46d J =
+          EntryJacobian(last.t, sc.table->State(last.t), *sc.dynamics.earth, sc.spec.site);
       const Matrix4d s = J * last.W_after.matrix * J.transpose();
       ce.perigee_altitude_rms_km = std::sqrt(std::max(s(0, 0), 0.0));
       ce.crossrange_rms_km = std::sqrt(std::max(s(1, 1), 0.0));
@@ -430,8 +448,8 @@ OptimizeResult RunOptimize(const OptimizeConfig& p, const OptimizeOptions& optio
   }
   const int pareto_points = options.pareto ? p.pareto.points : 0;
   const int n_seeds = static_cast<int>(p.seed_schedules.size());
-  const int total_runs =
-      n_seeds + static_cast<int>(main_runs.size()) + pareto_points * static_cast<int>(main_runs.size());
+  const int total_runs = n_seeds + static_cast<int>(main_runs.size()) +
+                         pareto_points * static_cast<int>(main_runs.size());
   ProgressBar bar("optimize: local runs", options.progress_bar, total_runs);
 
   // One evaluator per worker (ParallelFor's static stride: worker w takes w, w + workers, ...).
@@ -453,8 +471,8 @@ OptimizeResult RunOptimize(const OptimizeConfig& p, const OptimizeOptions& optio
     if (evaluators.empty()) evaluators.push_back(std::make_unique<ScheduleEvaluator>(p));
     for (int i = 0; i < n_seeds; ++i) {
       CheckCancel(options.cancel);
-      out.seeds.push_back({p.seed_paths[i], p.seed_schedules[i],
-                           evaluators[0]->Evaluate(p.seed_schedules[i])});
+      out.seeds.push_back(
+          {p.seed_paths[i], p.seed_schedules[i], evaluators[0]->Evaluate(p.seed_schedules[i])});
       bar.Tick();
     }
   }

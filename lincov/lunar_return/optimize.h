@@ -69,11 +69,11 @@ struct CaseEvaluation {
 
 struct Evaluation {
   bool ok{false};
-  std::string error;  ///< why the schedule could not be evaluated (then ok is false)
+  std::string error;          ///< why the schedule could not be evaluated (then ok is false)
   double objective_mps{0.0};  ///< sum of weight x total RMS correction
   std::vector<CaseEvaluation> cases;
-  std::vector<double> g;       ///< constraint values, <= 0 met (see the file comment)
-  double max_violation{0.0};   ///< max(0, max g)
+  std::vector<double> g;         ///< constraint values, <= 0 met (see the file comment)
+  double max_violation{0.0};     ///< max(0, max g)
   double perigee_limit_km{0.0};  ///< the perigee-altitude limit of g (0: none)
   bool feasible() const { return ok && max_violation <= kFeasibilityTolerance; }
 };
@@ -123,10 +123,10 @@ struct LocalRun {
   double perigee_limit_km{0.0};  ///< the limit of this run
   int pareto_index{-1};          ///< -1: the main problem
   DecisionPoint start;
-  DecisionPoint best;            ///< best feasible point seen (else the least violating)
+  DecisionPoint best;  ///< best feasible point seen (else the least violating)
   Evaluation best_evaluation;
   int evaluations{0};
-  std::string nlopt_result;      ///< e.g. "XTOL_REACHED"
+  std::string nlopt_result;  ///< e.g. "XTOL_REACHED"
   std::vector<TraceEntry> trace;
 };
 

@@ -46,7 +46,9 @@ const KeyTable& OptimizeKeys() {
 }
 
 const std::vector<std::pair<std::string, ObservedBody>> kBodyNames = {
-    {"earth", ObservedBody::kEarth}, {"moon", ObservedBody::kMoon}, {"larger", ObservedBody::kLarger}};
+    {"earth", ObservedBody::kEarth},
+    {"moon", ObservedBody::kMoon},
+    {"larger", ObservedBody::kLarger}};
 const std::vector<std::string> kLawNames = {"fta", "fls"};
 
 bool IsDiscrete(ScheduleField f) {
@@ -63,7 +65,7 @@ std::string Resolve(const std::string& problem_path, const std::string& p) {
 /// Number of template entries a key's index ranges over.
 int TemplateSize(const ScheduleConfig& s, const ScheduleKey& k) {
   return static_cast<int>(k.field == ScheduleField::kCorrectionTime ? s.corrections.size()
-                                                                      : s.observations.size());
+                                                                    : s.observations.size());
 }
 
 ScheduleKey ReadKey(const Context& c, const Section& item, const ScheduleConfig& tmpl,
@@ -87,13 +89,12 @@ ScheduleKey ReadKey(const Context& c, const Section& item, const ScheduleConfig&
   }
   const int size = TemplateSize(tmpl, k);
   if (k.index >= size) {
-    c.Fail(path, n.Mark(),
-           fmt::format("expected an index below {} (the {} of the scenario{}), found {}", size,
-                       k.field == ScheduleField::kCorrectionTime ? "corrections"
-                                                                 : "observation blocks",
-                       k.field == ScheduleField::kCorrectionTime ? ""
-                                                                 : " and added_observations",
-                       k.index));
+    c.Fail(
+        path, n.Mark(),
+        fmt::format(
+            "expected an index below {} (the {} of the scenario{}), found {}", size,
+            k.field == ScheduleField::kCorrectionTime ? "corrections" : "observation blocks",
+            k.field == ScheduleField::kCorrectionTime ? "" : " and added_observations", k.index));
   }
   return k;
 }
@@ -103,9 +104,11 @@ ObservationBlock ReadAddedBlock(const Context& c, const Section& sec) {
   ReadNumber(c, sec, "start_h", Positive("h"), true, &b.start_h);
   ReadNumber(c, sec, "step_h", Positive("h"), true, &b.step_h);
   const YAML::Node count = Child(c, sec, "count", true);
-  b.count = static_cast<int>(Integer(c, count, Join(sec.path, "count"), 1, kMaxEnumeratedCount, ""));
+  b.count =
+      static_cast<int>(Integer(c, count, Join(sec.path, "count"), 1, kMaxEnumeratedCount, ""));
   const YAML::Node body = Child(c, sec, "body", false);
-  if (body.IsDefined()) b.body = Enum(c, body, Join(sec.path, "body"), kBodyNames, "a body, one of");
+  if (body.IsDefined())
+    b.body = Enum(c, body, Join(sec.path, "body"), kBodyNames, "a body, one of");
   return b;
 }
 
@@ -134,8 +137,8 @@ OptimizeConfig Validate(const Context& c, const YAML::Node& root, const std::str
   if (present) {
     const ObservationBlock b = ReadAddedBlock(c, added);
     const auto& obs = p.scenario.schedule.observations;
-    const double last = obs.empty() ? 0.0
-                                    : obs.back().start_h + (obs.back().count - 1) * obs.back().step_h;
+    const double last =
+        obs.empty() ? 0.0 : obs.back().start_h + (obs.back().count - 1) * obs.back().step_h;
     if (!(b.start_h > last)) {
       c.Fail("optimize.added_observations.start_h", added.node["start_h"].Mark(),
              fmt::format("expected a start after the scenario's last observation at {} h, found "
@@ -151,8 +154,8 @@ OptimizeConfig Validate(const Context& c, const YAML::Node& root, const std::str
   {
     const YAML::Node n = Child(c, opt, "seeds", false);
     if (n.IsDefined()) {
-      const auto items = List(c, n, "optimize.seeds", KeyMark(opt.node, "seeds"),
-                              "scenario config paths", false);
+      const auto items =
+          List(c, n, "optimize.seeds", KeyMark(opt.node, "seeds"), "scenario config paths", false);
       for (std::size_t i = 0; i < items.size(); ++i) {
         const std::string ipath = Indexed("optimize.seeds", i);
         const std::string file = String(c, items[i], ipath, "a scenario config path");
@@ -208,8 +211,8 @@ OptimizeConfig Validate(const Context& c, const YAML::Node& root, const std::str
       }
       for (const WeightedCase& other : p.cases) {
         if (other.id == wc.id) {
-          c.Fail(id_path, id.Mark(), fmt::format("expected each case once, found {} again",
-                                                 Quote(wc.id)));
+          c.Fail(id_path, id.Mark(),
+                 fmt::format("expected each case once, found {} again", Quote(wc.id)));
         }
       }
       ReadNumber(c, item, "weight", Positive(""), false, &wc.weight);
@@ -223,9 +226,10 @@ OptimizeConfig Validate(const Context& c, const YAML::Node& root, const std::str
     const std::string canon = fmt::format("{}:{}", static_cast<int>(k.field), k.index);
     const auto [it, inserted] = seen.emplace(canon, vpath);
     if (!inserted) {
-      c.Fail(vpath, m, fmt::format("expected each schedule value in one variable, found {} "
-                                   "again (first in {})",
-                                   Quote(k.text), it->second));
+      c.Fail(vpath, m,
+             fmt::format("expected each schedule value in one variable, found {} "
+                         "again (first in {})",
+                         Quote(k.text), it->second));
     }
   };
   {
@@ -259,18 +263,18 @@ OptimizeConfig Validate(const Context& c, const YAML::Node& root, const std::str
         check_unique(v.key, item.path, item.mark);
         const YAML::Node vals = Child(c, item, "values", true);
         const std::string vpath = Join(item.path, "values");
-        const auto entries = List(c, vals, vpath, KeyMark(item.node, "values"),
-                                  v.key.field == ScheduleField::kBlockCount
-                                      ? "observation counts (integers >= 0)"
-                                      : "bodies (earth, moon, larger)",
-                                  true);
+        const auto entries =
+            List(c, vals, vpath, KeyMark(item.node, "values"),
+                 v.key.field == ScheduleField::kBlockCount ? "observation counts (integers >= 0)"
+                                                           : "bodies (earth, moon, larger)",
+                 true);
         for (std::size_t k = 0; k < entries.size(); ++k) {
           if (v.key.field == ScheduleField::kBlockCount) {
             v.counts.push_back(static_cast<int>(
                 Integer(c, entries[k], Indexed(vpath, k), 0, kMaxEnumeratedCount, "")));
           } else {
-            v.bodies.push_back(Enum(c, entries[k], Indexed(vpath, k), kBodyNames,
-                                    "a body, one of"));
+            v.bodies.push_back(
+                Enum(c, entries[k], Indexed(vpath, k), kBodyNames, "a body, one of"));
           }
         }
         combos *= v.size();
@@ -337,7 +341,8 @@ std::string ObservedBodyName(ObservedBody b) {
 
 ScheduleKey ParseScheduleKey(const std::string& text) {
   static const std::regex corr(R"(schedule\.corrections\[(\d{1,6})\]\.time_h)");
-  static const std::regex block(R"(schedule\.observations\[(\d{1,6})\]\.(start_h|step_h|count|body))");
+  static const std::regex block(
+      R"(schedule\.observations\[(\d{1,6})\]\.(start_h|step_h|count|body))");
   std::smatch m;
   ScheduleKey k;
   k.text = text;
@@ -349,10 +354,10 @@ ScheduleKey ParseScheduleKey(const std::string& text) {
   if (std::regex_match(text, m, block)) {
     k.index = std::stoi(m[1].str());
     const std::string f = m[2].str();
-    k.field = f == "start_h"   ? ScheduleField::kBlockStart
-              : f == "step_h"  ? ScheduleField::kBlockStep
-              : f == "count"   ? ScheduleField::kBlockCount
-                               : ScheduleField::kBlockBody;
+    k.field = f == "start_h"  ? ScheduleField::kBlockStart
+              : f == "step_h" ? ScheduleField::kBlockStep
+              : f == "count"  ? ScheduleField::kBlockCount
+                              : ScheduleField::kBlockBody;
     return k;
   }
   throw std::invalid_argument(

@@ -55,8 +55,9 @@ struct DiscreteVariable {
   ScheduleKey key;
   std::vector<int> counts;
   std::vector<ObservedBody> bodies;
-  std::size_t size() const { return key.field == ScheduleField::kBlockCount ? counts.size()
-                                                                             : bodies.size(); }
+  std::size_t size() const {
+    return key.field == ScheduleField::kBlockCount ? counts.size() : bodies.size();
+  }
 };
 
 /// One case of the objective: weight x total RMS correction of the law (m/s).
@@ -90,10 +91,10 @@ struct LocalSearchConfig {
 };
 
 struct OptimizeConfig {
-  std::string source_path;           ///< the problem file
-  std::string scenario_path;         ///< optimize.scenario resolved against the problem file
-  ScenarioConfig scenario;           ///< loaded; schedule = template incl. added_observations
-  std::vector<std::string> seed_paths;       ///< optimize.seeds resolved
+  std::string source_path;              ///< the problem file
+  std::string scenario_path;            ///< optimize.scenario resolved against the problem file
+  ScenarioConfig scenario;              ///< loaded; schedule = template incl. added_observations
+  std::vector<std::string> seed_paths;  ///< optimize.seeds resolved
   std::vector<ScheduleConfig> seed_schedules;  ///< their schedules (as written)
   std::string law{"fls"};                      ///< "fta" | "fls"
   std::vector<WeightedCase> cases;

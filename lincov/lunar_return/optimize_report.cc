@@ -99,8 +99,8 @@ std::vector<ConfirmedSchedule> ConfirmSchedules(const OptimizeConfig& p, const O
 
 std::string OptimalConfigYaml(const OptimizeConfig& p, const OptimizeResult& r) {
   std::ostringstream head;
-  head << "# Written by `lincov optimize " << p.source_path << "`: the scenario "
-       << p.scenario_path << " with the optimal schedule\n# (law " << p.law << ", objective "
+  head << "# Written by `lincov optimize " << p.source_path << "`: the scenario " << p.scenario_path
+       << " with the optimal schedule\n# (law " << p.law << ", objective "
        << fmt::format("{:.6f}", r.optimal_evaluation.objective_mps)
        << " m/s). Run it with: lincov run THIS_FILE\n";
   return head.str() + DumpScenarioConfig(ConfigWithSchedule(
@@ -113,8 +113,10 @@ reports::Table SchedulesTable(const OptimizeConfig& p, const OptimizeResult& r) 
   t.title = fmt::format("Optimal and seed schedules, law {}: linearized terminal statistics",
                         p.law == "fls" ? "FLS" : "FTA");
   t.stub_header = "Schedule";
-  t.columns = {{"Corrections", "h", 0}, {"Observation blocks", "", 0},
-               {"Objective", "m/s", 4}, {"Max violation", "", 6},
+  t.columns = {{"Corrections", "h", 0},
+               {"Observation blocks", "", 0},
+               {"Objective", "m/s", 4},
+               {"Max violation", "", 6},
                {"Feasible", "", 0}};
   for (const WeightedCase& wc : p.cases) {
     const std::string g = "Case " + wc.id;
@@ -126,8 +128,7 @@ reports::Table SchedulesTable(const OptimizeConfig& p, const OptimizeResult& r) 
   }
   auto add = [&](const std::string& label, const ScheduleConfig& s, const Evaluation& e) {
     std::vector<reports::Cell> cells = {CorrectionTimes(s), BlocksText(s), e.objective_mps,
-                                        e.max_violation,
-                                        std::string(e.feasible() ? "yes" : "no")};
+                                        e.max_violation, std::string(e.feasible() ? "yes" : "no")};
     for (std::size_t i = 0; i < p.cases.size(); ++i) {
       if (i < e.cases.size()) {
         const CaseEvaluation& c = e.cases[i];
@@ -145,7 +146,8 @@ reports::Table SchedulesTable(const OptimizeConfig& p, const OptimizeResult& r) 
   for (const SeedEvaluation& s : r.seeds) add(FileName(s.path), s.schedule, s.evaluation);
   std::string limits;
   if (p.constraints.perigee_altitude_rms_km) {
-    limits += fmt::format(" RMS perigee altitude <= {} km;", *p.constraints.perigee_altitude_rms_km);
+    limits +=
+        fmt::format(" RMS perigee altitude <= {} km;", *p.constraints.perigee_altitude_rms_km);
   }
   if (p.constraints.crossrange_rms_km) {
     limits += fmt::format(" RMS crossrange <= {} km;", *p.constraints.crossrange_rms_km);
@@ -169,22 +171,19 @@ reports::Table ParetoTable(const OptimizeConfig& p, const OptimizeResult& r) {
   t.id = "pareto";
   t.title = "Pareto front: least total RMS correction for each RMS perigee-altitude limit";
   t.stub_header = "Point";
-  t.columns = {{"Perigee-altitude limit", "km", 3},
-               {"Feasible", "", 0},
-               {"Objective", "m/s", 4},
-               {"RMS perigee altitude", "km", 4},
-               {"Corrections", "h", 0},
-               {"Observation blocks", "", 0}};
+  t.columns = {
+      {"Perigee-altitude limit", "km", 3}, {"Feasible", "", 0},     {"Objective", "m/s", 4},
+      {"RMS perigee altitude", "km", 4},   {"Corrections", "h", 0}, {"Observation blocks", "", 0}};
   for (std::size_t i = 0; i < r.pareto.size(); ++i) {
     const ParetoPoint& q = r.pareto[i];
     const ScheduleConfig s = ScheduleAt(p, q.point);
-    t.AddRow(std::to_string(i + 1),
-             {q.perigee_limit_km, std::string(q.feasible ? "yes" : "no"),
-              q.evaluation.objective_mps,
-              q.evaluation.cases.empty() ? reports::Cell{}
-                                         : reports::Cell{q.evaluation.cases.front()
-                                                             .perigee_altitude_rms_km},
-              CorrectionTimes(s), BlocksText(s)});
+    t.AddRow(
+        std::to_string(i + 1),
+        {q.perigee_limit_km, std::string(q.feasible ? "yes" : "no"), q.evaluation.objective_mps,
+         q.evaluation.cases.empty()
+             ? reports::Cell{}
+             : reports::Cell{q.evaluation.cases.front().perigee_altitude_rms_km},
+         CorrectionTimes(s), BlocksText(s)});
   }
   t.notes.push_back(
       "One COBYLA run per limit and main run, from the main run's best point; "
@@ -199,15 +198,19 @@ reports::Table RunsTable(const OptimizeConfig& p, const OptimizeResult& r) {
   t.id = "runs";
   t.title = "Optimizer trace: the local COBYLA runs";
   t.stub_header = "Run";
-  t.columns = {{"Discrete values; start", "", 0}, {"Evaluations", "", 0},
-               {"NLopt result", "", 0},  {"Start objective", "m/s", 4},
-               {"Best objective", "m/s", 4}, {"Best max violation", "", 6},
+  t.columns = {{"Discrete values; start", "", 0},
+               {"Evaluations", "", 0},
+               {"NLopt result", "", 0},
+               {"Start objective", "m/s", 4},
+               {"Best objective", "m/s", 4},
+               {"Best max violation", "", 6},
                {"Feasible", "", 0}};
   for (std::size_t i = 0; i < r.runs.size(); ++i) {
     const LocalRun& run = r.runs[i];
     t.AddRow(std::to_string(i + 1),
              {run.label, static_cast<double>(run.evaluations), run.nlopt_result,
-              run.trace.empty() ? reports::Cell{} : reports::Cell{run.trace.front().evaluation.objective_mps},
+              run.trace.empty() ? reports::Cell{}
+                                : reports::Cell{run.trace.front().evaluation.objective_mps},
               run.best_evaluation.objective_mps, run.best_evaluation.max_violation,
               std::string(run.best_evaluation.feasible() ? "yes" : "no")});
   }
@@ -264,8 +267,10 @@ reports::Figure ParetoFigure(const OptimizeConfig& p, const OptimizeResult& r) {
   if (!front.x.empty()) f.series.push_back(front);
   auto point = [&](const std::string& name, const Evaluation& e) {
     if (!e.ok || e.cases.empty()) return;
-    f.series.push_back(
-        {name, {e.cases.front().perigee_altitude_rms_km}, {e.objective_mps}, reports::SeriesStyle::kPoints});
+    f.series.push_back({name,
+                        {e.cases.front().perigee_altitude_rms_km},
+                        {e.objective_mps},
+                        reports::SeriesStyle::kPoints});
   };
   if (r.found) point("optimum", r.optimal_evaluation);
   for (const SeedEvaluation& s : r.seeds) point(FileName(s.path), s.evaluation);
@@ -332,13 +337,14 @@ std::string OptimizeJson(const OptimizeConfig& p, const OptimizeResult& r,
     nlohmann::json cases = nlohmann::json::array();
     for (const CaseResult& cr : cs.results.cases) {
       const LawResult& law = p.law == "fls" ? cr.fls : cr.fta;
-      cases.push_back({{"id", cr.config.id},
-                       {"total_rms_mps", law.total_rms_mps},
-                       {"perigee_altitude_rms_km", law.entry.perigee_altitude_rms_km},
-                       {"perigee_altitude_rms_km_ci95",
-                        {law.entry.perigee_altitude_rms_km_ci95.first,
-                         law.entry.perigee_altitude_rms_km_ci95.second}},
-                       {"perigee_altitude_rms_km_linear", law.entry.perigee_altitude_rms_km_linear}});
+      cases.push_back(
+          {{"id", cr.config.id},
+           {"total_rms_mps", law.total_rms_mps},
+           {"perigee_altitude_rms_km", law.entry.perigee_altitude_rms_km},
+           {"perigee_altitude_rms_km_ci95",
+            {law.entry.perigee_altitude_rms_km_ci95.first,
+             law.entry.perigee_altitude_rms_km_ci95.second}},
+           {"perigee_altitude_rms_km_linear", law.entry.perigee_altitude_rms_km_linear}});
     }
     cj["cases"] = cases;
     conf.push_back(cj);

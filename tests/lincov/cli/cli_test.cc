@@ -155,7 +155,7 @@ class CliTest : public ::testing::Test {
 TEST_F(CliTest, HelpListsSubcommandsAndOptionsWithUnitsAndDefaults) {
   const Result top = Run({"--help"});
   EXPECT_EQ(top.status, 0);
-  for (const char* s : {"run", "trajectory", "sweep", "--version"}) {
+  for (const char* s : {"run", "trajectory", "sweep", "optimize", "--version"}) {
     EXPECT_NE(top.out.find(s), std::string::npos) << s << "\n" << top.out;
   }
   const Result run = Run({"run", "--help"});
@@ -736,4 +736,111 @@ TEST_F(CliTest, SameSeedSameReportWithOneAndTwoThreadsInEveryScenario) {
 }
 
 }  // namespace
+// --- optimize (issue 18) ---
+
+constexpr char kOptimize[] = "configs/mclean1966_optimize.yaml";
+/// A quick version of the shipped problem: few evaluations per local run, the minimum Pareto
+/// front of the issue (10 points), few entry samples (the CLI's wiring is tested, not the optimum).
+const std::vector<std::string> kQuickOptimize = {
+    "--set",          "optimize.local.max_evaluations=15",
+    "--set",          "optimize.pareto.points=10",
+    "--scenario-set", "entry.samples=100"};
+
+TEST_F(CliTest, OptimizeWritesTheReportAndItsConfigRunsWithLincovRun) {
+  const fs::path dir = tmp_ / "optimize";
+  std::vector<std::string> args = {"optimize", kOptimize, "-o", dir.string(), "--threads", "2"};
+  args.insert(args.end(), kQuickOptimize.begin(), kQuickOptimize.end());
+  const Result r = Run(args);
+  ASSERT_EQ(r.status, 0) << r.err;
+  for (const char* f : {"optimize.md", "optimize.csv", "optimize.tex", "optimize.json",
+                        "optimal.yaml", "trace.csv", "index.html", "figures/pareto.svg"}) {
+    EXPECT_TRUE(fs::exists(dir / f)) << f;
+  }
+  const auto j = nlohmann::json::parse(ReadFile(dir / "optimize.json"));
+  ASSERT_TRUE(j["found"].get<bool>());
+  EXPECT_EQ(j["pareto"].size(), 10u);
+  EXPECT_EQ(j["seeds"].size(), 2u);
+  // Tables II and IV-VII of the optimum beside both seeds (rows "1b, LABEL").
+  const std::string md = ReadFile(dir / "optimize.md");
+  for (const char* s :
+       {"Table II.", "Table IV.", "Table V.", "Table VI.", "Table VII.", "1b, optimum",
+        "1b, mclean1966.yaml", "1b, mclean1966_revised.yaml", "Pareto front"}) {
+    EXPECT_NE(md.find(s), std::string::npos) << s;
+  }
+  // `lincov run` of the saved config: the same FLS 1b total as the optimizer's objective.
+  const fs::path rep = tmp_ / "optimal_run";
+  const Result run = Run({"run", (dir / "optimal.yaml").string(), "-o", rep.string(), "--set",
+                          "entry.samples=100", "--json", (tmp_ / "optimal.json").string()});
+  ASSERT_EQ(run.status, 0) << run.err;
+  const auto res = nlohmann::json::parse(ReadFile(tmp_ / "optimal.json"));
+  const double objective = j["optimum"]["evaluation"]["objective_mps"].get<double>();
+  bool seen = false;
+  for (const auto& c : res["cases"]) {
+    if (c["id"] != "1b") continue;
+    seen = true;
+    // Same arithmetic through a second targeting: 1e-9 relative (see optimize_test.cc).
+    EXPECT_NEAR(c["fls"]["total_rms_mps"].get<double>(), objective, 1e-9 * objective);
+  }
+  EXPECT_TRUE(seen) << ReadFile(tmp_ / "optimal.json").substr(0, 400);
+}
+
+TEST_F(CliTest, OptimizeIsDeterministicAcrossThreadCounts) {
+  std::string first;
+  for (const char* threads : {"1", "2"}) {
+    const fs::path dir = tmp_ / (std::string("opt_threads_") + threads);
+    std::vector<std::string> args = {"optimize",  kOptimize, "-o",         dir.string(),
+                                     "--threads", threads,   "--no-pareto"};
+    args.insert(args.end(), kQuickOptimize.begin(), kQuickOptimize.end());
+    ASSERT_EQ(Run(args).status, 0);
+    const std::string bytes = ReadFile(dir / "optimize.json") + ReadFile(dir / "trace.csv") +
+                              ReadFile(dir / "optimal.yaml") + ReadFile(dir / "optimize.md");
+    if (first.empty()) {
+      first = bytes;
+    } else {
+      EXPECT_EQ(bytes, first);
+    }
+  }
+}
+
+TEST_F(CliTest, BadOptimizeProblemExitsTwoNamingFileAndKeyAndWritesNothing) {
+  const fs::path dir = tmp_ / "bad_optimize";
+  const Result a = Run({"optimize", kOptimize, "-o", dir.string(), "--set", "optimize.law=fsl"});
+  EXPECT_EQ(a.status, 2);
+  EXPECT_EQ(Lines(a.err), 1) << a.err;
+  EXPECT_NE(a.err.find("--set optimize.law"), std::string::npos) << a.err;
+  EXPECT_NE(a.err.find("expected"), std::string::npos) << a.err;
+  const fs::path bad = tmp_ / "bad.yaml";
+  {
+    std::ofstream out(bad);
+    out << "optimize:\n  scenario: " << fs::absolute("configs/mclean1966.yaml").string()
+        << "\n  cases: [{id: 1b}]\n  continuous:\n    - {key: \"schedule.corrections[7].time_h\", "
+           "min: 1, max: 2}\n";
+  }
+  const Result b = Run({"optimize", bad.string(), "-o", dir.string()});
+  EXPECT_EQ(b.status, 2);
+  EXPECT_EQ(b.err.find("lincov: " + bad.string() + ":5:"), 0u) << b.err;
+  EXPECT_NE(b.err.find("optimize.continuous[0].key: expected an index below 3"), std::string::npos)
+      << b.err;
+  EXPECT_FALSE(fs::exists(dir));
+}
+
+TEST_F(CliTest, SigintDuringOptimizeKeepsThePreviousReport) {
+  const fs::path dir = tmp_ / "previous_optimize";
+  std::vector<std::string> quick = {"optimize", kOptimize, "-o", dir.string(), "--no-pareto"};
+  quick.insert(quick.end(), kQuickOptimize.begin(), kQuickOptimize.end());
+  ASSERT_EQ(Run(quick).status, 0);
+  const std::string before = ReadFile(dir / "optimize.json");
+  // The shipped problem takes tens of seconds: the signal arrives mid-search.
+  const pid_t pid = Spawn({"optimize", kOptimize, "-o", dir.string(), "--threads", "2"});
+  std::this_thread::sleep_for(kSigintDelay);
+  const auto t0 = std::chrono::steady_clock::now();
+  ASSERT_EQ(::kill(pid, SIGINT), 0);
+  const int status = WaitFor(pid, std::chrono::milliseconds(5000));
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_EQ(status, 130);
+  EXPECT_LT(seconds, kSigintBoundS);
+  EXPECT_EQ(ReadFile(dir / "optimize.json"), before);
+}
+
 }  // namespace lincov

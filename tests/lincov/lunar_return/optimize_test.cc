@@ -59,9 +59,12 @@ std::string Abs(const char* p) { return fs::absolute(p).string(); }
 /// altitude <= `limit_km`, the final correction at least 4.6 h before entry.
 std::string TwoVariableProblem(double limit_km) {
   return "optimize:\n"
-         "  scenario: " + Abs("configs/mclean1966.yaml") + "\n"
-         "  seeds: [" + Abs("configs/mclean1966.yaml") + ", " +
-         Abs("configs/mclean1966_revised.yaml") + "]\n"
+         "  scenario: " +
+         Abs("configs/mclean1966.yaml") +
+         "\n"
+         "  seeds: [" +
+         Abs("configs/mclean1966.yaml") + ", " + Abs("configs/mclean1966_revised.yaml") +
+         "]\n"
          "  law: fls\n"
          "  cases: [{id: 1b, weight: 1.0}]\n"
          "  added_observations: {start_h: 49.0, step_h: 0.5, count: 8, body: earth}\n"
@@ -69,7 +72,8 @@ std::string TwoVariableProblem(double limit_km) {
          "    - {key: \"schedule.corrections[2].time_h\", min: 48.6, max: 53.0}\n"
          "  discrete:\n"
          "    - {key: \"schedule.observations[3].count\", values: [0, 2, 4, 6, 8]}\n"
-         "  constraints: {perigee_altitude_rms_km: " + std::to_string(limit_km) +
+         "  constraints: {perigee_altitude_rms_km: " +
+         std::to_string(limit_km) +
          ", final_correction_before_entry_h: 4.6}\n"
          "  pareto: {perigee_altitude_rms_km_min: 1.5, perigee_altitude_rms_km_max: 2.5, "
          "points: 10}\n"
@@ -284,7 +288,8 @@ TEST(LoadOptimizeConfig, BadProblemsNameFileKeyExpectedFound) {
   // A second variable on the same schedule value.
   {
     std::string text = good;
-    const std::string line = "    - {key: \"schedule.corrections[2].time_h\", min: 48.6, max: 53.0}\n";
+    const std::string line =
+        "    - {key: \"schedule.corrections[2].time_h\", min: 48.6, max: 53.0}\n";
     text.replace(text.find(line), line.size(), line + line);
     const ProblemFile f(text);
     EXPECT_THROW(LoadOptimizeConfig(f.path(), {}), ConfigError);

@@ -103,8 +103,9 @@ std::string OptimalConfigYaml(const OptimizeConfig& p, const OptimizeResult& r) 
        << " with the optimal schedule\n# (law " << p.law << ", objective "
        << fmt::format("{:.6f}", r.optimal_evaluation.objective_mps)
        << " m/s). Run it with: lincov run THIS_FILE\n";
-  return head.str() + DumpScenarioConfig(ConfigWithSchedule(
-                          p, r.optimal_schedule, p.scenario.name + " (optimized schedule)"));
+  return head.str() +
+         DumpScenarioConfig(ConfigWithSchedule(
+             p, r.optimal_schedule, "Optimized schedule (lincov optimize " + p.source_path + ")"));
 }
 
 reports::Table SchedulesTable(const OptimizeConfig& p, const OptimizeResult& r) {
@@ -160,7 +161,8 @@ reports::Table SchedulesTable(const OptimizeConfig& p, const OptimizeResult& r) 
       "final correction >= {} h before entry; every event before entry. Statistics: linearized "
       "sqrt(J W J^T) from W just after the final correction (the 'linear' columns of Tables IV, "
       "V, VII; FLS landing time with the (C13) adjustment). Seeds are evaluated as written, in "
-      "the same model (the problem's scenario).{}",
+      "the same model (the problem's scenario). Observations after the final correction change "
+      "none of these figures (no correction uses them).{}",
       p.scenario_path, limits, p.constraints.final_correction_before_entry_h,
       r.found ? "" : " No run ended feasible: the row 'optimum' is missing."));
   return t;

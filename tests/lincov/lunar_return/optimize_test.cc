@@ -14,6 +14,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -190,6 +191,12 @@ TEST(RunOptimize, TwoVariableSubproblemMatchesAnExhaustiveGrid) {
   const Evaluation again = ev.Evaluate(r.optimal_schedule);
   EXPECT_EQ(again.objective_mps, r.optimal_evaluation.objective_mps);
   EXPECT_TRUE(again.feasible());
+  std::printf("two-variable subproblem, limit %.4f km: grid best %.6f m/s (%d feasible of %zu "
+              "points), optimizer %.6f m/s in %d evaluations\n",
+              limit, grid_best, feasible_points,
+              p.discrete[0].counts.size() * static_cast<std::size_t>(
+                  std::lround((p.continuous[0].max - p.continuous[0].min) / kGridStepH) + 1),
+              r.optimal_evaluation.objective_mps, r.total_evaluations());
   // Within 1 % of the grid (the acceptance). Below the grid's best only by what the grid
   // step can miss: the optimizer may sit between grid points on the active constraint.
   EXPECT_LE(r.optimal_evaluation.objective_mps, 1.01 * grid_best);

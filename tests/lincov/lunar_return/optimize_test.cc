@@ -148,6 +148,27 @@ TEST(ScheduleEvaluator, MatchesAFullRunOfTheScheduleConfig) {
   EXPECT_NEAR(e.g[2], 53.0 - 57.6, 1e-12);
 }
 
+// Relimit (how the optimum and the Pareto points re-judge every evaluation under another limit)
+// equals a fresh evaluation under that limit, with a crossrange constraint in the layout too, so
+// a wrong index into the per-case constraint block would show.
+TEST(Relimit, EqualsAFreshEvaluationUnderTheOtherLimit) {
+  const ProblemFile f(TwoVariableProblem(1.57));
+  const OptimizeConfig p =
+      LoadOptimizeConfig(f.path(), {"optimize.constraints.crossrange_rms_km=1.2"});
+  ScheduleEvaluator ev(p);
+  const Evaluation e = ev.Evaluate(p.seed_schedules[1]);
+  for (double limit : {1.4, 1.57, 2.0}) {
+    const Evaluation fresh = ev.Evaluate(p.seed_schedules[1], limit);
+    const Evaluation re = Relimit(p, e, limit);
+    EXPECT_EQ(re.g, fresh.g) << limit;
+    EXPECT_EQ(re.max_violation, fresh.max_violation) << limit;
+    EXPECT_EQ(re.feasible(), fresh.feasible()) << limit;
+  }
+  // The revised schedule: 1.52 km meets 1.57 and 2.0, not 1.4.
+  EXPECT_FALSE(Relimit(p, e, 1.4).feasible());
+  EXPECT_TRUE(Relimit(p, e, 2.0).feasible());
+}
+
 // The acceptance test: the optimizer within 1 % of an exhaustive grid's best feasible value.
 // The grid: every count x the final correction time at 0.02 h steps over its bounds (221
 // points per count). The limit is chosen between the standard and the revised schedule's
@@ -191,12 +212,14 @@ TEST(RunOptimize, TwoVariableSubproblemMatchesAnExhaustiveGrid) {
   const Evaluation again = ev.Evaluate(r.optimal_schedule);
   EXPECT_EQ(again.objective_mps, r.optimal_evaluation.objective_mps);
   EXPECT_TRUE(again.feasible());
-  std::printf("two-variable subproblem, limit %.4f km: grid best %.6f m/s (%d feasible of %zu "
-              "points), optimizer %.6f m/s in %d evaluations\n",
-              limit, grid_best, feasible_points,
-              p.discrete[0].counts.size() * static_cast<std::size_t>(
-                  std::lround((p.continuous[0].max - p.continuous[0].min) / kGridStepH) + 1),
-              r.optimal_evaluation.objective_mps, r.total_evaluations());
+  std::printf(
+      "two-variable subproblem, limit %.4f km: grid best %.6f m/s (%d feasible of %zu "
+      "points), optimizer %.6f m/s in %d evaluations\n",
+      limit, grid_best, feasible_points,
+      p.discrete[0].counts.size() *
+          static_cast<std::size_t>(
+              std::lround((p.continuous[0].max - p.continuous[0].min) / kGridStepH) + 1),
+      r.optimal_evaluation.objective_mps, r.total_evaluations());
   // Within 1 % of the grid (the acceptance). Below the grid's best only by what the grid
   // step can miss: the optimizer may sit between grid points on the active constraint.
   EXPECT_LE(r.optimal_evaluation.objective_mps, 1.01 * grid_best);

@@ -25,11 +25,27 @@ reference:
   tei_to_entry_h: 57.6
   # Vacuum perigee altitude at the centre of an Apollo-type entry corridor.
   vacuum_perigee_altitude_km: 38.0
-  # Mid-Pacific landing site (Apollo 11 splashdown 13 deg 19 min N, 169 deg 09 min W), geodetic.
-  landing_latitude_deg: 13.3
-  landing_longitude_deg: -169.15
-  # Starting value of the entry range angle phi (seed 001 eq. (2)); the solver finds the root.
+  # THE ARRIVAL GEOMETRY (issue 14). The seed gives no reference trajectory and no landing site,
+  # so the geometry is ours to choose, and it decides how much FLS can save (DESIGN.md, "The
+  # reference geometry is ours to choose"): FLS buys its savings by rotating the return plane
+  # about the site (azimuth alpha), which cannot move a vehicle that lies on the anti-site axis
+  # -u_L. Apollo 11's splashdown (13.3 deg N, -169.15 deg E; configs/mclean1966_apollo11_site.yaml)
+  # puts correction 1 at 0.00 deg from -u_L and gives FLS ~ FTA (FLS/FTA total 0.82 for case 1a
+  # against the seed's 0.52). We give the geometry in the seed's own parameters instead: a site at
+  # 25 deg N (geodetic) reached at entry range angle phi = 0.995 rad (seed 001 eq. (2)); the
+  # targeting solves for the site's longitude (about -169.2 deg E, mid-Pacific) and the TEI
+  # epoch. Chosen because it meets the rules of issue 14 with margin: every correction >= 10 deg
+  # from -u_L (measured ~32 / 27 / 18 deg at 5.5 / 33 / 49 h), FLS/FTA total <= 0.65 for 1a and
+  # 1b (0.54 / 0.56; seed 0.52 / 0.54), and the FLS landing-time adjustment (Table VII) well
+  # above 3x the landing-time deviation, the seed's trend. The report's tables 'conditioning'
+  # and 'geometry' show the angles and how the ratios move with phi at this latitude.
+  landing_latitude_deg: 25.0
+  entry_range_angle_rad: 0.995
+  # Starting value of the entry range angle phi for the solver (used when the site's longitude is
+  # given instead of entry_range_angle_rad).
   entry_range_angle_guess_rad: 0.4
+  # TEI epochs searched: epoch_utc +- this, days (up to 14.8, half a lunar month).
+  epoch_search_window_days: 1.0
 
 dynamics:
   # Point masses of Earth (central), Moon and Sun with indirect terms, ERFA ephemerides.

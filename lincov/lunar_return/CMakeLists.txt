@@ -6,6 +6,8 @@ add_library(lincov_lunar_return STATIC
   lunar_return_run.cc
   entry_phase.cc
   validation.cc
+  conditioning.cc
+  geometry_study.cc
   sweep.cc
   oem_export.cc
   results_json.cc

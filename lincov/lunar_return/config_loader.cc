@@ -34,6 +34,13 @@ constexpr long long kMaxObservationsPerBlock = 1000000;
 constexpr double kMaxLatitudeDeg = 90.0;
 constexpr double kMinLongitudeDeg = -180.0;
 constexpr double kMaxLongitudeDeg = 360.0;
+/// The TEI epoch search window, +- days: at most half a lunar month either side of the guess
+/// (transition/return_geometry supports +- 14.8 days; the synodic month is 29.53 days).
+constexpr double kMaxEpochSearchWindowDays = 14.8;
+/// The entry range angle phi, rad: the targeting's own bounds (transition/return_geometry:
+/// phi in (0.05, 1.5) rad, between an entry almost over the site and a quarter of the globe).
+constexpr double kMinEntryRangeAngleRad = 0.05;
+constexpr double kMaxEntryRangeAngleRad = 1.5;
 /// Pointing error sigma must be below a right angle, deg.
 constexpr double kMaxPointingSigmaDeg = 90.0;
 /// Vacuum perigee altitude must be below the entry altitude, or the return conic never reaches
@@ -51,7 +58,8 @@ const KeyTable& KnownKeys() {
         "cases", "entry"}},
       {"reference",
        {"epoch_utc", "parking_orbit_altitude_km", "tei_to_entry_h", "vacuum_perigee_altitude_km",
-        "landing_latitude_deg", "landing_longitude_deg", "entry_range_angle_guess_rad"}},
+        "landing_latitude_deg", "landing_longitude_deg", "entry_range_angle_rad",
+        "entry_range_angle_guess_rad", "epoch_search_window_days"}},
       {"dynamics", {"third_bodies", "rel_tol", "abs_tol"}},
       {"injection",
        {"standard_upper", "spherical_position_sigma_km", "spherical_velocity_sigma_mps"}},
@@ -115,11 +123,37 @@ ReferenceConfig ReadReference(const Context& c, const Section& sec) {
   ReadNumber(c, sec, "landing_latitude_deg",
              Between(-kMaxLatitudeDeg, false, kMaxLatitudeDeg, false, "deg"), true,
              &r.landing_latitude_deg);
-  ReadNumber(c, sec, "landing_longitude_deg",
-             Between(kMinLongitudeDeg, false, kMaxLongitudeDeg, true, "deg"), true,
-             &r.landing_longitude_deg);
+  // The arrival geometry: exactly one of the site's longitude and the entry range angle.
+  // A null value counts as absent, so that `--set KEY=null` switches from one to the other.
+  const YAML::Node lon = Child(c, sec, "landing_longitude_deg", false);
+  const YAML::Node phi = Child(c, sec, "entry_range_angle_rad", false);
+  const bool has_lon = lon.IsDefined() && !lon.IsNull();
+  const bool has_phi = phi.IsDefined() && !phi.IsNull();
+  if (has_lon == has_phi) {
+    const std::string lon_path = Join(sec.path, "landing_longitude_deg");
+    const std::string phi_path = Join(sec.path, "entry_range_angle_rad");
+    const bool both = has_lon;
+    c.Fail(both ? phi_path : sec.path, both ? MarkOf(phi, sec.mark) : sec.mark,
+           fmt::format("expected exactly one of {} (the site's longitude) and {} (the targeting "
+                       "then solves for the longitude; null counts as absent), found {}",
+                       lon_path, phi_path, both ? "both" : "neither"));
+  }
+  r.landing_longitude_deg.reset();
+  if (has_lon) {
+    r.landing_longitude_deg =
+        Number(c, lon, Join(sec.path, "landing_longitude_deg"),
+               Between(kMinLongitudeDeg, false, kMaxLongitudeDeg, true, "deg"));
+  }
+  if (has_phi) {
+    r.entry_range_angle_rad = Number(c, phi, Join(sec.path, "entry_range_angle_rad"),
+                                     Between(kMinEntryRangeAngleRad, true, kMaxEntryRangeAngleRad,
+                                             true, "rad", "the targeting's range of phi"));
+  }
   ReadNumber(c, sec, "entry_range_angle_guess_rad", Between(0.0, true, constants::kPi, true, "rad"),
              true, &r.entry_range_angle_guess_rad);
+  ReadNumber(c, sec, "epoch_search_window_days",
+             Between(0.0, true, kMaxEpochSearchWindowDays, false, "days", "half a lunar month"),
+             false, &r.epoch_search_window_days);
   return r;
 }
 
@@ -373,8 +407,10 @@ std::string DumpScenarioConfig(const ScenarioConfig& cfg) {
   EmitNumber(out, "tei_to_entry_h", r.tei_to_entry_h);
   EmitNumber(out, "vacuum_perigee_altitude_km", r.vacuum_perigee_altitude_km);
   EmitNumber(out, "landing_latitude_deg", r.landing_latitude_deg);
-  EmitNumber(out, "landing_longitude_deg", r.landing_longitude_deg);
+  if (r.landing_longitude_deg) EmitNumber(out, "landing_longitude_deg", *r.landing_longitude_deg);
+  if (r.entry_range_angle_rad) EmitNumber(out, "entry_range_angle_rad", *r.entry_range_angle_rad);
   EmitNumber(out, "entry_range_angle_guess_rad", r.entry_range_angle_guess_rad);
+  EmitNumber(out, "epoch_search_window_days", r.epoch_search_window_days);
   out << YAML::EndMap;
 
   out << YAML::Key << "dynamics" << YAML::Value << YAML::BeginMap;
@@ -460,7 +496,9 @@ bool operator==(const ReferenceConfig& a, const ReferenceConfig& b) {
          a.vacuum_perigee_altitude_km == b.vacuum_perigee_altitude_km &&
          a.landing_latitude_deg == b.landing_latitude_deg &&
          a.landing_longitude_deg == b.landing_longitude_deg &&
-         a.entry_range_angle_guess_rad == b.entry_range_angle_guess_rad;
+         a.entry_range_angle_rad == b.entry_range_angle_rad &&
+         a.entry_range_angle_guess_rad == b.entry_range_angle_guess_rad &&
+         a.epoch_search_window_days == b.epoch_search_window_days;
 }
 bool operator==(const DynamicsConfig& a, const DynamicsConfig& b) {
   return a.third_bodies == b.third_bodies && a.rel_tol == b.rel_tol && a.abs_tol == b.abs_tol;

@@ -1,6 +1,9 @@
 #include "lincov/lunar_return/lunar_return.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 #include <string>
 
@@ -9,6 +12,11 @@
 
 namespace lincov {
 namespace c = lincov::constants;
+namespace {
+/// The targeting's range of phi (transition/return_geometry: (0.05, 1.5) rad).
+constexpr double kPhiMinRad = 0.05;
+constexpr double kPhiMaxRad = 1.5;
+}  // namespace
 
 double LunarReturnScenario::HoursAfterTei(double t) const {
   return (t - reference.tei_time) / c::kSecondsPerHour;
@@ -34,10 +42,41 @@ transition::LunarReturnSpec MakeLunarReturnSpec(const ScenarioConfig& config) {
   spec.tei_to_entry_s = r.tei_to_entry_h * c::kSecondsPerHour;
   spec.entry_radius_km = c::kEntryRadius;
   spec.perigee_radius_km = c::kRadiusEarth + r.vacuum_perigee_altitude_km;
-  spec.site = models::LandingSite::FromGeodetic(r.landing_latitude_deg * c::kDegToRad,
-                                                r.landing_longitude_deg * c::kDegToRad);
-  spec.phi_guess_rad = r.entry_range_angle_guess_rad;
+  // Geometry given (entry_range_angle_rad): the longitude is solved for; 0 until then.
+  spec.site = models::LandingSite::FromGeodetic(
+      r.landing_latitude_deg * c::kDegToRad, r.landing_longitude_deg.value_or(0.0) * c::kDegToRad);
+  spec.phi_guess_rad = r.entry_range_angle_rad.value_or(r.entry_range_angle_guess_rad);
+  spec.entry_range_angle_rad = r.entry_range_angle_rad;
+  spec.epoch_search_window_s = r.epoch_search_window_days * c::kSecondsPerDay;
   return spec;
+}
+
+std::string UnreachableConfigText(const ScenarioConfig& config,
+                                  const transition::UnreachableGeometry& e) {
+  const ReferenceConfig& r = config.reference;
+  const std::string file = config.source_path.empty() ? "" : config.source_path + ": ";
+  const std::string what =
+      r.entry_range_angle_rad
+          ? "reference.landing_latitude_deg with reference.entry_range_angle_rad"
+          : "reference.landing_latitude_deg with reference.landing_longitude_deg";
+  std::string change;
+  if (!std::isfinite(e.angle_min_rad())) {
+    change = fmt::format("set reference.landing_latitude_deg within \u00b1{:.1f} deg",
+                         e.reachable_latitude_deg());
+  } else if (r.entry_range_angle_rad) {
+    change = fmt::format("set reference.entry_range_angle_rad within {:.3f} to {:.3f} rad",
+                         std::max(e.angle_min_rad(), kPhiMinRad),
+                         std::min(e.angle_max_rad(), kPhiMaxRad));
+  } else {
+    change = fmt::format(
+        "give reference.entry_range_angle_rad (within {:.3f} to {:.3f} rad) instead of "
+        "reference.landing_longitude_deg, or another reference.landing_longitude_deg",
+        std::max(e.angle_min_rad(), kPhiMinRad), std::min(e.angle_max_rad(), kPhiMaxRad));
+  }
+  return fmt::format(
+      "{}{}: expected a reachable arrival geometry, found {}; to fix, {}, or widen "
+      "reference.epoch_search_window_days (now {:g}, at most 14.8) or move reference.epoch_utc",
+      file, what, e.what(), change, r.epoch_search_window_days);
 }
 
 LunarReturnScenario BuildLunarReturn(const ScenarioConfig& config) {
@@ -51,7 +90,16 @@ LunarReturnScenario BuildLunarReturn(const ScenarioConfig& config) {
   const bool moon = std::find(bodies.begin(), bodies.end(), "moon") != bodies.end();
   const bool sun = std::find(bodies.begin(), bodies.end(), "sun") != bodies.end();
   s.dynamics = transition::MakeLunarReturnDynamics(s.spec, options, moon, sun);
-  s.reference = transition::TargetLunarReturn(s.spec, s.dynamics);
+  try {
+    s.reference = transition::TargetLunarReturn(s.spec, s.dynamics);
+  } catch (const transition::UnreachableGeometry& e) {
+    throw transition::UnreachableGeometry(UnreachableConfigText(config, e),
+                                          e.reachable_latitude_deg(), e.angle_min_rad(),
+                                          e.angle_max_rad());
+  }
+  // The site landed at (with the geometry given, the solved longitude) is the scenario's site:
+  // every report and results.json show it.
+  s.spec.site = s.reference.site;
 
   s.events = BuildSchedule(config.schedule, s.reference.tei_time);
   for (const Event& e : s.events) {

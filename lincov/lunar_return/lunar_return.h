@@ -3,6 +3,7 @@
 // reference, the event schedule, one STM table shared by every case and law, the observation
 // geometry along the reference, and the arrival-parameter Jacobian psi_p (A9).
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "lincov/engine/schedule.h"
@@ -42,10 +43,17 @@ struct LunarReturnScenario {
 };
 
 /// Builds the scenario. Throws std::runtime_error (numerical: reference targeting failed) or
-/// std::invalid_argument (a correction at or after reference perigee, schedule errors).
+/// std::invalid_argument (a correction at or after reference perigee, schedule errors; a
+/// transition::UnreachableGeometry whose what() is UnreachableConfigText).
 LunarReturnScenario BuildLunarReturn(const ScenarioConfig& config);
 
 /// The spec of the reference from the config (unit conversion only).
 transition::LunarReturnSpec MakeLunarReturnSpec(const ScenarioConfig& config);
+
+/// The one-line bad-input message of an unreachable geometry (BuildLunarReturn rethrows
+/// transition::UnreachableGeometry with it, exit status 2): the config file, the keys that set
+/// the geometry, the targeting's reachable band, and which key to change to what.
+std::string UnreachableConfigText(const ScenarioConfig& config,
+                                  const transition::UnreachableGeometry& e);
 
 }  // namespace lincov

@@ -130,6 +130,8 @@ class LunarReturnKindImpl : public Scenario {
     LunarReturnScenario scenario = BuildLunarReturn(LoadConfig(request.config, overrides));
     CheckCancel(context.cancel);
     LunarReturnResults results = RunLunarReturn(scenario, context);
+    CheckCancel(context.cancel);
+    results.geometry = RunGeometryStudy(scenario, context.threads, context.cancel);
     auto out =
         std::make_unique<LunarReturnOutput>(request, std::move(scenario), std::move(results));
     if (!request.compare.empty()) {

@@ -9,6 +9,7 @@
 #include <sstream>
 #include <utility>
 
+#include "lincov/lunar_return/conditioning.h"
 #include "lincov/lunar_return/results_json.h"
 #include "lincov/sampling/parallel_for.h"
 #include "models/constants.h"
@@ -27,6 +28,8 @@ namespace {
 constexpr char kFta[] = "Fixed time of arrival";
 constexpr char kFls[] = "Fixed landing site";
 constexpr char kSeed001[] = "McLean & Cicolani (1965), seed 001";
+/// The default's geometry rule (issue 14): every correction at least this far from -u_L, deg.
+constexpr double kWellConditionedDeg = 10.0;
 /// Time axes of the corrections figures end on a multiple of this, hours.
 constexpr double kAxisStepH = 5.0;
 
@@ -483,12 +486,42 @@ Table ScheduleComparisonTable(const LunarReturnResults& base, const ScheduleComp
   return t;
 }
 
+Table ConditioningTable(const LunarReturnScenario& scenario) {
+  const std::vector<CorrectionConditioning> rows = ComputeConditioning(scenario);
+  Table t;
+  t.id = "conditioning";
+  t.title = "Conditioning of the fixed-landing-site family at each correction";
+  t.stub_header = "Correction";
+  t.columns = {{"Time", "h", 1},
+               {"Angle to −u_L", "deg", 2},
+               {"σ1", "km/rad", 0, "Singular values of ψ1"},
+               {"σ2", "km/rad", 0, "Singular values of ψ1"},
+               {"σ3", "km/rad", 0, "Singular values of ψ1"},
+               {"σ1/σ3", "", 0},
+               {"Flag", "", 0}};
+  for (const CorrectionConditioning& r : rows) {
+    const Vector3d& sv = r.psi1_singular_values_km_per_rad;
+    t.AddRow(std::to_string(r.number),
+             {r.t_h, r.anti_site_angle_deg, sv(0), sv(1), sv(2), r.psi1_condition_number,
+              r.flagged ? Cell{std::string("near-singular")} : Cell{std::string("")}});
+  }
+  t.notes.push_back(
+      "Angle between the vehicle's reference position and the anti-site axis −u_L (u_L: the "
+      "landing site's unit vector at the reference landing time), and the singular values of "
+      "ψ1, the position block of ψ = Φ(t, t_p) ψ_p (seed 001 (A20), (A21)) with its t_L column "
+      "per radian of the Earth's rotation (× 1/ω_E), so all three columns are km per radian: φ "
+      "downrange, α about u_L, ω_E t_L. Flagged: angle under 5°.");
+  t.notes.push_back(ConditioningNote(rows));
+  return t;
+}
+
 std::vector<Table> LunarReturnTables(const LunarReturnResults& r,
                                      const std::optional<ScheduleComparison>& comparison) {
   std::vector<Table> tables = {
       TableII(r), TableIISeedComparison(r), TableIII(r), TableIV(r), TableV(r), TableVI(r),
       TableVII(r)};
   if (comparison) tables.push_back(ScheduleComparisonTable(r, *comparison));
+  if (r.geometry) tables.push_back(GeometryTable(*r.geometry));
   return tables;
 }
 
@@ -607,10 +640,55 @@ std::vector<Figure> LunarReturnFigures(const LunarReturnResults& r) {
   for (const CaseResult& cr : r.cases) {
     if (!cr.fta.engine.corrections.empty()) figs.push_back(CorrectionsFigure(cr));
   }
+  if (r.geometry) {
+    for (Figure& f : GeometryFigures(*r.geometry)) figs.push_back(std::move(f));
+  }
   return figs;
 }
 
 // --- Page and directory ---
+
+std::string ReferenceGeometryText(const LunarReturnScenario& s) {
+  const ReferenceConfig& r = s.config.reference;
+  const std::vector<CorrectionConditioning> rows = ComputeConditioning(s);
+  double min_angle = 180.0;
+  int min_number = 0;
+  for (const CorrectionConditioning& row : rows) {
+    if (row.anti_site_angle_deg < min_angle) {
+      min_angle = row.anti_site_angle_deg;
+      min_number = row.number;
+    }
+  }
+  std::string how =
+      r.entry_range_angle_rad
+          ? fmt::format(
+                "given by the site's latitude {:g}° and the entry range angle φ = {:g} rad "
+                "(reference.entry_range_angle_rad); the targeting solved for the site's "
+                "longitude and the TEI epoch within ±{:g} days of the guess",
+                r.landing_latitude_deg, *r.entry_range_angle_rad, r.epoch_search_window_days)
+          : fmt::format(
+                "given by the site (reference.landing_latitude_deg, "
+                "reference.landing_longitude_deg); the targeting solved for φ and the TEI "
+                "epoch within ±{:g} days of the guess",
+                r.epoch_search_window_days);
+  std::string cond;
+  if (rows.empty()) {
+    cond = "";
+  } else if (min_angle >= kWellConditionedDeg) {
+    cond = fmt::format(
+        " Every correction is at least {:.1f}° from the anti-site axis −u_L (smallest: correction "
+        "{}), so the fixed-landing-site family keeps its azimuth freedom and the seed's FLS "
+        "findings can show (table 'conditioning', geometry section).",
+        min_angle, min_number);
+  } else {
+    cond = fmt::format(
+        " Correction {} is only {:.2f}° from the anti-site axis −u_L: a near-singular geometry "
+        "for the fixed-landing-site family, whose savings over FTA shrink there (table "
+        "'conditioning'); configs/mclean1966.yaml is the well-conditioned default.",
+        min_number, min_angle);
+  }
+  return "The seed gives no reference trajectory or landing site; this one is " + how + "." + cond;
+}
 
 reports::KeyValueList ScenarioSummary(const LunarReturnScenario& s) {
   const auto& ref = s.reference;
@@ -640,6 +718,7 @@ reports::KeyValueList ScenarioSummary(const LunarReturnScenario& s) {
                   "time entry to landing {:.1f} s",
                   models::TdbSecondsToIso(ref.landing_time, "UTC"), ref.entry_range_angle,
                   ref.azimuth * c::kRadToDeg, ref.landing_time - ref.entry_time));
+  add("Reference geometry", ReferenceGeometryText(s));
   std::string obs;
   for (const ObservationBlock& b : cfg.schedule.observations) {
     if (!obs.empty()) obs += "; ";
@@ -729,6 +808,10 @@ ScenarioReport LunarReturnReport(const LunarReturnScenario& scenario,
   ScenarioReport r;
   r.title = scenario.config.name;
   r.tables = LunarReturnTables(results, options.comparison);
+  // The conditioning table (from the scenario) before the geometry section's table.
+  auto at = std::find_if(r.tables.begin(), r.tables.end(),
+                         [](const Table& t) { return t.id == "geometry"; });
+  r.tables.insert(at, ConditioningTable(scenario));
   r.figures = LunarReturnFigures(results);
   r.results_json = ReportResultsJson(scenario, results, options.comparison);
   r.index_html =

@@ -86,7 +86,17 @@ reports::Table TableVII(const LunarReturnResults& results);
 reports::Table ScheduleComparisonTable(const LunarReturnResults& base,
                                        const ScheduleComparison& comparison);
 
-/// Every table of the report in order: II, II seed, III, IV, V, VI, VII[, schedule comparison].
+/// Conditioning (conditioning): per correction the angle to the anti-site axis -u_L and the
+/// singular values of psi1 (lincov/conditioning.h), rows under 5 deg flagged, and the sentence
+/// on what a flag means. LunarReturnReport puts it after the tables below, before "geometry".
+reports::Table ConditioningTable(const LunarReturnScenario& scenario);
+
+/// The scenario section's account of the reference geometry: how it was given (site, or
+/// latitude and phi) and whether every correction is >= 10 deg from -u_L.
+std::string ReferenceGeometryText(const LunarReturnScenario& scenario);
+
+/// Every table of the report in order: II, II seed, III, IV, V, VI, VII[, schedule comparison]
+/// [, geometry (lincov/geometry_study.h) when results.geometry is set].
 std::vector<reports::Table> LunarReturnTables(
     const LunarReturnResults& results,
     const std::optional<ScheduleComparison>& comparison = std::nullopt);

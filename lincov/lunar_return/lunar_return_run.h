@@ -8,6 +8,7 @@
 
 #include "lincov/engine/engine.h"
 #include "lincov/lunar_return/entry_phase.h"
+#include "lincov/lunar_return/geometry_study.h"
 #include "lincov/lunar_return/lunar_return.h"
 #include "lincov/scenario/scenario.h"  // RunContext
 
@@ -58,6 +59,9 @@ struct Figure1Point {
 struct LunarReturnResults {
   std::vector<CaseResult> cases;
   std::vector<Figure1Point> figure1;  ///< empty unless the config has cases 1a and 3a
+  /// The report's geometry section (lincov/geometry_study.h): set by the CLI's run (the
+  /// lunar_return kind), not by RunLunarReturn.
+  std::optional<GeometryStudy> geometry;
 };
 
 /// Runs every case x law. `threads` > 1 runs cases in parallel; results do not depend on it.

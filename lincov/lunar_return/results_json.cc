@@ -4,6 +4,7 @@
 #include <string>
 #include <utility>
 
+#include "lincov/lunar_return/conditioning.h"
 #include "models/constants.h"
 #include "models/time_scales.h"
 
@@ -146,6 +147,50 @@ nlohmann::json ResultsJson(const LunarReturnScenario& s, const LunarReturnResult
     fig.push_back({{"obs_index", p.obs_index}, {"ratio_3a_over_1a", p.ratio_3a_over_1a}});
   }
   j["figure1"] = fig;
+  nlohmann::json cond = nlohmann::json::array();
+  for (const CorrectionConditioning& r : ComputeConditioning(s)) {
+    const Vector3d& sv = r.psi1_singular_values_km_per_rad;
+    cond.push_back({{"correction", r.number},
+                    {"t_h", r.t_h},
+                    {"anti_site_angle_deg", r.anti_site_angle_deg},
+                    {"psi1_singular_values_km_per_rad", {sv(0), sv(1), sv(2)}},
+                    {"psi1_condition_number", r.psi1_condition_number},
+                    {"flagged", r.flagged}});
+  }
+  j["conditioning"] = cond;
+  j["conditioning_flag_deg"] = kAntiSiteFlagDeg;
+  if (res.geometry) {
+    const GeometryStudy& g = *res.geometry;
+    nlohmann::json pts = nlohmann::json::array();
+    for (const GeometryPoint& p : g.points) {
+      nlohmann::json pj;
+      pj["entry_range_angle_rad"] = p.phi_rad;
+      pj["error"] = p.error.empty() ? nlohmann::json(nullptr) : nlohmann::json(p.error);
+      if (p.error.empty()) {
+        pj["landing_lon_deg"] = p.landing_longitude_deg;
+        pj["tei_epoch_utc"] = p.tei_epoch_utc;
+        pj["min_anti_site_angle_deg"] = p.min_anti_site_angle_deg;
+      }
+      nlohmann::json cs = nlohmann::json::array();
+      for (const GeometryCase& gc : p.cases) {
+        cs.push_back(
+            {{"id", gc.id},
+             {"fta_total_rms_mps", gc.fta_total_rms_mps},
+             {"fls_total_rms_mps", gc.fls_total_rms_mps},
+             {"fls_to_fta_total_ratio", gc.fls_to_fta_total_ratio},
+             {"fls_to_fta_first_ratio", gc.fls_to_fta_first_ratio},
+             {"fta_perigee_altitude_rms_km_linear", gc.fta_perigee_altitude_rms_km_linear},
+             {"fls_perigee_altitude_rms_km_linear", gc.fls_perigee_altitude_rms_km_linear}});
+      }
+      pj["cases"] = cs;
+      pts.push_back(pj);
+    }
+    j["geometry"] = {{"landing_lat_deg", g.latitude_deg},
+                     {"entry_range_angle_min_rad", g.range.lo},
+                     {"entry_range_angle_max_rad", g.range.hi},
+                     {"reference_entry_range_angle_rad", g.reference_phi_rad},
+                     {"points", pts}};
+  }
   return j;
 }
 

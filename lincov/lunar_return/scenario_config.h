@@ -2,6 +2,7 @@
 // The lunar-return scenario as plain structs with in-class defaults (seed 001). Every field is
 // documented with its unit; LoadScenarioConfig() (config_loader.h) fills and validates them from
 // YAML. Units are in the names; conversion to km, km/s, s, rad happens in the code that uses them.
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -18,8 +19,14 @@ struct ReferenceConfig {
   double tei_to_entry_h{57.6};                   ///< TEI to entry (radius 6500 km), hours
   double vacuum_perigee_altitude_km{38.0};       ///< reference vacuum perigee altitude
   double landing_latitude_deg{13.3};             ///< geodetic latitude of the site, WGS84
-  double landing_longitude_deg{-169.15};         ///< east longitude of the site
-  double entry_range_angle_guess_rad{0.4};       ///< starting value of phi for the solver
+  /// The arrival geometry, exactly one of the two (issue 14): the site's east longitude (deg),
+  /// or the entry range angle phi (rad, seed 001 eq. (2)) with which the targeting solves for the
+  /// longitude at the given latitude.
+  std::optional<double> landing_longitude_deg{-169.15};
+  std::optional<double> entry_range_angle_rad;
+  double entry_range_angle_guess_rad{0.4};  ///< starting value of phi for the solver
+  /// TEI epochs searched: epoch_utc +- this, days (at most half a lunar month).
+  double epoch_search_window_days{1.0};
 };
 
 /// Dynamics of the reference and of every propagation.

@@ -162,7 +162,8 @@ ScenarioConfig EveryFieldChanged() {
   c.reference.tei_to_entry_h = 60.25;
   c.reference.vacuum_perigee_altitude_km = 40.3;
   c.reference.landing_latitude_deg = -12.7;
-  c.reference.landing_longitude_deg = 200.5;
+  c.reference.entry_range_angle_rad = 0.7;  // the shipped default gives phi, not the longitude
+  c.reference.epoch_search_window_days = 3.5;
   c.reference.entry_range_angle_guess_rad = 0.1 + 0.2;  // not a short decimal: 0.30000000000000004
   c.dynamics.third_bodies = {"sun"};
   c.dynamics.rel_tol = 3e-11;
@@ -200,8 +201,12 @@ TEST(RoundTrip, EqualityDetectsEachField) {
       [&](ScenarioConfig& c) { c.scenario = "other"; },
       [&](ScenarioConfig& c) { c.reference.epoch_utc = changed.reference.epoch_utc; },
       [&](ScenarioConfig& c) { c.reference.tei_to_entry_h = changed.reference.tei_to_entry_h; },
+      [&](ScenarioConfig& c) { c.reference.landing_longitude_deg = 200.5; },
       [&](ScenarioConfig& c) {
-        c.reference.landing_longitude_deg = changed.reference.landing_longitude_deg;
+        c.reference.entry_range_angle_rad = changed.reference.entry_range_angle_rad;
+      },
+      [&](ScenarioConfig& c) {
+        c.reference.epoch_search_window_days = changed.reference.epoch_search_window_days;
       },
       [&](ScenarioConfig& c) {
         c.reference.entry_range_angle_guess_rad = changed.reference.entry_range_angle_guess_rad;
@@ -427,6 +432,35 @@ TEST(Overrides, PathSyntax) {
     std::string why;
     EXPECT_FALSE(IsValidConfigPath(bad, &why)) << bad;
     EXPECT_NE(why.find("expected a YAML path"), std::string::npos) << why;
+  }
+}
+
+// Issue 14: the geometry is exactly one of the longitude and phi; `--set KEY=null` switches
+// from one to the other (null counts as absent), and the site-given config keeps its longitude.
+TEST(GeometryKeys, ExactlyOneOfLongitudeAndEntryRangeAngle) {
+  const ScenarioConfig dflt = LoadScenarioConfig(kShipped);
+  ASSERT_TRUE(dflt.reference.entry_range_angle_rad.has_value());
+  EXPECT_FALSE(dflt.reference.landing_longitude_deg.has_value());
+  EXPECT_EQ(dflt.reference.epoch_search_window_days, 1.0);  // today's +- 24 h
+  const ScenarioConfig site = LoadScenarioConfig(
+      kShipped, {"reference.entry_range_angle_rad=null", "reference.landing_longitude_deg=-150"});
+  EXPECT_EQ(site.reference.landing_longitude_deg, -150.0);
+  EXPECT_FALSE(site.reference.entry_range_angle_rad.has_value());
+  for (const std::vector<std::string>& o :
+       {std::vector<std::string>{"reference.landing_longitude_deg=-150"},
+        std::vector<std::string>{"reference.entry_range_angle_rad=null"}}) {
+    try {
+      (void)LoadScenarioConfig(kShipped, o);
+      ADD_FAILURE() << o[0];
+    } catch (const ConfigError& e) {
+      const std::string m = e.what();
+      EXPECT_NE(m.find("reference.landing_longitude_deg"), std::string::npos) << m;
+      EXPECT_NE(m.find("reference.entry_range_angle_rad"), std::string::npos) << m;
+      EXPECT_NE(m.find(o.size() == 1 && o[0].find("null") == std::string::npos ? "found both"
+                                                                               : "found neither"),
+                std::string::npos)
+          << m;
+    }
   }
 }
 

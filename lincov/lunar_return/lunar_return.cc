@@ -53,30 +53,29 @@ transition::LunarReturnSpec MakeLunarReturnSpec(const ScenarioConfig& config) {
 
 std::string UnreachableConfigText(const ScenarioConfig& config,
                                   const transition::UnreachableGeometry& e) {
+  // The file name is not repeated here: the command line prefixes it already.
   const ReferenceConfig& r = config.reference;
-  const std::string file = config.source_path.empty() ? "" : config.source_path + ": ";
-  const std::string what =
-      r.entry_range_angle_rad
-          ? "reference.landing_latitude_deg with reference.entry_range_angle_rad"
-          : "reference.landing_latitude_deg with reference.landing_longitude_deg";
+  const std::string what = r.entry_range_angle_rad
+                               ? "reference.landing_latitude_deg with reference.entry_range_angle_rad"
+                               : "reference.landing_latitude_deg with reference.landing_longitude_deg";
   std::string change;
   if (!std::isfinite(e.angle_min_rad())) {
     change = fmt::format("set reference.landing_latitude_deg within \u00b1{:.1f} deg",
                          e.reachable_latitude_deg());
   } else if (r.entry_range_angle_rad) {
-    change = fmt::format("set reference.entry_range_angle_rad within {:.3f} to {:.3f} rad",
-                         std::max(e.angle_min_rad(), kPhiMinRad),
-                         std::min(e.angle_max_rad(), kPhiMaxRad));
-  } else {
     change = fmt::format(
-        "give reference.entry_range_angle_rad (within {:.3f} to {:.3f} rad) instead of "
-        "reference.landing_longitude_deg, or another reference.landing_longitude_deg",
-        std::max(e.angle_min_rad(), kPhiMinRad), std::min(e.angle_max_rad(), kPhiMaxRad));
+        "set reference.entry_range_angle_rad to a value in a range above (the targeting accepts "
+        "{:g} to {:g} rad)",
+        kPhiMinRad, kPhiMaxRad);
+  } else {
+    change =
+        "give reference.entry_range_angle_rad (a value in a range above) with "
+        "reference.landing_longitude_deg: null, or another reference.landing_longitude_deg";
   }
   return fmt::format(
-      "{}{}: expected a reachable arrival geometry, found {}; to fix, {}, or widen "
+      "{}: expected a reachable arrival geometry, found {}; to fix, {}, or widen "
       "reference.epoch_search_window_days (now {:g}, at most 14.8) or move reference.epoch_utc",
-      file, what, e.what(), change, r.epoch_search_window_days);
+      what, e.what(), change, r.epoch_search_window_days);
 }
 
 LunarReturnScenario BuildLunarReturn(const ScenarioConfig& config) {

@@ -19,7 +19,7 @@ namespace c = lincov::constants;
 constexpr double kHalfLunarMonthS = 14.8 * 86400.0;
 
 // The spec lincov/lunar_return/lunar_return.cc MakeLunarReturnSpec builds from
-// configs/mclean1966.yaml (reference section).
+// configs/mclean1966_apollo11_site.yaml (reference section; the site-given geometry).
 LunarReturnSpec McLeanSpec(double latitude_deg = 13.3, double longitude_deg = -169.15) {
   LunarReturnSpec spec;
   spec.tei_epoch_guess_tdb = models::UtcIsoToTdbSeconds("1969-07-22T05:00:00");

@@ -315,6 +315,44 @@ TEST_F(CliTest, NumericalFailureExitsWithOne) {
   EXPECT_FALSE(fs::exists(dir));
 }
 
+// Issue 14: a geometry the return plane cannot meet is bad input: exit 2, one line naming the
+// file, the keys and the reachable band, nothing written.
+TEST_F(CliTest, UnreachableGeometryExitsWithTwoNamingTheKeys) {
+  struct Bad {
+    std::vector<std::string> set;
+    std::vector<std::string> named;
+  };
+  for (const Bad& b :
+       {Bad{{"reference.landing_latitude_deg=-30"},
+            {"reference.landing_latitude_deg", "\u00b128.7 deg", "epoch_search_window_days"}},
+        Bad{{"reference.entry_range_angle_rad=0.3"},
+            {"reference.entry_range_angle_rad", "between 0.801 and 1.263 rad"}}}) {
+    const fs::path dir = tmp_ / "unreachable";
+    std::vector<std::string> args = {"run", kConfig, "-o", dir.string()};
+    for (const std::string& s : b.set) {
+      args.push_back("--set");
+      args.push_back(s);
+    }
+    const Result r = Run(args);
+    EXPECT_EQ(r.status, 2) << r.err;
+    EXPECT_EQ(Lines(r.err), 1) << r.err;
+    EXPECT_NE(r.err.find(kConfig), std::string::npos) << r.err;
+    for (const std::string& n : b.named) EXPECT_NE(r.err.find(n), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(dir));
+  }
+}
+
+// Issue 14: the sweep varies the geometry itself (the reference is re-targeted per point).
+TEST_F(CliTest, SweepVariesTheEntryRangeAngle) {
+  const fs::path dir = tmp_ / "sweep_phi";
+  const Result r = Run({"sweep", kConfig, "--vary", "reference.entry_range_angle_rad=0.9:1.0:0.1",
+                        "-o", dir.string(), "--set", "entry.samples=20", "--format", "json"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(ReadFile(dir / "sweep.json"));
+  ASSERT_EQ(j["points"].size(), 2u);
+  EXPECT_EQ(j["points"][0]["set"][0], "reference.entry_range_angle_rad=0.9");
+}
+
 TEST_F(CliTest, OutputThatIsNotAReportIsRefusedAndKept) {
   const fs::path dir = tmp_ / "precious";
   fs::create_directories(dir);

@@ -141,7 +141,7 @@ TEST(LunarReturnGeometry, UnreachableLatitudeIsRefusedWithTheBandAndTheKeys) {
     const std::string m = e.what();
     EXPECT_EQ(m.find('\n'), std::string::npos) << m;
     for (const char* key :
-         {"configs/mclean1966_apollo11_site.yaml", "reference.landing_latitude_deg",
+         {"reference.landing_latitude_deg",
           "reference.entry_range_angle_rad", "reference.epoch_search_window_days", "\u00b1"}) {
       EXPECT_NE(m.find(key), std::string::npos) << key << " in: " << m;
     }

@@ -140,6 +140,21 @@ TEST(LunarReturnRun, DeterministicTablesMatchBaseline) {
       lincov::testing::MatchesBaseline(v, "tests/data/baselines/lunar_return_tables.json", 1e-8));
 }
 
+// Issue 14 acceptance, the default's geometry (configs/mclean1966.yaml, 25 deg N, phi 0.995):
+// the seed's trends hold: FLS/FTA total <= 0.65 for 1a and 1b (seed 0.52, 0.54; measured 0.54,
+// 0.56; the Apollo-11 site gives 0.82), and the FLS landing-time adjustment (Table VII) is at
+// least 3x the landing-time deviation (seed 69 s vs 3.7 s; measured 94.7 s vs 11.7 s; the
+// Apollo-11 site gives 12 s vs 12 s). The bounds are the issue's acceptance rules.
+TEST(LunarReturnRun, DefaultGeometryShowsTheSeedsTrends) {
+  for (const char* id : {"1a", "1b"}) {
+    const CaseResult& c = Case(id);
+    EXPECT_LE(c.fls_to_fta_total_ratio, 0.65) << id;
+    ASSERT_TRUE(c.fls.landing_time_adjustment_rms_s.has_value());
+    EXPECT_GE(*c.fls.landing_time_adjustment_rms_s, 3.0 * c.fls.entry.landing_time_deviation_rms_s)
+        << id;
+  }
+}
+
 // Same inputs, 1 or 2 threads: identical numbers (cases are independent; no shared state).
 TEST(LunarReturnRun, ThreadCountDoesNotChangeResults) {
   const LunarReturnResults one = RunLunarReturn(ShippedScenario(), 1);

@@ -140,9 +140,8 @@ TEST(LunarReturnGeometry, UnreachableLatitudeIsRefusedWithTheBandAndTheKeys) {
   } catch (const transition::UnreachableGeometry& e) {
     const std::string m = e.what();
     EXPECT_EQ(m.find('\n'), std::string::npos) << m;
-    for (const char* key :
-         {"reference.landing_latitude_deg",
-          "reference.entry_range_angle_rad", "reference.epoch_search_window_days", "\u00b1"}) {
+    for (const char* key : {"reference.landing_latitude_deg", "reference.entry_range_angle_rad",
+                            "reference.epoch_search_window_days", "\u00b1"}) {
       EXPECT_NE(m.find(key), std::string::npos) << key << " in: " << m;
     }
     EXPECT_GT(e.reachable_latitude_deg(), 18.0);  // the Moon's declination range in 1969
@@ -158,7 +157,9 @@ TEST(LunarReturnGeometry, UnreachableEntryRangeAngleNamesTheRange) {
     FAIL() << "phi 0.2 at 25 deg targeted";
   } catch (const transition::UnreachableGeometry& e) {
     const std::string m = e.what();
-    EXPECT_NE(m.find("set reference.entry_range_angle_rad within"), std::string::npos) << m;
+    EXPECT_NE(m.find("set reference.entry_range_angle_rad to a value in a range above"),
+              std::string::npos)
+        << m;
     EXPECT_TRUE(std::isfinite(e.angle_min_rad())) << m;
     EXPECT_TRUE(0.2 < e.angle_min_rad() || 0.2 > e.angle_max_rad()) << m;
   }

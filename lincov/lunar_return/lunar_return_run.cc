@@ -69,7 +69,9 @@ LawResult Summarize(const LunarReturnScenario& /*sc*/, const GuidanceLaw& law,
     r.landing_time_adjustment_from_w_rms_s = std::sqrt(std::max(zw(2, 2), 0.0));
     // The adjustment actually commanded at correction n is psi* x_hat, whose covariance is
     // psi* (W - P) psi*^T: the seed's (C13) with W counts the estimation error at n again at
-    // n + 1 (the whole-flight Monte Carlo shows (C13) 20-24 % high; this sum within 4 %).
+    // n + 1 (on the Apollo-11 site the whole-flight Monte Carlo shows (C13) 20-24 % high and this
+    // sum within 4 %; on the well-conditioned default, where the adjustments are ~7x larger, (C13)
+    // agrees within 2 % and this sum is ~39 % low: tests/lincov/lunar_return/validation_test.cc).
     Matrix4d z_hat = Matrix4d::Zero();
     for (const CorrectionRecord& cr : r.engine.corrections) {
       z_hat +=

@@ -15,6 +15,7 @@
 #include "lincov/lunar_return/results_json.h"
 #include "lincov/sampling/distributed_for.h"
 #include "lincov/sampling/ranks.h"
+#include "models/constants.h"
 #include "reports/atomic_file.h"
 #include "reports/html_report.h"
 
@@ -91,6 +92,8 @@ SweepPointResult RunPoint(const ScenarioConfig& config) {
     const LunarReturnScenario sc = BuildLunarReturn(config);
     const LunarReturnResults res = RunLunarReturn(sc, 1);
     for (const CaseResult& cr : res.cases) slot.cases.push_back(Summarize(cr));
+    slot.landing_longitude_deg = sc.reference.landing_longitude_rad * constants::kRadToDeg;
+    slot.entry_range_angle_rad = sc.reference.entry_range_angle;
   } catch (const std::invalid_argument&) {
     throw;
   } catch (const std::exception& e) {
@@ -103,6 +106,8 @@ SweepPointResult RunPoint(const ScenarioConfig& config) {
 std::string EncodePoint(const SweepPointResult& p) {
   ranks::ByteWriter w;
   w.PutString(p.error);
+  w.Put(p.landing_longitude_deg);
+  w.Put(p.entry_range_angle_rad);
   w.Put<std::uint64_t>(p.cases.size());
   for (const SweepCaseSummary& s : p.cases) {
     w.PutString(s.id);
@@ -118,6 +123,8 @@ std::string EncodePoint(const SweepPointResult& p) {
 void DecodePoint(const std::string& bytes, SweepPointResult* p) {
   ranks::ByteReader r(bytes);
   p->error = r.GetString();
+  p->landing_longitude_deg = r.Get<double>();
+  p->entry_range_angle_rad = r.Get<double>();
   const auto n = r.Get<std::uint64_t>();
   for (std::uint64_t k = 0; k < n; ++k) {
     SweepCaseSummary s;
@@ -304,6 +311,8 @@ reports::Table SweepDetailTable(const SweepResults& r) {
       fmt::format("Sweep, case {}: RMS velocity corrections and perigee-altitude error", r.case_id);
   t.stub_header = "Point";
   t.columns = VariedColumns(r);
+  t.columns.push_back({"Site longitude", "deg", 2, "Reference"});
+  t.columns.push_back({"φ", "rad", 3, "Reference"});
   for (const char* g : {"Fixed time of arrival", "Fixed landing site"}) {
     t.columns.push_back({"Total correction", "m/s", 2, g});
     t.columns.push_back({"Final correction", "m/s", 2, g});
@@ -315,6 +324,12 @@ reports::Table SweepDetailTable(const SweepResults& r) {
     const SweepPointResult& p = r.points[i];
     std::vector<reports::Cell> cells = VariedCells(p);
     const SweepCaseSummary* s = FindSummary(p, r.case_id);
+    if (p.error.empty()) {
+      cells.emplace_back(p.landing_longitude_deg);
+      cells.emplace_back(p.entry_range_angle_rad);
+    } else {
+      cells.resize(cells.size() + 2);
+    }
     if (s != nullptr) {
       for (double v : {s->fta_total_rms_mps, s->fta_final_rms_mps, s->fta_perigee_altitude_rms_km,
                        s->fls_total_rms_mps, s->fls_final_rms_mps, s->fls_perigee_altitude_rms_km,
@@ -438,6 +453,10 @@ std::string SweepJson(const SweepResults& r) {
     nlohmann::json pj;
     pj["set"] = p.point.overrides;
     pj["error"] = p.error.empty() ? nlohmann::json(nullptr) : nlohmann::json(p.error);
+    if (p.error.empty()) {
+      pj["landing_lon_deg"] = p.landing_longitude_deg;
+      pj["entry_range_angle_rad"] = p.entry_range_angle_rad;
+    }
     nlohmann::json cases = nlohmann::json::array();
     for (const SweepCaseSummary& s : p.cases) {
       cases.push_back({{"id", s.id},

@@ -67,7 +67,12 @@ struct SweepCaseSummary {
 struct SweepPointResult {
   SweepPoint point;
   std::vector<SweepCaseSummary> cases;  ///< in config order; empty if the point failed
-  std::string error;                    ///< numerical failure of this point, or empty
+  /// The point's reference geometry (issue 14: with reference.entry_range_angle_rad varied the
+  /// targeting solves for the site's longitude): east longitude of the site, deg, and phi, rad;
+  /// 0 if the point failed.
+  double landing_longitude_deg{0.0};
+  double entry_range_angle_rad{0.0};
+  std::string error;  ///< numerical failure of this point, or empty
 };
 
 struct SweepOptions {
@@ -95,8 +100,9 @@ SweepResults RunSweep(const std::string& config_path,
                       const std::vector<std::string>& base_overrides,
                       const std::vector<VarySpec>& vary, const SweepOptions& options);
 
-/// Table "sweep": one row per point: the varied values, then for the chosen case FTA and FLS
-/// total, final correction and perigee-altitude error, and the ratio of the totals.
+/// Table "sweep": one row per point: the varied values, the site's longitude and phi of the
+/// point's reference, then for the chosen case FTA and FLS total, final correction and
+/// perigee-altitude error, and the ratio of the totals.
 reports::Table SweepDetailTable(const SweepResults& results);
 
 /// Table "sweep_totals": one row per point: total RMS correction, FTA and FLS, of every case.

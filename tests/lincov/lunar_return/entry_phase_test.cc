@@ -446,11 +446,23 @@ Eigen::Matrix<double, 5, 1> AcceptedShare(const Eigen::Matrix<double, 5, 6>& j,
 // nulls the whole perigee position at the reference perigee time, so its W1 leaves the perigee
 // altitude alone too (measured 1e-14): the seed's "perigee" part of the contrast does not hold for
 // FTA, and the test says so.
+// Geometry (issue 14): the 6e-9 and the 1e-6 bound were measured on the Apollo-11 site
+// (configs/mclean1966_apollo11_site.yaml), where the FLS accepted part is small (FLS ~ FTA, the
+// near-singular geometry), and the test runs there. On the well-conditioned default the FLS
+// accepted part is ~50x larger in variance and the FLS crossrange share grows in proportion to
+// k_sigma: measured 1.5e-8 (1a), 1.2e-7 (2a), 5.5e-6 (3a), ~6e-6 (3c) with this oracle (1.1e-6
+// for 3a with a Richardson-extrapolated oracle, so about half is the oracle's truncation and
+// half a first-order leak between psi_p's conic arrival map and the full-dynamics J) - an open
+// question, not yet explained (0.1 % of the crossrange RMS at most).
 TEST_F(EntryPhaseTest, AcceptedPartAddsNoCrossrangeUnderFlsButDoesUnderFta) {
-  for (const CaseResult& cr : results_->cases) {
+  // Two entry samples: only the engine records and the entry Jacobian are used here.
+  static const LunarReturnScenario apollo = BuildLunarReturn(
+      LoadScenarioConfig("configs/mclean1966_apollo11_site.yaml", {"entry.samples=2"}));
+  static const LunarReturnResults apollo_results = RunLunarReturn(apollo, 2);
+  for (const CaseResult& cr : apollo_results.cases) {
     const CorrectionRecord& fls = cr.fls.engine.corrections.back();
     const CorrectionRecord& fta = cr.fta.engine.corrections.back();
-    const Eigen::Matrix<double, 5, 6> j = FullDynamicsJacobian(sc(), fls.t);
+    const Eigen::Matrix<double, 5, 6> j = FullDynamicsJacobian(apollo, fls.t);
     const auto s_fls = AcceptedShare(j, fls);
     const auto s_fta = AcceptedShare(j, fta);
     std::cout << cr.config.id << " accepted share FLS " << s_fls.transpose() << " | FTA "

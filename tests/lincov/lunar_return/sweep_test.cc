@@ -6,9 +6,12 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "lincov/lunar_return/config_loader.h"
 #include "lincov/lunar_return/lunar_return.h"
 #include "lincov/lunar_return/lunar_return_run.h"
+#include "models/constants.h"
 
 namespace lincov {
 namespace {
@@ -59,6 +62,25 @@ TEST(SweepGrid, CartesianProductFirstSlowest) {
   EXPECT_EQ(grid[2].overrides, (std::vector<std::string>{"a=1", "b=z"}));
   EXPECT_EQ(grid[3].overrides, (std::vector<std::string>{"a=2", "b=x"}));
   EXPECT_THROW(SweepGrid({ParseVary("a=0:99:1"), ParseVary("b=0:199:1")}), ConfigError);
+}
+
+// Issue 14: the sweep varies the geometry; each point re-targets, lands at the requested phi
+// (1e-8 rad: the targeting's residual, ~0.06 m) and reports the longitude it solved for: that of
+// a direct build of the same point (exact: the same deterministic targeting).
+TEST(RunSweep, EntryRangeAngleIsVariedAndTheSolvedSiteReported) {
+  const SweepResults a =
+      RunSweep(kConfig, kFast, {ParseVary("reference.entry_range_angle_rad=0.9,1.1")}, {});
+  ASSERT_EQ(a.points.size(), 2u);
+  for (const SweepPointResult& p : a.points) ASSERT_TRUE(p.error.empty()) << p.error;
+  EXPECT_NEAR(a.points[0].entry_range_angle_rad, 0.9, 1e-8);
+  EXPECT_NEAR(a.points[1].entry_range_angle_rad, 1.1, 1e-8);
+  std::vector<std::string> ov = kFast;
+  ov.push_back("reference.entry_range_angle_rad=1.1");
+  const LunarReturnScenario sc = BuildLunarReturn(LoadScenarioConfig(kConfig, ov));
+  EXPECT_EQ(a.points[1].landing_longitude_deg,
+            sc.reference.landing_longitude_rad * constants::kRadToDeg);
+  // Over 0.2 rad of phi at 25 deg N the site moves by tens of degrees of longitude.
+  EXPECT_GT(std::abs(a.points[1].landing_longitude_deg - a.points[0].landing_longitude_deg), 10.0);
 }
 
 TEST(RunSweep, PointEqualsADirectRunAndThreadsDoNotMatter) {

@@ -101,8 +101,23 @@ TEST(Validation, Case1bAgreesWithLinearTheoryWithinSamplingBounds) {
 // the (C13) value; (C13) on W - P (which still neglects the correlation of the adjustments of
 // successive corrections) is at least twice as close; the exact linear value, J W1 J^T, agrees
 // within the bound (test above).
+// This is a finding of the near-singular Apollo-11-site geometry (configs/
+// mclean1966_apollo11_site.yaml, issue 14), where the adjustments (~5 km, 12 s) are of the size
+// of the estimation error counted twice. On the well-conditioned default the adjustments are
+// ~7x larger and (C13) agrees with the Monte Carlo (measured 37.5 vs 36.8 km and 94.7 vs
+// 92.2 s, within the sampling interval) while the W - P sum is ~39 % low, so the test runs on
+// the Apollo-11 site.
 TEST(Validation, SeedC13OverstatesTheAdjustments) {
-  const ValidationReport& r = Report1b();
+  static const LunarReturnResults linear = RunLunarReturn(testing::Apollo11SiteScenario(), 2);
+  static const ValidationReport r = [] {
+    ValidationOptions opt;
+    opt.case_id = "1b";
+    opt.samples = kSamples;
+    opt.seed = kSeed;
+    opt.threads = 2;
+    opt.confidence = kTestConfidence;
+    return RunValidation(testing::Apollo11SiteScenario(), opt, &linear);
+  }();
   auto find = [&](const std::string& name) -> const ValidationFigure& {
     for (const ValidationFigure& f : r.figures) {
       if (f.law == "fls" && f.name == name) return f;

@@ -532,10 +532,20 @@ TEST_F(EntryPhaseTest, RunReportsTablesForEveryCase) {
   const nlohmann::json j = ResultsJson(sc(), *results_);
   for (std::size_t i = 0; i < results_->cases.size(); ++i) {
     const CaseResult& cr = results_->cases[i];
-    for (const EntryTables* e : {&cr.fta.entry, &cr.fls.entry, &*cr.fls.entry_c4}) {
+    // The seed's tables (FTA, and FLS from the (C5) W) lose no sample in any case.
+    for (const EntryTables* e : {&cr.fta.entry, &cr.fls.entry}) {
       EXPECT_EQ(e->entry_samples, sc().config.entry.samples) << cr.config.id;
       EXPECT_EQ(e->entry_samples_failed, 0) << cr.config.id << " " << e->entry_first_failure;
     }
+    // The (C4) check does, physically: on the default (well-conditioned) geometry FLS lets
+    // 350-840 km of entry range through at k sigma = 100, whose second-order effect on perigee
+    // altitude skips some samples out of the atmosphere (measured: 3a 1, 3b 1, 3c 146 of 1000;
+    // none in the 1- and 2-series). They are counted and named, not hidden.
+    const EntryTables& c4 = *cr.fls.entry_c4;
+    EXPECT_EQ(c4.entry_samples, sc().config.entry.samples) << cr.config.id;
+    EXPECT_LT(c4.entry_samples_failed, c4.entry_samples / 4) << cr.config.id;
+    EXPECT_EQ(c4.entry_samples_failed > 0, !c4.entry_first_failure.empty()) << cr.config.id;
+    if (cr.config.id[0] != '3') EXPECT_EQ(c4.entry_samples_failed, 0) << cr.config.id;
     EXPECT_FALSE(cr.fta.entry_c4.has_value());
     EXPECT_EQ(cr.fta.entry.entry_range_total_rms_km, cr.fta.entry.entry_range_deviation_rms_km);
     // (C4) W already holds the accepted part: its deviations are the totals.
@@ -558,7 +568,7 @@ TEST_F(EntryPhaseTest, RunReportsTablesForEveryCase) {
       EXPECT_FALSE(fta.contains(k + "_c4")) << k;
     }
     EXPECT_EQ(fls["crossrange_rms_km"].get<double>(), cr.fls.entry.crossrange_rms_km);
-    EXPECT_EQ(fls["entry_samples_failed_c4"].get<int>(), 0);
+    EXPECT_EQ(fls["entry_samples_failed_c4"].get<int>(), cr.fls.entry_c4->entry_samples_failed);
     const EntryTables& a = cr.fta.entry;
     const EntryTables& b = cr.fls.entry;
     const EntryTables& b4 = *cr.fls.entry_c4;

@@ -1,6 +1,18 @@
 # Circumlunar free return with the nonlinear conic guidance laws of Levine (1963), MIT
 # Instrumentation Laboratory SGA Memo #52, "Midcourse Guidance" (seed 000). Units are in the key
 # names; times in hours.
+#
+# The reference geometry is ours (the seed gives no trajectory and no site). Perigee guidance
+# (points 4-6) puts the return plane through the vehicle's position r0 and the site r_L; when the
+# angle r0 -> r_L is near 180 deg that plane is ill-determined (seed sec. 5's "< 180 / > 180 deg"
+# branches meet there). With the lunar-return scenario's Apollo 11 site the site lies only 1.8 deg
+# beyond perigee and the angle is 172.7 / 168.7 / 160.2 deg at points 4-6: the near-singular case,
+# kept as configs/levine1963_apollo11_site.yaml. This default gives the geometry in the seed's own
+# parameters instead: latitude -10 deg and alpha0 = 43.9 deg (the targeting solves the longitude,
+# 61.6 W in the South Atlantic, and the TLI epoch), which puts the angle at 214.7 / 210.8 / 202.3
+# deg, outside 160-200 deg at every point (the report's conditioning table; alpha0 = 43.9 deg is
+# the middle of the band the window reaches at this latitude, far from the singular alpha0 ~ 10-20
+# deg of the report's geometry table).
 scenario: circumlunar
 name: "Levine (1963): circumlunar midcourse guidance, procedures 1-4 and the point-3 rule"
 
@@ -14,9 +26,17 @@ reference:
   perilune_altitude_km: 150.0
   # Vacuum perigee at the corridor centre, as the lunar-return scenario (configs/mclean1966.yaml).
   vacuum_perigee_altitude_km: 38.0
-  # The lunar-return scenario's mid-Pacific site (Apollo 11 splashdown), geodetic.
-  landing_latitude_deg: 13.3
-  landing_longitude_deg: -169.15
+  # The site's geodetic latitude, and alpha0: the angle from the vacuum perigee to the site along
+  # the return plane in the direction of motion (seed 000 sec. 5). Exactly one of
+  # perigee_to_site_angle_deg and landing_longitude_deg (the site given) is set; to give a
+  # longitude instead: --set reference.perigee_to_site_angle_deg=null --set
+  # reference.landing_longitude_deg=LON.
+  landing_latitude_deg: -10.0
+  perigee_to_site_angle_deg: 43.9
+  # TLI epochs searched within +- this of epoch_utc (days; up to 14.8, a half lunar month). 3 days
+  # let alpha0 range over 15-89 deg at this latitude (the report's geometry study sweeps that
+  # band); the default's epoch is the same with a 1-day window.
+  epoch_search_window_days: 3.0
   # Starting TLI speed (geocentric, km/s): C3 ~ -1.5 km^2/s^2 at 6563 km; the solver scans
   # +-0.03 km/s around it.
   tli_speed_guess_kms: 10.95
@@ -99,3 +119,8 @@ monte_carlo:
 report:
   # imperial: mph and statute miles as the seed prints them; si: m/s and km.
   units: imperial
+  # Geometry study (report table "geometry", figure "geometry"): this many geometries over the
+  # reachable alpha0 band at the site's latitude, each a targeted reference with procedure 3's
+  # linear analysis and a Monte Carlo of this many samples (0: none). 0 geometries: no study.
+  geometry_points: 8
+  geometry_mc_samples: 40

@@ -5,6 +5,7 @@ add_library(lincov_circumlunar STATIC
   circumlunar.cc
   circumlunar_analysis.cc
   circumlunar_monte_carlo.cc
+  circumlunar_geometry.cc
   circumlunar_report.cc
   circumlunar_kind.cc
 )

@@ -4,10 +4,12 @@
 
 #include <cmath>
 #include <iostream>
+#include <string>
 #include <nlohmann/json.hpp>
 #include <utility>
 #include <variant>
 
+#include "lincov/circumlunar/circumlunar_geometry.h"
 #include "lincov/scenario/results_json.h"
 #include "models/constants.h"
 #include "models/kepler.h"
@@ -29,6 +31,58 @@ double AngleAbout(const Vector3d& a, const Vector3d& b, const Vector3d& n) {
   return x;
 }
 
+std::string WindowText(const CircumlunarReferenceConfig& r) {
+  return fmt::format("for TLI within \u00b1{:g} days of {} UTC", r.epoch_search_window_days,
+                     r.epoch_utc);
+}
+
+// The transition layer's bands "between A and B rad (BRANCH)", in degrees.
+std::string RangesInDegrees(const std::string& message) {
+  std::string out;
+  for (const Alpha0Band& b : BandsFromMessage(message)) {
+    if (!out.empty()) out += " or ";
+    out += fmt::format("between {:.1f} and {:.1f} deg ({})", b.lo_rad * c::kRadToDeg,
+                       b.hi_rad * c::kRadToDeg, b.branch);
+  }
+  return out;
+}
+
+// The transition layer's UnreachableGeometry in the config's keys and units: one line, the
+// reachable band for the window, what to change (exit status 2 upstream).
+[[noreturn]] void ThrowUnreachableInConfigTerms(const transition::UnreachableGeometry& e,
+                                                const CircumlunarConfig& config) {
+  const CircumlunarReferenceConfig& r = config.reference;
+  const std::string window = WindowText(r);
+  const std::string widen = fmt::format(
+      "move reference.epoch_utc or widen reference.epoch_search_window_days (now {:g}, at most "
+      "14.8)",
+      r.epoch_search_window_days);
+  std::string message;
+  if (std::isnan(e.angle_min_rad())) {
+    message = fmt::format(
+        "reference.landing_latitude_deg: expected a latitude within \u00b1{:.1f} deg (the return "
+        "plane's reach {}), found {:g} deg; change reference.landing_latitude_deg, or {}",
+        e.reachable_latitude_deg(), window, r.landing_latitude_deg, widen);
+  } else if (r.perigee_to_site_angle_deg) {
+    message = fmt::format(
+        "reference.perigee_to_site_angle_deg: expected alpha0 {} at reference.landing_latitude_deg "
+        "= {:g} ({}), found {:g} deg; change reference.perigee_to_site_angle_deg or "
+        "reference.landing_latitude_deg, or {}",
+        RangesInDegrees(e.what()), r.landing_latitude_deg, window, *r.perigee_to_site_angle_deg,
+        widen);
+  } else {
+    message = fmt::format(
+        "reference.landing_longitude_deg: the site ({:g} deg, {:g} deg) lies under no return "
+        "plane with an entry range angle phi in (2.9, 85.9) deg (0.05 to 1.5 rad) {} (at "
+        "latitude {:g} deg the plane crosses at phi {}); {}, or give "
+        "reference.perigee_to_site_angle_deg instead of the longitude",
+        r.landing_latitude_deg, r.landing_longitude_deg.value_or(0.0), window,
+        r.landing_latitude_deg, RangesInDegrees(e.what()), widen);
+  }
+  throw transition::UnreachableGeometry(message, e.reachable_latitude_deg(), e.angle_min_rad(),
+                                        e.angle_max_rad());
+}
+
 }  // namespace
 
 CircumlunarScenario BuildCircumlunarScenario(const CircumlunarConfig& config) {
@@ -39,15 +93,26 @@ CircumlunarScenario BuildCircumlunarScenario(const CircumlunarConfig& config) {
   s.spec.parking_radius_km = c::kRadiusEarth + r.parking_orbit_altitude_km;
   s.spec.perilune_radius_km = c::kRadiusMoon + r.perilune_altitude_km;
   s.spec.perigee_radius_km = c::kRadiusEarth + r.vacuum_perigee_altitude_km;
-  s.spec.site = models::LandingSite::FromGeodetic(r.landing_latitude_deg * c::kDegToRad,
-                                                  r.landing_longitude_deg * c::kDegToRad);
+  // alpha0 given: the longitude is the targeting's unknown (its starting value is irrelevant:
+  // the epoch search sets it).
+  s.spec.site = models::LandingSite::FromGeodetic(
+      r.landing_latitude_deg * c::kDegToRad, r.landing_longitude_deg.value_or(0.0) * c::kDegToRad);
+  if (r.perigee_to_site_angle_deg) {
+    s.spec.perigee_to_site_angle_rad =
+        std::remainder(*r.perigee_to_site_angle_deg * c::kDegToRad, 2.0 * c::kPi);
+  }
+  s.spec.epoch_search_window_s = r.epoch_search_window_days * c::kSecondsPerDay;
   s.spec.tli_speed_guess_kms = r.tli_speed_guess_kms;
   s.spec.phi_guess_rad = r.entry_range_angle_guess_rad;
   transition::PropagatorOptions opt;
   opt.rel_tol = config.rel_tol;
   opt.abs_tol = config.abs_tol;
   s.dynamics = transition::MakeCircumlunarDynamics(s.spec, opt);
-  s.reference = transition::TargetCircumlunar(s.spec, s.dynamics);
+  try {
+    s.reference = transition::TargetCircumlunar(s.spec, s.dynamics);
+  } catch (const transition::UnreachableGeometry& e) {
+    ThrowUnreachableInConfigTerms(e, config);
+  }
   const auto& ref = s.reference;
   const auto& p = config.points;
   s.point_times = {ref.tli_time + p.point1_after_tli_h * c::kSecondsPerHour,

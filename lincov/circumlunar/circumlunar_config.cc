@@ -30,6 +30,13 @@ constexpr double kMaxLongitudeDeg = 360.0;
 constexpr double kMinTliSpeedKms = 10.5;
 constexpr double kMaxTliSpeedKms = 11.2;
 constexpr double kMaxEntryRangeAngleRad = 3.0;
+/// alpha0 as the seed measures it, in (-180, 360] deg (either sense of a full turn).
+constexpr double kMinPerigeeToSiteDeg = -180.0;
+constexpr double kMaxPerigeeToSiteDeg = 360.0;
+/// The epoch search window: at least 1 h, at most half a lunar month (the Moon-carried return of
+/// transition/return_geometry is supported up to +-14.8 days).
+constexpr double kMinEpochWindowDays = 1.0 / 24.0;
+constexpr double kMaxEpochWindowDays = 14.8;
 constexpr double kMinPointOffsetH = 0.1;
 constexpr double kMaxPointOffsetH = 40.0;
 /// The seed: correction 3 "within 2 h" of perilune.
@@ -53,6 +60,9 @@ constexpr double kMaxStarHorizonDeg = 180.0;
 constexpr double kMaxSunAngleDeg = 90.0;
 constexpr double kMaxCorrectionError = 0.5;  ///< fraction or rad
 constexpr long long kMaxSamples = 1000000;
+/// The geometry study: each geometry is a targeted reference (~1 s) and a linear analysis.
+constexpr long long kMaxGeometryPoints = 50;
+constexpr long long kMaxGeometrySamples = 10000;
 constexpr long long kMaxSeed = 4294967295LL;  ///< 2^32 - 1
 constexpr double kMinTolerance = 1e-15;
 constexpr double kMaxTolerance = 1e-3;
@@ -68,7 +78,8 @@ const KeyTable& KnownKeys() {
       {"reference",
        {"epoch_utc", "parking_orbit_altitude_km", "perilune_altitude_km",
         "vacuum_perigee_altitude_km", "landing_latitude_deg", "landing_longitude_deg",
-        "tli_speed_guess_kms", "entry_range_angle_guess_rad"}},
+        "perigee_to_site_angle_deg", "epoch_search_window_days", "tli_speed_guess_kms",
+        "entry_range_angle_guess_rad"}},
       {"points",
        {"point1_after_tli_h", "point3_before_perilune_h", "point5_after_soi_exit_h",
         "point6_before_entry_h"}},
@@ -84,7 +95,7 @@ const KeyTable& KnownKeys() {
         "min_star_horizon_deg", "max_star_horizon_deg", "min_sun_angle_deg", "correction_magnitude",
         "correction_angle_rad", "measurement_magnitude", "measurement_angle_rad"}},
       {"monte_carlo", {"samples", "seed"}},
-      {"report", {"units"}},
+      {"report", {"units", "geometry_points", "geometry_mc_samples"}},
       {"dynamics", {"rel_tol", "abs_tol"}},
   };
   return keys;
@@ -92,6 +103,38 @@ const KeyTable& KnownKeys() {
 
 Range Closed(double lo, double hi, std::string unit, std::string note = "") {
   return Between(lo, false, hi, false, std::move(unit), std::move(note));
+}
+
+// *out = the number at sec.key if present and not null (an explicit null, e.g. from
+// `--set KEY=null`, leaves *out unset).
+void ReadOptionalNumber(const Context& ctx, const Section& sec, const std::string& key,
+                        const Range& r, std::optional<double>* out) {
+  const YAML::Node n = Child(ctx, sec, key, false);
+  if (!n.IsDefined() || n.IsNull()) {
+    out->reset();
+    return;
+  }
+  *out = Number(ctx, n, Join(sec.path, key), r);
+}
+
+// Exactly one of the site's longitude and alpha0 (the two ways of giving the arrival geometry).
+void CheckSiteGeometry(const Context& ctx, const Section& top, const Section& ref, bool present,
+                       const CircumlunarReferenceConfig& x) {
+  const bool lon = x.landing_longitude_deg.has_value();
+  const bool alpha = x.perigee_to_site_angle_deg.has_value();
+  if (lon != alpha) return;
+  // Both: point at alpha0's value; neither: at the reference section (or the file's start).
+  const std::string path = lon ? Join(ref.path, "perigee_to_site_angle_deg") : "reference";
+  const YAML::Mark mark = !present ? top.mark
+                          : lon    ? MarkOf(ref.node["perigee_to_site_angle_deg"], ref.mark)
+                                   : ref.mark;
+  ctx.Fail(path, mark,
+           fmt::format("expected exactly one of reference.landing_longitude_deg (the site given) "
+                       "and reference.perigee_to_site_angle_deg (alpha0 given, the longitude "
+                       "solved), found {}",
+                       lon ? "both (set one to null to switch, e.g. --set "
+                             "reference.landing_longitude_deg=null)"
+                           : "neither"));
 }
 
 void ReadReference(const Context& ctx, const Section& sec, CircumlunarReferenceConfig* x) {
@@ -107,8 +150,14 @@ void ReadReference(const Context& ctx, const Section& sec, CircumlunarReferenceC
              &x->vacuum_perigee_altitude_km);
   ReadNumber(ctx, sec, "landing_latitude_deg", Closed(-kMaxLatitudeDeg, kMaxLatitudeDeg, "deg"),
              false, &x->landing_latitude_deg);
-  ReadNumber(ctx, sec, "landing_longitude_deg", Closed(kMinLongitudeDeg, kMaxLongitudeDeg, "deg"),
-             false, &x->landing_longitude_deg);
+  ReadOptionalNumber(ctx, sec, "landing_longitude_deg",
+                     Closed(kMinLongitudeDeg, kMaxLongitudeDeg, "deg"), &x->landing_longitude_deg);
+  ReadOptionalNumber(ctx, sec, "perigee_to_site_angle_deg",
+                     Between(kMinPerigeeToSiteDeg, true, kMaxPerigeeToSiteDeg, false, "deg"),
+                     &x->perigee_to_site_angle_deg);
+  ReadNumber(ctx, sec, "epoch_search_window_days",
+             Closed(kMinEpochWindowDays, kMaxEpochWindowDays, "days"), false,
+             &x->epoch_search_window_days);
   ReadNumber(ctx, sec, "tli_speed_guess_kms", Closed(kMinTliSpeedKms, kMaxTliSpeedKms, "km/s"),
              false, &x->tli_speed_guess_kms);
   ReadNumber(ctx, sec, "entry_range_angle_guess_rad", Closed(0.0, kMaxEntryRangeAngleRad, "rad"),
@@ -224,6 +273,7 @@ CircumlunarConfig Validate(const Context& ctx, const YAML::Node& root) {
   ReadString(ctx, top, "name", "a name string", false, &cfg.name);
   bool present = false;
   const Section ref = SubSection(ctx, top, "reference", false, &present);
+  const bool ref_present = present;
   if (present) ReadReference(ctx, ref, &cfg.reference);
   const Section pts = SubSection(ctx, top, "points", false, &present);
   if (present) ReadPoints(ctx, pts, &cfg.points);
@@ -239,6 +289,13 @@ CircumlunarConfig Validate(const Context& ctx, const YAML::Node& root) {
   if (present) {
     ReadChoice(ctx, rep, "units", {"imperial", "si"}, "report units, one of", false,
                &cfg.report_units);
+    ReadInteger(ctx, rep, "geometry_points", 0, kMaxGeometryPoints, false, &cfg.geometry_points);
+    if (cfg.geometry_points == 1) {
+      ctx.Fail(Join(rep.path, "geometry_points"), MarkOf(rep.node["geometry_points"], rep.mark),
+               "expected 0 (no geometry study) or 2 to 50 geometries, found 1");
+    }
+    ReadInteger(ctx, rep, "geometry_mc_samples", 0, kMaxGeometrySamples, false,
+                &cfg.geometry_mc_samples);
   }
   const Section dyn = SubSection(ctx, top, "dynamics", false, &present);
   if (present) {
@@ -246,6 +303,8 @@ CircumlunarConfig Validate(const Context& ctx, const YAML::Node& root) {
     ReadNumber(ctx, dyn, "rel_tol", tol, false, &cfg.rel_tol);
     ReadNumber(ctx, dyn, "abs_tol", tol, false, &cfg.abs_tol);
   }
+  // Last, so that a file's other mistakes are named first.
+  CheckSiteGeometry(ctx, top, ref, ref_present, cfg.reference);
   return cfg;
 }
 

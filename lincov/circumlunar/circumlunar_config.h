@@ -5,8 +5,13 @@
 // one-line lincov::ConfigError as every scenario's:
 //   FILE:LINE:COLUMN: KEY.PATH: expected WHAT, found WHAT     (--set KEY: ... for an override)
 // Unknown keys get "did you mean", duplicate keys are refused. Overrides "KEY.PATH=VALUE" are
-// applied to the YAML tree before validation. Every key is optional except `scenario`.
+// applied to the YAML tree before validation. Every key is optional except `scenario` and the
+// site's geometry: exactly one of reference.landing_longitude_deg (the site given) and
+// reference.perigee_to_site_angle_deg (alpha0 given; the targeting solves the longitude). An
+// explicit null (`--set reference.landing_longitude_deg=null`) counts as not given, so an
+// override can switch a file from one to the other.
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -19,8 +24,14 @@ struct CircumlunarReferenceConfig {
   double parking_orbit_altitude_km{185.0};
   double perilune_altitude_km{150.0};
   double vacuum_perigee_altitude_km{38.0};
-  double landing_latitude_deg{13.3};
-  double landing_longitude_deg{-169.15};
+  double landing_latitude_deg{13.3};  ///< geodetic
+  /// The site's east longitude (deg); exactly one of it and perigee_to_site_angle_deg is set.
+  std::optional<double> landing_longitude_deg;
+  /// alpha0 (deg): the angle from the vacuum perigee to the site along the return plane in the
+  /// direction of motion (seed 000 sec. 5); the site's longitude is then solved for.
+  std::optional<double> perigee_to_site_angle_deg;
+  /// TLI epochs searched within +- this of epoch_utc (days, at most a half lunar month).
+  double epoch_search_window_days{1.0};
   double tli_speed_guess_kms{10.95};
   double entry_range_angle_guess_rad{0.4};
 };
@@ -94,6 +105,10 @@ struct CircumlunarConfig {
   /// Report tables in "imperial" (mph, statute miles, as the seed prints them) or "si" (m/s,
   /// km). results.json always carries the imperial keys of the issue.
   std::string report_units{"imperial"};
+  /// The report's geometry study (lincov/circumlunar/circumlunar_geometry.h): geometries over the
+  /// reachable alpha0 band (0: no study) and Monte Carlo samples of procedure 3 at each (0: none).
+  int geometry_points{8};
+  int geometry_mc_samples{40};
   double rel_tol{1e-12};
   double abs_tol{1e-12};
 };

@@ -21,11 +21,15 @@ CircumlunarConfig LoadRequestConfig(const RunRequest& request) {
   return cfg;
 }
 
-// index.html: the tables, then the figures (figures/NAME.svg beside it).
-std::string IndexHtml(const CircumlunarConfig& cfg, const std::vector<reports::Table>& tables,
+// index.html: the scenario (geometry and conditioning), the tables, then the figures (figures/NAME.svg beside it).
+std::string IndexHtml(const CircumlunarConfig& cfg, const std::vector<std::string>& scenario,
+                      const std::vector<reports::Table>& tables,
                       const std::vector<reports::Figure>& figures) {
   reports::HtmlReport page;
   page.title = "Circumlunar midcourse guidance (Levine 1963): " + cfg.name;
+  reports::Section& sc = page.sections.emplace_back();
+  sc.heading = "Scenario";
+  for (const std::string& p : scenario) sc.blocks.emplace_back(reports::Paragraph{p});
   reports::Section& t = page.sections.emplace_back();
   t.heading = "Tables";
   for (const reports::Table& table : tables) t.blocks.emplace_back(table);
@@ -51,7 +55,9 @@ class CircumlunarOutput : public ScenarioOutput {
     report.tables = CircumlunarTables(scenario_, results_);
     report.figures = CircumlunarFigures(scenario_, results_);
     if (formats.json) report.results_json = DumpJson(Json());
-    report.index_html = IndexHtml(scenario_.config, report.tables, report.figures);
+    report.index_html =
+        IndexHtml(scenario_.config, CircumlunarScenarioParagraphs(scenario_, results_),
+                  report.tables, report.figures);
     report.figures_optional = true;
     return report;
   }

@@ -82,12 +82,6 @@ std::string ProcedureName(const std::string& id) {
   return "the sec. 8 rule at point 3";
 }
 
-double AngleAboutMotion(const Vector3d& a, const Vector3d& b, const Vector3d& n) {
-  double x = std::atan2(a.cross(b).dot(n.normalized()), a.dot(b));
-  if (x < 0.0) x += 2.0 * c::kPi;
-  return x;
-}
-
 reports::Cell Num(double v) { return reports::Cell(std::in_place_type<double>, v); }
 reports::Cell Text(std::string v) { return reports::Cell(std::in_place_type<std::string>, v); }
 
@@ -169,15 +163,56 @@ CircumlunarResults RunCircumlunar(const CircumlunarScenario& s, const RunContext
   }
   CheckCancel(context.cancel);
   r.time_coefficient = StudyTimeCoefficient(s);
-  const auto& ref = s.reference;
-  for (int i = 0; i < 3; ++i) {
-    const double t = s.point_times[3 + i];
-    const Vector6d x = s.dynamics.propagator->Propagate(ref.perilune_time, ref.perilune_state, t);
-    r.psi_rad[i] =
-        AngleAboutMotion(x.head<3>(), s.perigee_target.u_l0, x.head<3>().cross(x.tail<3>()));
+  r.psi_rad = PerigeeGuidanceAngles(s);
+  if (cfg.geometry_points >= 2) {
+    CheckCancel(context.cancel);
+    r.geometry = StudyCircumlunarGeometry(s, cfg.geometry_points, cfg.geometry_mc_samples, context);
   }
   return r;
 }
+
+namespace {
+
+nlohmann::json GeometryJson(const GeometryStudy& g) {
+  nlohmann::json pts = nlohmann::json::array();
+  for (const GeometryPoint& p : g.points) {
+    nlohmann::json pj = {{"alpha0_deg", p.alpha0_rad * c::kRadToDeg}, {"ok", p.ok}};
+    if (!p.ok) {
+      pj["failure"] = p.failure;
+      pts.push_back(pj);
+      continue;
+    }
+    pj["tli_utc"] = p.tli_utc;
+    pj["landing_longitude_deg"] = p.landing_longitude_deg;
+    nlohmann::json ang = nlohmann::json::array(), mc = nlohmann::json::array(),
+                   ci = nlohmann::json::array(), ratio = nlohmann::json::array();
+    for (int k = 0; k < 3; ++k) {
+      ang.push_back(p.angle_rad[k] * c::kRadToDeg);
+      mc.push_back(p.mc[k].rms);
+      ci.push_back({p.mc[k].lo, p.mc[k].hi});
+      ratio.push_back(p.mc[k].rms / p.linear_mph[k]);
+    }
+    pj["r0_to_site_deg"] = ang;
+    pj["linear_rms_mph"] = p.linear_mph;
+    if (p.mc_samples >= 2) {
+      pj["mc_rms_mph"] = mc;
+      pj["mc_ci95_mph"] = ci;
+      pj["mc_over_linear"] = ratio;
+    }
+    pj["mc_samples"] = p.mc_samples;
+    pj["mc_failed"] = p.mc_failed;
+    pts.push_back(pj);
+  }
+  return {{"latitude_deg", g.latitude_deg},
+          {"procedure", "3"},
+          {"band",
+           {{"branch", g.band.branch},
+            {"lo_deg", g.band.lo_rad * c::kRadToDeg},
+            {"hi_deg", g.band.hi_rad * c::kRadToDeg}}},
+          {"points", pts}};
+}
+
+}  // namespace
 
 nlohmann::json CircumlunarResultsJson(const CircumlunarScenario& s, const CircumlunarResults& r) {
   const auto& ref = s.reference;
@@ -200,7 +235,29 @@ nlohmann::json CircumlunarResultsJson(const CircumlunarScenario& s, const Circum
       {"alpha0_deg", s.perigee_target.alpha0 * c::kRadToDeg},
       {"psi_points_4_5_6_deg",
        {r.psi_rad[0] * c::kRadToDeg, r.psi_rad[1] * c::kRadToDeg, r.psi_rad[2] * c::kRadToDeg}},
-      {"ceres", ref.ceres_report}};
+      {"ceres", ref.ceres_report},
+      {"geometry_input", cfg.reference.perigee_to_site_angle_deg ? "perigee_to_site_angle"
+                                                                 : "landing_longitude"},
+      {"landing_latitude_deg", ref.site.geodetic_latitude_rad * c::kRadToDeg},
+      {"landing_longitude_deg", ref.landing_longitude_rad * c::kRadToDeg},
+      {"epoch_search_window_days", cfg.reference.epoch_search_window_days}};
+  {
+    nlohmann::json pts = nlohmann::json::array();
+    bool any = false;
+    for (int i = 0; i < 3; ++i) {
+      const bool f = ConditioningFlagged(r.psi_rad[i]);
+      any = any || f;
+      pts.push_back({{"point", 4 + i},
+                     {"r0_to_site_deg", r.psi_rad[i] * c::kRadToDeg},
+                     {"from_180_deg", std::abs(r.psi_rad[i] * c::kRadToDeg - 180.0)},
+                     {"flagged", f}});
+    }
+    j["conditioning"] = {{"flag_within_deg", kConditioningFlagDeg},
+                         {"meaning", ConditioningFlagMeaning()},
+                         {"any_flagged", any},
+                         {"points", pts}};
+  }
+  if (r.geometry) j["geometry_study"] = GeometryJson(*r.geometry);
   nlohmann::json points = nlohmann::json::array();
   for (double t : s.point_times) points.push_back((t - ref.tli_time) / c::kSecondsPerHour);
   j["correction_points_h"] = points;
@@ -286,24 +343,105 @@ reports::Table ReferenceTable(const CircumlunarScenario& s, const CircumlunarRes
   t.AddRow("Moon's sphere of influence (Laplace), km", {Num(ref.soi_radius_km)});
   t.AddRow("vacuum perigee, h after TLI", {Num(h(ref.perigee_time))});
   t.AddRow("landing, h after TLI", {Num(h(ref.landing_time))});
+  const bool alpha_given = s.config.reference.perigee_to_site_angle_deg.has_value();
+  t.AddRow("landing site latitude (geodetic), deg",
+           {Num(ref.site.geodetic_latitude_rad * c::kRadToDeg)});
+  t.AddRow(alpha_given ? "landing site longitude (east, solved from alpha0), deg"
+                       : "landing site longitude (east, given), deg",
+           {Num(ref.landing_longitude_rad * c::kRadToDeg)});
   t.AddRow("entry range angle phi, deg", {Num(ref.entry_range_angle * c::kRadToDeg)});
-  t.AddRow("perigee -> site angle alpha0, deg", {Num(s.perigee_target.alpha0 * c::kRadToDeg)});
+  t.AddRow(alpha_given ? "perigee -> site angle alpha0 (given), deg"
+                       : "perigee -> site angle alpha0, deg",
+           {Num(s.perigee_target.alpha0 * c::kRadToDeg)});
   for (int k = 0; k < kCircumlunarPoints; ++k) {
     t.AddRow(fmt::format("point {}, h after TLI", k + 1), {Num(h(s.point_times[k]))});
-  }
-  for (int i = 0; i < 3; ++i) {
-    t.AddRow(fmt::format("angle r0 -> r_L0 at point {}, deg", 4 + i),
-             {Num(r.psi_rad[i] * c::kRadToDeg)});
   }
   t.AddRow(
       "star-horizon sightings (Earth / Moon)",
       {Text(fmt::format("{} ({} / {})", r.plan.size(),
                         static_cast<int>(r.plan.size()) - r.moon_sightings, r.moon_sightings))});
-  t.notes.push_back(
-      "Perigee guidance puts the plane through r0 and the site r_L; near an angle of 180 deg "
-      "between them that plane is ill-determined (a change d of either direction across it "
-      "tilts the plane by ~d / sin(angle)), which is what makes corrections 4 and 5 large on "
-      "this reference, whose site lies only alpha0 beyond the vacuum perigee.");
+  t.notes.push_back(fmt::format(
+      "Geometry input: {}; TLI epochs searched within +-{:g} days of {} UTC. The angles r0 -> "
+      "r_L0 at points 4-6 and their flags are in table conditioning.",
+      alpha_given ? "the site's latitude and alpha0 (reference.perigee_to_site_angle_deg), the "
+                    "longitude solved"
+                  : "the site's latitude and longitude (reference.landing_longitude_deg)",
+      s.config.reference.epoch_search_window_days, s.config.reference.epoch_utc));
+  return t;
+}
+
+// Perigee guidance's conditioning at points 4-6 (lincov/circumlunar/circumlunar_geometry.h).
+reports::Table ConditioningTable(const CircumlunarResults& r) {
+  reports::Table t;
+  t.id = "conditioning";
+  t.title = "Conditioning of perigee guidance: the angle r0 -> r_L at points 4-6";
+  t.stub_header = "Point";
+  t.columns = {{"angle r0 -> r_L0", "deg", 1}, {"|angle - 180|", "deg", 1}, {"flag", "", 0}};
+  for (int i = 0; i < 3; ++i) {
+    const double a = r.psi_rad[i] * c::kRadToDeg;
+    t.AddRow(std::to_string(4 + i),
+             {Num(a), Num(std::abs(a - 180.0)),
+              Text(ConditioningFlagged(r.psi_rad[i]) ? "ILL-CONDITIONED" : "ok")});
+  }
+  t.notes.push_back(fmt::format(
+      "Angle from the vehicle's position r0 (reference) to the site r_L0 in the direction of "
+      "motion, the seed's angle (r0, r_L) of sec. 5; flagged within {:g} deg of 180 deg. {}",
+      kConditioningFlagDeg, ConditioningFlagMeaning()));
+  return t;
+}
+
+// Procedure 3's corrections 4-6 against alpha0 (the geometry study).
+reports::Table GeometryTable(const GeometryStudy& g, std::uint64_t seed, const Units& u) {
+  reports::Table t;
+  t.id = "geometry";
+  t.title = fmt::format(
+      "Procedure 3's corrections 4-6 against the perigee-to-site angle alpha0 (latitude {:g} deg, "
+      "{} band {:.1f} to {:.1f} deg)",
+      g.latitude_deg, g.band.branch, g.band.lo_rad * c::kRadToDeg, g.band.hi_rad * c::kRadToDeg);
+  t.stub_header = "alpha0 (deg)";
+  t.columns = {{"TLI (UTC)", "", 0}, {"site longitude", "deg", 2}};
+  for (int k = 4; k <= 6; ++k) t.columns.push_back({std::to_string(k), "deg", 1, "angle r0 -> r_L"});
+  for (int k = 4; k <= 6; ++k) t.columns.push_back({std::to_string(k), u.speed_unit, 2, "linear RMS"});
+  for (int k = 4; k <= 6; ++k) t.columns.push_back({std::to_string(k), u.speed_unit, 2, "MC RMS"});
+  for (int k = 4; k <= 6; ++k) t.columns.push_back({std::to_string(k), "", 2, "MC / linear"});
+  t.columns.push_back({"flagged points", "", 0});
+  int samples = 0;
+  for (const GeometryPoint& p : g.points) {
+    std::vector<reports::Cell> cells;
+    const std::string label = fmt::format("{:.1f}", p.alpha0_rad * c::kRadToDeg);
+    if (!p.ok) {
+      cells.push_back(Text("not targeted: " + p.failure));
+      cells.insert(cells.end(), t.columns.size() - 1, reports::Cell{});
+      t.AddRow(label, std::move(cells));
+      continue;
+    }
+    cells.push_back(Text(p.tli_utc));
+    cells.push_back(Num(p.landing_longitude_deg));
+    std::string flagged;
+    for (int k = 0; k < 3; ++k) {
+      cells.push_back(Num(p.angle_rad[k] * c::kRadToDeg));
+      if (ConditioningFlagged(p.angle_rad[k])) {
+        flagged += (flagged.empty() ? "" : " ") + std::to_string(4 + k);
+      }
+    }
+    for (int k = 0; k < 3; ++k) cells.push_back(Num(p.linear_mph[k] * u.speed));
+    const bool mc = p.mc_samples >= 2;
+    for (int k = 0; k < 3; ++k) cells.push_back(mc ? Num(p.mc[k].rms * u.speed) : reports::Cell{});
+    for (int k = 0; k < 3; ++k) {
+      cells.push_back(mc ? Num(p.mc[k].rms / p.linear_mph[k]) : reports::Cell{});
+    }
+    cells.push_back(Text(flagged.empty() ? "none" : flagged));
+    t.AddRow(label, std::move(cells));
+    samples = std::max(samples, p.mc_samples);
+  }
+  t.notes.push_back(fmt::format(
+      "Each row is its own reference, targeted with reference.perigee_to_site_angle_deg = alpha0 "
+      "at the config's latitude and epoch window (alpha0 at the midpoints of {} equal cells of "
+      "the reachable band), with the run's errors. Monte Carlo: {} samples of procedure 3 per row "
+      "(seed {}), so an RMS has a sampling error of ~{:.0f} %; the 95 % intervals are in "
+      "results.json. Flagged: |angle r0 -> r_L - 180| < {:g} deg.",
+      g.points.size(), samples, seed, samples >= 2 ? 100.0 / std::sqrt(2.0 * samples) : 0.0,
+      kConditioningFlagDeg));
   return t;
 }
 
@@ -555,6 +693,7 @@ std::vector<reports::Table> CircumlunarTables(const CircumlunarScenario& s,
   const Units u = UnitsOf(s.config.report_units);
   std::vector<reports::Table> out;
   out.push_back(ReferenceTable(s, r));
+  out.push_back(ConditioningTable(r));
   out.push_back(PerfectCorrectionsTable(r, u));
   for (const CircumlunarProcedureResult& p : r.procedures) {
     out.push_back(CorrectionsTable(s.config, p, u));
@@ -562,6 +701,45 @@ std::vector<reports::Table> CircumlunarTables(const CircumlunarScenario& s,
   }
   if (r.rule) out.push_back(RuleTable(r, *r.rule, u));
   out.push_back(TimeCoefficientTable(s, r));
+  if (r.geometry) out.push_back(GeometryTable(*r.geometry, s.config.monte_carlo.seed, u));
+  return out;
+}
+
+std::vector<std::string> CircumlunarScenarioParagraphs(const CircumlunarScenario& s,
+                                                       const CircumlunarResults& r) {
+  const auto& ref = s.reference;
+  const auto& rc = s.config.reference;
+  std::vector<std::string> out;
+  out.push_back(fmt::format(
+      "The seed gives no reference trajectory and no landing site; the geometry is ours. This "
+      "run {}: site at latitude {:.2f} deg, longitude {:.2f} deg, alpha0 = {:.2f} deg beyond the "
+      "vacuum perigee, TLI {} UTC.",
+      rc.perigee_to_site_angle_deg
+          ? "gives the site's latitude and the perigee-to-site angle alpha0 "
+            "(reference.perigee_to_site_angle_deg); the targeting solves the longitude and the "
+            "epoch"
+          : "gives the site's latitude and longitude (reference.landing_longitude_deg)",
+      ref.site.geodetic_latitude_rad * c::kRadToDeg, ref.landing_longitude_rad * c::kRadToDeg,
+      s.perigee_target.alpha0 * c::kRadToDeg, models::TdbSecondsToIso(ref.tli_time)));
+  std::string flagged;
+  for (int i = 0; i < 3; ++i) {
+    if (ConditioningFlagged(r.psi_rad[i])) flagged += (flagged.empty() ? "" : ", ") + std::to_string(4 + i);
+  }
+  out.push_back(fmt::format(
+      "Conditioning: the angle r0 -> r_L at points 4, 5, 6 is {:.1f}, {:.1f}, {:.1f} deg; {}. {}",
+      r.psi_rad[0] * c::kRadToDeg, r.psi_rad[1] * c::kRadToDeg, r.psi_rad[2] * c::kRadToDeg,
+      flagged.empty() ? fmt::format("no point is within {:g} deg of 180 deg", kConditioningFlagDeg)
+                      : fmt::format("FLAGGED at point(s) {} (within {:g} deg of 180 deg)", flagged,
+                                    kConditioningFlagDeg),
+      ConditioningFlagMeaning()));
+  out.push_back(
+      "Shipped geometries: configs/levine1963.yaml (the default) puts the site at latitude -10 "
+      "deg with alpha0 = 43.9 deg, chosen so that the angle r0 -> r_L at points 4-6 (214.7, "
+      "210.8, 202.3 deg) stays outside 160-200 deg, where the seed's findings (procedure 3 "
+      "removes corrections 5 and 6; inclination change ~2.8 deg) can show; "
+      "configs/levine1963_apollo11_site.yaml keeps the lunar-return scenario's Apollo 11 site "
+      "(13.3 N, 169.15 W), which lies only 1.8 deg beyond the perigee: angles 172.7, 168.7, "
+      "160.2 deg, the near-singular case.");
   return out;
 }
 
@@ -608,6 +786,38 @@ std::vector<reports::Figure> CircumlunarFigures(const CircumlunarScenario& s,
           {(s.point_times[k] - s.reference.tli_time) / c::kSecondsPerHour, std::to_string(k + 1)});
     }
     figs.push_back(f);
+  }
+  if (r.geometry) {
+    const GeometryStudy& g = *r.geometry;
+    reports::Figure f;
+    f.name = "geometry";
+    f.title = "Procedure 3's RMS corrections 4-6 against alpha0 (lines: linear; points: Monte Carlo)";
+    f.x = {"Perigee-to-site angle alpha0", "deg"};
+    f.y = {"RMS correction", u.speed_unit, true};
+    for (int k = 0; k < 3; ++k) {
+      std::vector<double> x, y, xm, ym;
+      for (const GeometryPoint& p : g.points) {
+        if (!p.ok) continue;
+        x.push_back(p.alpha0_rad * c::kRadToDeg);
+        y.push_back(p.linear_mph[k] * u.speed);
+        if (p.mc_samples >= 2) {
+          xm.push_back(x.back());
+          ym.push_back(p.mc[k].rms * u.speed);
+        }
+      }
+      if (x.empty()) continue;
+      f.series.push_back({fmt::format("linear, point {}", 4 + k), x, y,
+                          reports::SeriesStyle::kLinesPoints});
+      if (!xm.empty()) {
+        f.series.push_back({fmt::format("MC, point {}", 4 + k), xm, ym,
+                            reports::SeriesStyle::kPoints});
+      }
+    }
+    f.markers.push_back({s.perigee_target.alpha0 * c::kRadToDeg > 180.0
+                             ? s.perigee_target.alpha0 * c::kRadToDeg - 360.0
+                             : s.perigee_target.alpha0 * c::kRadToDeg,
+                         "this reference"});
+    if (!f.series.empty()) figs.push_back(f);
   }
   return figs;
 }

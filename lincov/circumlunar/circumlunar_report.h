@@ -9,13 +9,22 @@
 // perfect_corrections_mph (6), corrections_rms_mph (6, linear), corrections_rms_mc_mph (6),
 // total_rms_mph, total_rms_mc_mph, and terminal {perigee_time_h, perigee_radius_mi,
 // radial_velocity_mph, heading_error_deg, range_to_target_mi, inclination_deg, perigee_lat_deg,
-// perigee_lon_deg, and the same keys with _mc} (RMS).
+// perigee_lon_deg, and the same keys with _mc} (RMS). Issue 14: reference.geometry_input
+// ("landing_longitude" or "perigee_to_site_angle"), reference.landing_latitude_deg /
+// landing_longitude_deg (the solved longitude when alpha0 is given), conditioning {flag_within_deg,
+// meaning, any_flagged, points[] {point, r0_to_site_deg, from_180_deg, flagged}}, and
+// geometry_study {latitude_deg, band {branch, lo_deg, hi_deg}, procedure, points[] {alpha0_deg,
+// ok, failure, tli_utc, landing_longitude_deg, r0_to_site_deg (3), linear_rms_mph (3),
+// mc_rms_mph (3), mc_ci95_mph (3 pairs), mc_over_linear (3), mc_samples, mc_failed}}.
+//
+// The scenario text (ScenarioParagraphs) explains the reference geometry and its conditioning.
 #include <optional>
 #include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
+#include "lincov/circumlunar/circumlunar_geometry.h"
 #include "lincov/circumlunar/circumlunar_monte_carlo.h"
 #include "lincov/scenario/scenario.h"
 #include "reports/figure.h"
@@ -54,6 +63,8 @@ struct CircumlunarResults {
   /// Angle from r0 to the nominal site direction r_L0 in the sense of motion at points 4-6, rad
   /// (perigee guidance's plane is that of r0 and r_L: ill-conditioned near 180 deg).
   std::array<double, 3> psi_rad{};
+  /// The geometry study (absent when report.geometry_points is 0).
+  std::optional<GeometryStudy> geometry;
 };
 
 /// Runs everything the config asks for; the Monte Carlo on context.threads workers (the results
@@ -65,6 +76,9 @@ CircumlunarResults RunCircumlunar(const CircumlunarScenario& s, const RunContext
 nlohmann::json CircumlunarResultsJson(const CircumlunarScenario& s, const CircumlunarResults& r);
 std::vector<reports::Table> CircumlunarTables(const CircumlunarScenario& s,
                                               const CircumlunarResults& r);
+/// The report's scenario section: the geometry given, the choice of the default, the flags.
+std::vector<std::string> CircumlunarScenarioParagraphs(const CircumlunarScenario& s,
+                                                       const CircumlunarResults& r);
 std::vector<reports::Figure> CircumlunarFigures(const CircumlunarScenario& s,
                                                 const CircumlunarResults& r);
 

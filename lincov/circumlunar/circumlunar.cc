@@ -4,8 +4,8 @@
 
 #include <cmath>
 #include <iostream>
-#include <string>
 #include <nlohmann/json.hpp>
+#include <string>
 #include <utility>
 #include <variant>
 

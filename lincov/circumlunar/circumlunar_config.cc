@@ -33,9 +33,9 @@ constexpr double kMaxEntryRangeAngleRad = 3.0;
 /// alpha0 as the seed measures it, in (-180, 360] deg (either sense of a full turn).
 constexpr double kMinPerigeeToSiteDeg = -180.0;
 constexpr double kMaxPerigeeToSiteDeg = 360.0;
-/// The epoch search window: at least 1 h, at most half a lunar month (the Moon-carried return of
-/// transition/return_geometry is supported up to +-14.8 days).
-constexpr double kMinEpochWindowDays = 1.0 / 24.0;
+/// The epoch search window: at least 0.05 days (1.2 h), at most half a lunar month (the
+/// Moon-carried return of transition/return_geometry is supported up to +-14.8 days).
+constexpr double kMinEpochWindowDays = 0.05;
 constexpr double kMaxEpochWindowDays = 14.8;
 constexpr double kMinPointOffsetH = 0.1;
 constexpr double kMaxPointOffsetH = 40.0;

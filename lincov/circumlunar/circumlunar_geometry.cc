@@ -54,8 +54,8 @@ GeometryPoint StudyOne(const CircumlunarScenario& s, double alpha0_rad, int mc_s
   if (mc_samples < 2) return p;
   std::array<std::vector<double>, 3> dv;
   for (int i = 0; i < mc_samples; ++i) {
-    const CircumlunarSample r = FlyCircumlunarSample(g, kStudyProcedure, ic, plan, lin,
-                                                     cfg.monte_carlo.seed, static_cast<std::uint64_t>(i));
+    const CircumlunarSample r = FlyCircumlunarSample(
+        g, kStudyProcedure, ic, plan, lin, cfg.monte_carlo.seed, static_cast<std::uint64_t>(i));
     if (!r.ok) {
       ++p.mc_failed;
       continue;
@@ -109,16 +109,16 @@ std::vector<Alpha0Band> ReachableAlpha0Bands(const CircumlunarScenario& s) {
   const auto& ref = s.reference;
   const auto& eph = *s.dynamics.ephemeris;
   const double guess = s.spec.tli_epoch_guess_tdb;
-  const transition::CarriedReturn carried = transition::CarryReturn(
-      eph, ref.perilune_time, ref.entry_time, ref.entry_state,
-      (ref.tli_time - guess) / c::kSecondsPerHour);
+  const transition::CarriedReturn carried =
+      transition::CarryReturn(eph, ref.perilune_time, ref.entry_time, ref.entry_state,
+                              (ref.tli_time - guess) / c::kSecondsPerHour);
   const transition::EpochWindow window{guess, s.spec.epoch_search_window_s / c::kSecondsPerHour,
                                        "TLI"};
   // alpha0 = phi - (entry -> perigee angle): the reference's own shift.
   const double shift = ref.entry_range_angle - ref.perigee_to_site_angle_rad;
   try {
-    transition::ThrowUnreachable(carried, eph, s.dynamics.earth->Pole(), ref.site, window,
-                                 "alpha0", ref.perigee_to_site_angle_rad, shift);
+    transition::ThrowUnreachable(carried, eph, s.dynamics.earth->Pole(), ref.site, window, "alpha0",
+                                 ref.perigee_to_site_angle_rad, shift);
   } catch (const transition::UnreachableGeometry& e) {
     return BandsFromMessage(e.what());
   }
@@ -143,7 +143,8 @@ GeometryStudy StudyCircumlunarGeometry(const CircumlunarScenario& s, int points,
   study.points.resize(static_cast<std::size_t>(points));
   ParallelFor(points, context.threads, [&](int i) {
     CheckCancel(context.cancel);
-    const double a = study.band.lo_rad + (i + 0.5) * (study.band.hi_rad - study.band.lo_rad) / points;
+    const double a =
+        study.band.lo_rad + (i + 0.5) * (study.band.hi_rad - study.band.lo_rad) / points;
     study.points[static_cast<std::size_t>(i)] = StudyOne(s, a, mc_samples);
   });
   return study;

@@ -21,7 +21,8 @@ CircumlunarConfig LoadRequestConfig(const RunRequest& request) {
   return cfg;
 }
 
-// index.html: the scenario (geometry and conditioning), the tables, then the figures (figures/NAME.svg beside it).
+// index.html: the scenario (geometry and conditioning), the tables, then the figures
+// (figures/NAME.svg beside it).
 std::string IndexHtml(const CircumlunarConfig& cfg, const std::vector<std::string>& scenario,
                       const std::vector<reports::Table>& tables,
                       const std::vector<reports::Figure>& figures) {

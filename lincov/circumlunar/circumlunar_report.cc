@@ -236,8 +236,8 @@ nlohmann::json CircumlunarResultsJson(const CircumlunarScenario& s, const Circum
       {"psi_points_4_5_6_deg",
        {r.psi_rad[0] * c::kRadToDeg, r.psi_rad[1] * c::kRadToDeg, r.psi_rad[2] * c::kRadToDeg}},
       {"ceres", ref.ceres_report},
-      {"geometry_input", cfg.reference.perigee_to_site_angle_deg ? "perigee_to_site_angle"
-                                                                 : "landing_longitude"},
+      {"geometry_input",
+       cfg.reference.perigee_to_site_angle_deg ? "perigee_to_site_angle" : "landing_longitude"},
       {"landing_latitude_deg", ref.site.geodetic_latitude_rad * c::kRadToDeg},
       {"landing_longitude_deg", ref.landing_longitude_rad * c::kRadToDeg},
       {"epoch_search_window_days", cfg.reference.epoch_search_window_days}};
@@ -400,8 +400,10 @@ reports::Table GeometryTable(const GeometryStudy& g, std::uint64_t seed, const U
       g.latitude_deg, g.band.branch, g.band.lo_rad * c::kRadToDeg, g.band.hi_rad * c::kRadToDeg);
   t.stub_header = "alpha0 (deg)";
   t.columns = {{"TLI (UTC)", "", 0}, {"site longitude", "deg", 2}};
-  for (int k = 4; k <= 6; ++k) t.columns.push_back({std::to_string(k), "deg", 1, "angle r0 -> r_L"});
-  for (int k = 4; k <= 6; ++k) t.columns.push_back({std::to_string(k), u.speed_unit, 2, "linear RMS"});
+  for (int k = 4; k <= 6; ++k)
+    t.columns.push_back({std::to_string(k), "deg", 1, "angle r0 -> r_L"});
+  for (int k = 4; k <= 6; ++k)
+    t.columns.push_back({std::to_string(k), u.speed_unit, 2, "linear RMS"});
   for (int k = 4; k <= 6; ++k) t.columns.push_back({std::to_string(k), u.speed_unit, 2, "MC RMS"});
   for (int k = 4; k <= 6; ++k) t.columns.push_back({std::to_string(k), "", 2, "MC / linear"});
   t.columns.push_back({"flagged points", "", 0});
@@ -723,7 +725,8 @@ std::vector<std::string> CircumlunarScenarioParagraphs(const CircumlunarScenario
       s.perigee_target.alpha0 * c::kRadToDeg, models::TdbSecondsToIso(ref.tli_time)));
   std::string flagged;
   for (int i = 0; i < 3; ++i) {
-    if (ConditioningFlagged(r.psi_rad[i])) flagged += (flagged.empty() ? "" : ", ") + std::to_string(4 + i);
+    if (ConditioningFlagged(r.psi_rad[i]))
+      flagged += (flagged.empty() ? "" : ", ") + std::to_string(4 + i);
   }
   out.push_back(fmt::format(
       "Conditioning: the angle r0 -> r_L at points 4, 5, 6 is {:.1f}, {:.1f}, {:.1f} deg; {}. {}",
@@ -791,7 +794,8 @@ std::vector<reports::Figure> CircumlunarFigures(const CircumlunarScenario& s,
     const GeometryStudy& g = *r.geometry;
     reports::Figure f;
     f.name = "geometry";
-    f.title = "Procedure 3's RMS corrections 4-6 against alpha0 (lines: linear; points: Monte Carlo)";
+    f.title =
+        "Procedure 3's RMS corrections 4-6 against alpha0 (lines: linear; points: Monte Carlo)";
     f.x = {"Perigee-to-site angle alpha0", "deg"};
     f.y = {"RMS correction", u.speed_unit, true};
     for (int k = 0; k < 3; ++k) {
@@ -806,11 +810,11 @@ std::vector<reports::Figure> CircumlunarFigures(const CircumlunarScenario& s,
         }
       }
       if (x.empty()) continue;
-      f.series.push_back({fmt::format("linear, point {}", 4 + k), x, y,
-                          reports::SeriesStyle::kLinesPoints});
+      f.series.push_back(
+          {fmt::format("linear, point {}", 4 + k), x, y, reports::SeriesStyle::kLinesPoints});
       if (!xm.empty()) {
-        f.series.push_back({fmt::format("MC, point {}", 4 + k), xm, ym,
-                            reports::SeriesStyle::kPoints});
+        f.series.push_back(
+            {fmt::format("MC, point {}", 4 + k), xm, ym, reports::SeriesStyle::kPoints});
       }
     }
     f.markers.push_back({s.perigee_target.alpha0 * c::kRadToDeg > 180.0

@@ -34,6 +34,45 @@ TEST(CircumlunarConfigSchema, LoadsTheShippedFile) {
   EXPECT_EQ(cfg.monte_carlo.samples, 1000);
   EXPECT_EQ(cfg.monte_carlo.seed, 1963u);
   EXPECT_EQ(cfg.report_units, "imperial");
+  // Issue 14: the default gives alpha0, not the longitude.
+  EXPECT_EQ(cfg.reference.landing_latitude_deg, -10.0);
+  EXPECT_EQ(cfg.reference.perigee_to_site_angle_deg, 43.9);
+  EXPECT_FALSE(cfg.reference.landing_longitude_deg.has_value());
+  EXPECT_EQ(cfg.reference.epoch_search_window_days, 3.0);
+  EXPECT_EQ(cfg.geometry_points, 8);
+  const CircumlunarConfig a11 = LoadCircumlunarConfig("configs/levine1963_apollo11_site.yaml");
+  EXPECT_EQ(a11.reference.landing_longitude_deg, -169.15);
+  EXPECT_FALSE(a11.reference.perigee_to_site_angle_deg.has_value());
+}
+
+// Exactly one of the two ways to give the site's geometry; an explicit null is "not given", so an
+// override switches a file from one to the other.
+TEST(CircumlunarConfigSchema, ExactlyOneOfLongitudeAndAlpha0) {
+  const std::string both =
+      "scenario: circumlunar\nreference:\n  landing_longitude_deg: 10\n"
+      "  perigee_to_site_angle_deg: 40\n";
+  EXPECT_EQ(Message(both),
+            "c.yaml:4:30: reference.perigee_to_site_angle_deg: expected exactly one of "
+            "reference.landing_longitude_deg (the site given) and "
+            "reference.perigee_to_site_angle_deg (alpha0 given, the longitude solved), found both "
+            "(set one to null to switch, e.g. --set reference.landing_longitude_deg=null)");
+  EXPECT_EQ(Message("scenario: circumlunar\nreference:\n  landing_latitude_deg: 10\n"),
+            "c.yaml:2:1: reference: expected exactly one of reference.landing_longitude_deg (the "
+            "site given) and reference.perigee_to_site_angle_deg (alpha0 given, the longitude "
+            "solved), found neither");
+  EXPECT_NE(Message("scenario: circumlunar\n").find("found neither"), std::string::npos);
+  EXPECT_EQ(Message(both, {"reference.landing_longitude_deg=null"}), "no error");
+  const CircumlunarConfig cfg = LoadCircumlunarConfig(
+      kConfig, {"reference.perigee_to_site_angle_deg=null", "reference.landing_longitude_deg=20"});
+  EXPECT_EQ(cfg.reference.landing_longitude_deg, 20.0);
+  EXPECT_FALSE(cfg.reference.perigee_to_site_angle_deg.has_value());
+  EXPECT_NE(Message(both, {"reference.landing_longitude_deg=abc"})
+                .find("--set reference.landing_longitude_deg: expected a number"),
+            std::string::npos);
+  EXPECT_EQ(Message("scenario: circumlunar\n",
+                    {"reference.landing_longitude_deg=0", "reference.epoch_search_window_days=20"}),
+            "--set reference.epoch_search_window_days: expected a number in [0.05, 14.8] days, "
+            "found 20 days");
 }
 
 TEST(CircumlunarConfigSchema, DuplicateKeyIsRefused) {

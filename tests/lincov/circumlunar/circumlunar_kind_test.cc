@@ -29,7 +29,7 @@ RunRequest SmallRequest(int samples) {
   RunRequest request;
   request.config.path = "configs/levine1963.yaml";
   request.config.overrides = {"monte_carlo.samples=" + std::to_string(samples),
-                              "guidance.procedures=[\"3\", \"rule\"]"};
+                              "guidance.procedures=[\"3\", \"rule\"]", "report.geometry_points=0"};
   return request;
 }
 

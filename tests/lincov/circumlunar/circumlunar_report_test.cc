@@ -35,8 +35,10 @@ class CircumlunarReportTest : public ::testing::Test {
   }
   void TearDown() override { fs::remove_all(tmp_); }
   // Few samples and two procedures keep the test short; the statistics are tested elsewhere.
+  // A 3-geometry study with 4 samples each: its thread independence is checked with the rest.
   std::vector<std::string> Small() const {
-    return {"monte_carlo.samples=16", "guidance.procedures=[\"3\", \"rule\"]"};
+    return {"monte_carlo.samples=16", "guidance.procedures=[\"3\", \"rule\"]",
+            "report.geometry_points=3", "report.geometry_mc_samples=4"};
   }
   fs::path tmp_;
 };
@@ -79,6 +81,25 @@ TEST_F(CircumlunarReportTest, WritesTheIssueKeysAndIsThreadIndependent) {
   const double p = j["rule"]["p_position_linear"].get<double>();
   EXPECT_GE(p, 0.0);
   EXPECT_LE(p, 1.0);
+  // Issue 14: the geometry given, the conditioning of points 4-6 (the default is not flagged:
+  // geometry test) and the study's rows, in increasing alpha0 inside the swept band.
+  EXPECT_EQ(j["reference"]["geometry_input"], "perigee_to_site_angle");
+  EXPECT_NEAR(j["reference"]["alpha0_deg"].get<double>(), 43.9, 1e-5);
+  ASSERT_EQ(j["conditioning"]["points"].size(), 3u);
+  EXPECT_FALSE(j["conditioning"]["any_flagged"].get<bool>());
+  const auto& g = j["geometry_study"];
+  ASSERT_EQ(g["points"].size(), 3u);
+  double prev = g["band"]["lo_deg"].get<double>();
+  for (const auto& q : g["points"]) {
+    ASSERT_TRUE(q["ok"].get<bool>()) << q.dump();
+    EXPECT_GT(q["alpha0_deg"].get<double>(), prev);
+    prev = q["alpha0_deg"].get<double>();
+    EXPECT_EQ(q["linear_rms_mph"].size(), 3u);
+    EXPECT_EQ(q["mc_over_linear"].size(), 3u);
+  }
+  EXPECT_LT(prev, g["band"]["hi_deg"].get<double>());
+  EXPECT_NE(Slurp(a / "index.html").find("Conditioning: the angle r0 -&gt; r_L"),
+            std::string::npos);
 }
 
 TEST_F(CircumlunarReportTest, SiUnitsConvertTheTables) {

@@ -113,6 +113,9 @@ CircumlunarScenario BuildCircumlunarScenario(const CircumlunarConfig& config) {
   } catch (const transition::UnreachableGeometry& e) {
     ThrowUnreachableInConfigTerms(e, config);
   }
+  // With alpha0 given the spec's longitude was a placeholder: from here on the spec names the
+  // site landed at (the solved longitude), as the reference does.
+  s.spec.site = s.reference.site;
   const auto& ref = s.reference;
   const auto& p = config.points;
   s.point_times = {ref.tli_time + p.point1_after_tli_h * c::kSecondsPerHour,

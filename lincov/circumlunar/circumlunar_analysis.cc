@@ -41,11 +41,11 @@ Raw RawConditions(const CircumlunarScenario& s, double t, const Vector6d& x) {
   // rate), by fixed-point iteration (a contraction by 1/16).
   const auto& pt = s.perigee_target;
   const double dt0 = ref.landing_time - ref.perigee_time;
-  Vector3d u_target = earth.SiteUnitGcrs(s.spec.site, t + dt0);
+  Vector3d u_target = earth.SiteUnitGcrs(s.reference.site, t + dt0);
   for (int it = 0; it < kTargetIterations; ++it) {
     const double alpha = std::atan2(u.cross(u_target).dot(n), u.dot(u_target));
     u_target = earth.SiteUnitGcrs(
-        s.spec.site, t + dt0 + (alpha - pt.alpha0) / (pt.reentry_speed_ratio * pt.earth_rate));
+        s.reference.site, t + dt0 + (alpha - pt.alpha0) / (pt.reentry_speed_ratio * pt.earth_rate));
   }
   const Vector3d h_v = (v - v.dot(u) * u).normalized();
   const Vector3d h_t = (u_target - u_target.dot(u) * u).normalized();

@@ -8,11 +8,12 @@
 # branches meet there). With the lunar-return scenario's Apollo 11 site the site lies only 1.8 deg
 # beyond perigee and the angle is 172.7 / 168.7 / 160.2 deg at points 4-6: the near-singular case,
 # kept as configs/levine1963_apollo11_site.yaml. This default gives the geometry in the seed's own
-# parameters instead: latitude -10 deg and alpha0 = 43.9 deg (the targeting solves the longitude,
-# 61.6 W in the South Atlantic, and the TLI epoch), which puts the angle at 214.7 / 210.8 / 202.3
-# deg, outside 160-200 deg at every point (the report's conditioning table; alpha0 = 43.9 deg is
-# the middle of the band the window reaches at this latitude, far from the singular alpha0 ~ 10-20
-# deg of the report's geometry table).
+# parameters instead: latitude -10 deg and alpha0 = 43.9 deg, the geometry issue 14 measured for
+# the Apollo 11 longitude moved to -10 deg latitude. The targeting solves the longitude (169.28 W,
+# South Pacific) and the TLI epoch (1968-12-22 02:07 UTC); the angle r0 -> r_L is then 214.7 /
+# 210.8 / 202.3 deg, outside 160-200 deg at every point (the report's conditioning table). At this
+# latitude the +-3-day window reaches alpha0 = 15-89 deg; the report's geometry table shows the
+# flags and the Monte Carlo's departure from the linear analysis below ~40 deg.
 scenario: circumlunar
 name: "Levine (1963): circumlunar midcourse guidance, procedures 1-4 and the point-3 rule"
 

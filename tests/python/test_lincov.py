@@ -28,7 +28,7 @@ MARS = str(ROOT / "configs" / "hamer1972.yaml")
 LUNAR_SET = ["entry.samples=100"]
 SCENARIOS = {
     "lunar_return": (LUNAR, LUNAR_SET),
-    "circumlunar": (CIRCUMLUNAR, ["monte_carlo.samples=4"]),
+    "circumlunar": (CIRCUMLUNAR, ["monte_carlo.samples=4", "report.geometry_points=0"]),
     "mars_approach": (MARS, ["monte_carlo.samples=200"]),
 }
 SEED = 7

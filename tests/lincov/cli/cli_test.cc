@@ -186,6 +186,7 @@ TEST_F(CliTest, RunWithoutOutputWritesReportInTheWorkingDirectory) {
   const std::string cmd = "cd " + Quote(cwd.string()) + " && " + Quote(binary_) + " run " +
                           Quote(config) +
                           " --set monte_carlo.samples=0 --set 'guidance.procedures=[\"3\"]'"
+                          " --set report.geometry_points=0"
                           " > /dev/null 2>&1";
   ASSERT_EQ(std::system(cmd.c_str()), 0);
   EXPECT_TRUE(fs::exists(cwd / "report" / "results.json"));
@@ -648,7 +649,7 @@ std::vector<ScenarioCase> AllScenarioCases() {
        "entry.samples"},
       {"circumlunar",
        "configs/levine1963.yaml",
-       {"--set", "monte_carlo.samples=4"},
+       {"--set", "monte_carlo.samples=4", "--set", "report.geometry_points=0"},
        {"--set", "monte_carlo.samples=200000"},
        "monte_carlo.samples"},
       {"mars_approach",

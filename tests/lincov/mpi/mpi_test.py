@@ -68,7 +68,8 @@ def case_sweep(lincov, src, tmp):
 
 def case_circumlunar(lincov, src, tmp):
     compare_dirs(lincov, ["run", f"{src}/configs/levine1963.yaml", "--set",
-                          "monte_carlo.samples=30", "--threads", "1"], tmp, 3)
+                          "monte_carlo.samples=30", "--set", "report.geometry_points=2", "--set",
+                          "report.geometry_mc_samples=4", "--threads", "1"], tmp, 3)
 
 
 def case_validate(lincov, src, tmp):

@@ -69,9 +69,8 @@ ChebyshevEphemeris::ChebyshevEphemeris(Body body, double t_begin, double t_end, 
     throw std::invalid_argument("ChebyshevEphemeris: empty span, segment or degree");
   }
   const auto segments = static_cast<std::size_t>(std::ceil((t_end - t_begin) / segment_s));
-  coeffs_.resize(segments);
   const int n = degree + 1;
-  std::vector<double> nodes(n);
+  coeffs_.assign(segments * static_cast<std::size_t>(n) * 3, 0.0);
   std::vector<Vector3d> values(n);
   for (std::size_t s = 0; s < segments; ++s) {
     const double a = t_begin + segment_s * static_cast<double>(s);
@@ -80,16 +79,14 @@ ChebyshevEphemeris::ChebyshevEphemeris(Body body, double t_begin, double t_end, 
     for (int j = 0; j < n; ++j) {
       const double x = std::cos(constants::kPi * (j + 0.5) / n);  // Chebyshev-Gauss nodes
       values[j] = BodyStateErfa(body_, mid + half * x).r;
-      nodes[j] = x;
     }
+    double* c = &coeffs_[s * static_cast<std::size_t>(n) * 3];
     for (int axis = 0; axis < 3; ++axis) {
-      auto& c = coeffs_[s][axis];
-      c.assign(n, 0.0);
       for (int k = 0; k < n; ++k) {
         double sum = 0.0;
         for (int j = 0; j < n; ++j)
           sum += values[j](axis) * std::cos(k * constants::kPi * (j + 0.5) / n);
-        c[k] = (k == 0 ? 1.0 : 2.0) * sum / n;
+        c[3 * k + axis] = (k == 0 ? 1.0 : 2.0) * sum / n;
       }
     }
   }
@@ -102,45 +99,48 @@ std::size_t ChebyshevEphemeris::SegmentIndex(double t, double* tau) const {
                             std::to_string(t_end_) + "]");
   }
   auto s = static_cast<std::size_t>((t - t_begin_) / segment_s_);
-  if (s >= coeffs_.size()) s = coeffs_.size() - 1;
+  const std::size_t segments = coeffs_.size() / (static_cast<std::size_t>(degree_ + 1) * 3);
+  if (s >= segments) s = segments - 1;
   const double mid = t_begin_ + segment_s_ * (static_cast<double>(s) + 0.5);
   *tau = (t - mid) / (0.5 * segment_s_);
   return s;
 }
 
+const double* ChebyshevEphemeris::Segment(std::size_t s) const {
+  return &coeffs_[s * static_cast<std::size_t>(degree_ + 1) * 3];
+}
+
 Vector3d ChebyshevEphemeris::Position(double t_tdb) const {
   double tau = 0.0;
-  const std::size_t s = SegmentIndex(t_tdb, &tau);
-  Vector3d r;
-  for (int axis = 0; axis < 3; ++axis) {
-    const auto& c = coeffs_[s][axis];
-    // Clenshaw recurrence.
-    double b1 = 0.0, b2 = 0.0;
-    for (int k = degree_; k >= 1; --k) {
-      const double b0 = 2.0 * tau * b1 - b2 + c[k];
-      b2 = b1;
-      b1 = b0;
+  const double* c = Segment(SegmentIndex(t_tdb, &tau));
+  // Clenshaw recurrence, the three axes side by side.
+  double b1[3] = {0.0, 0.0, 0.0}, b2[3] = {0.0, 0.0, 0.0};
+  for (int k = degree_; k >= 1; --k) {
+    for (int axis = 0; axis < 3; ++axis) {
+      const double b0 = 2.0 * tau * b1[axis] - b2[axis] + c[3 * k + axis];
+      b2[axis] = b1[axis];
+      b1[axis] = b0;
     }
-    r(axis) = tau * b1 - b2 + c[0];
   }
+  Vector3d r;
+  for (int axis = 0; axis < 3; ++axis) r(axis) = tau * b1[axis] - b2[axis] + c[axis];
   return r;
 }
 
 BodyState ChebyshevEphemeris::State(double t_tdb) const {
   double tau = 0.0;
-  const std::size_t s = SegmentIndex(t_tdb, &tau);
+  const double* c = Segment(SegmentIndex(t_tdb, &tau));
   BodyState out;
   const double dtau_dt = 2.0 / segment_s_;
   for (int axis = 0; axis < 3; ++axis) {
-    const auto& c = coeffs_[s][axis];
     // T_k and T_k' by their recurrences (degree is small).
     double t_prev = 1.0, t_cur = tau, d_prev = 0.0, d_cur = 1.0;
-    double value = c[0] + c[1] * tau, deriv = c[1];
+    double value = c[axis] + c[3 + axis] * tau, deriv = c[3 + axis];
     for (int k = 2; k <= degree_; ++k) {
       const double t_next = 2.0 * tau * t_cur - t_prev;
       const double d_next = 2.0 * t_cur + 2.0 * tau * d_cur - d_prev;
-      value += c[k] * t_next;
-      deriv += c[k] * d_next;
+      value += c[3 * k + axis] * t_next;
+      deriv += c[3 * k + axis] * d_next;
       t_prev = t_cur;
       t_cur = t_next;
       d_prev = d_cur;

@@ -48,12 +48,17 @@ class ChebyshevEphemeris {
 
  private:
   std::size_t SegmentIndex(double t, double* tau) const;
+  const double* Segment(std::size_t s) const;  ///< the (degree + 1) x 3 coefficients of piece s
   Body body_;
   double t_begin_;
   double t_end_;
   double segment_s_;
   int degree_;
-  std::vector<std::array<std::vector<double>, 3>> coeffs_;  // [segment][axis][k]
+  /// Coefficients, contiguous and axis-interleaved: coeffs_[(segment * (degree + 1) + k) * 3 +
+  /// axis]. Position runs the three axes' Clenshaw recurrences side by side (independent chains,
+  /// the same operations per axis as one at a time, so the same bits): it sits in the integrator's
+  /// inner loop (~50 % of a circumlunar Monte Carlo sample before, issue 15).
+  std::vector<double> coeffs_;
 };
 
 /// The Moon and the Sun over one span, the object the dynamics query.

@@ -8,6 +8,8 @@
 #include <atomic>
 #include <cmath>
 #include <cstdio>
+#include <map>
+#include <memory>
 #include <mutex>
 #include <random>
 #include <stdexcept>
@@ -154,11 +156,33 @@ Matrix6d SamplingFactor(const Matrix6d& W) {
   return CovarianceFactor<6>(W, "W for the entry-phase Monte Carlo");
 }
 
-Vector6d DrawSample(const Matrix6d& F, std::uint64_t seed, std::uint64_t i) {
+Vector6d StandardDraw(std::uint64_t seed, std::uint64_t i) {
   SampleStream rng = SampleStream::Untagged(seed, i);
   Vector6d z;
   for (int k = 0; k < 6; ++k) z(k) = rng.Normal();
-  return F * z;
+  return z;
+}
+
+Vector6d DrawSample(const Matrix6d& F, std::uint64_t seed, std::uint64_t i) {
+  return F * StandardDraw(seed, i);
+}
+
+std::shared_ptr<const std::vector<Vector6d>> StandardDraws(std::uint64_t seed, int samples) {
+  static std::mutex mutex;
+  static std::map<std::pair<std::uint64_t, int>, std::shared_ptr<const std::vector<Vector6d>>>
+      memo;
+  const std::lock_guard<std::mutex> lock(mutex);
+  auto& slot = memo[{seed, samples}];
+  if (slot == nullptr) {
+    auto draws = std::make_shared<std::vector<Vector6d>>(static_cast<std::size_t>(samples));
+    for (int i = 0; i < samples; ++i) {
+      (*draws)[static_cast<std::size_t>(i)] = StandardDraw(seed, static_cast<std::uint64_t>(i));
+    }
+    slot = std::move(draws);
+  }
+  std::shared_ptr<const std::vector<Vector6d>> out = slot;
+  if (memo.size() > kStandardDrawsMemoSize) memo.clear();  // a long-lived host: bounded memory
+  return out;
 }
 
 EntryStatistics RunEntryMonteCarlo(const LunarReturnScenario& scenario, double t_final,
@@ -173,6 +197,7 @@ EntryStatistics RunEntryMonteCarlo(const LunarReturnScenario& scenario, double t
   const Vector6d x_ref = scenario.table->State(t_final);
   const EntryLanding ref = RequireReference(t_final, x_ref, earth, site);
   const Matrix6d F = SamplingFactor(W);
+  const std::shared_ptr<const std::vector<Vector6d>> z = StandardDraws(seed, samples);
 
   // Samples over ranks and threads (DistributedFor); each sample's stream depends only on
   // (seed, i), its deviations travel as bytes.
@@ -180,7 +205,8 @@ EntryStatistics RunEntryMonteCarlo(const LunarReturnScenario& scenario, double t
   const DistributedResults gathered = DistributedFor(
       samples, std::max(threads, 1), "entry sample", false, cancel, [&](int i) -> std::string {
         if (cancel != nullptr && cancel->load()) return std::string();
-        const Vector6d x = x_ref + DrawSample(F, seed, static_cast<std::uint64_t>(i));
+        // = x_ref + DrawSample(F, seed, i), bit for bit (the same z, the same product F z).
+        const Vector6d x = x_ref + F * (*z)[static_cast<std::size_t>(i)];
         const LandingDeviations d = DeviationAgainst(t_final, x, ref, earth, site);
         bar.Tick();
         ranks::ByteWriter w;

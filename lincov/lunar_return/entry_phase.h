@@ -27,10 +27,13 @@
 //                                                 1000, 1965, /*threads=*/2, /*progress=*/true);
 //   // s.crossrange_km.rms (Table V), s.crossrange_km.ci95_lo/hi, s.crossrange_km.linear
 #include <atomic>
+#include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "lincov/lunar_return/lunar_return.h"
 #include "models/constants.h"
@@ -138,6 +141,18 @@ Matrix6d SamplingFactor(const Matrix6d& W);
 /// threads. Returns dx = F z with z ~ N(0, I6) (SampleStream::Normal, fixed across standard
 /// libraries).
 Vector6d DrawSample(const Matrix6d& F, std::uint64_t seed, std::uint64_t i);
+
+/// z_i ~ N(0, I6) of sample i of seed: DrawSample(F, seed, i) = F * StandardDraw(seed, i).
+Vector6d StandardDraw(std::uint64_t seed, std::uint64_t i);
+
+/// How many (seed, samples) tables StandardDraws keeps before it forgets them all.
+inline constexpr std::size_t kStandardDrawsMemoSize = 16;
+
+/// StandardDraw(seed, i) for i = 0 .. samples - 1, computed once per (seed, samples) in the process
+/// and shared (thread-safe) by every case, law, W and sweep point of a run: they all draw the same
+/// z_i and differ only in F. Seeding a stream (std::seed_seq and the mt19937_64 state, ~5 us) cost
+/// more than the landing evaluation it fed (issue 15, docs/performance.md).
+std::shared_ptr<const std::vector<Vector6d>> StandardDraws(std::uint64_t seed, int samples);
 
 /// App. D: `samples` draws x = x_ref(t_final) + dx, dx ~ N(0, W), landing deviations of each from
 /// the reference's (computed the same way from x_ref(t_final) = scenario.table->State(t_final)),

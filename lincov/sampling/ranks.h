@@ -14,6 +14,7 @@
 // Thread use: MPI calls are made by one thread at a time (the CLI's computing thread, not always
 // the thread that called Init), so Init asks for MPI_THREAD_SERIALIZED.
 #include <cstdint>
+#include <cstdlib>
 #include <cstring>
 #include <stdexcept>
 #include <string>
@@ -22,7 +23,21 @@
 
 namespace lincov::ranks {
 
-/// MPI_Init_thread under LINCOV_WITH_MPI (no-op otherwise). Call once, first thing in main.
+/// The environment variables one of which an MPI launcher sets in every process it starts:
+/// Open MPI's mpirun (OMPI_COMM_WORLD_SIZE), a PMIx launcher such as Open MPI 5 or Slurm's
+/// srun --mpi=pmix (PMIX_RANK), MPICH's Hydra and Slurm's PMI-2 (PMI_RANK, PMI_SIZE).
+inline constexpr const char* kLauncherVariables[] = {"OMPI_COMM_WORLD_SIZE", "PMIX_RANK",
+                                                     "PMI_RANK", "PMI_SIZE"};
+/// Whether one of kLauncherVariables is set, i.e. this process was started by mpirun/srun.
+inline bool LaunchedByMpiLauncher() {
+  for (const char* name : kLauncherVariables) {
+    if (std::getenv(name) != nullptr) return true;
+  }
+  return false;
+}
+
+/// MPI_Init_thread under LINCOV_WITH_MPI when LaunchedByMpiLauncher() (no-op otherwise: a plain
+/// `lincov ...` is one rank and starts no MPI runtime). Call once, first thing in main.
 void Init(int* argc, char*** argv);
 /// MPI_Finalize if Init initialised MPI (no-op otherwise).
 void Finalize();

@@ -30,6 +30,10 @@ void Check(int rc, const char* what) {
 
 void Init(int* argc, char*** argv) {
   if (Active()) return;
+  // A plain `lincov ...` is one rank: an Open MPI singleton MPI_Init would start an `orted`
+  // daemon and wait for it (measured 0.3-0.9 s wall per command, docs/performance.md), for
+  // nothing. Size() is 1 without MPI, so the run is the same.
+  if (!LaunchedByMpiLauncher()) return;
   int provided = 0;
   // SERIALIZED, not FUNNELED: the CLI makes its MPI calls from its computing thread (one at a
   // time), not from the thread that called Init.

@@ -3,7 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
+#include <optional>
 #include <vector>
 
 #include "models/arrival_map.h"
@@ -12,6 +14,7 @@
 #include "models/gravity.h"
 #include "models/kepler.h"
 #include "models/time_scales.h"
+#include "tests/test_random.h"
 #include "tests/test_util.h"
 #include "transition/propagator.h"
 
@@ -180,6 +183,77 @@ TEST(EvaluateLanding, KeplerToEntryMatchesTheIntegratedTwoBodyFlow) {
   const LandingConditions li = EvaluateLanding(t0 + tau, integrated, f.earth, f.site);
   EXPECT_NEAR(lk.entry_range_angle, li.entry_range_angle, kRelative);
   EXPECT_NEAR(lk.crossrange_km, li.crossrange_km, 1e-5);
+}
+
+// The analytic App. D step (TimeToRadius + PropagateKepler: the time at which the conic reaches
+// r = 6500 km, and the state there) against the integrator (RKF78 under Earth-only point-mass
+// gravity, tolerance 1e-13, with its event finder on |r| - 6500 km: an independent route to the
+// same crossing) over 120 sampled inbound states: eccentricity from 0.9 through the parabola
+// (|e - 1| down to 1e-9 and e = 1 itself, where the universal variables have no singularity) to
+// 1.1, vacuum perigee 6380-6490 km, start radius 8000-60000 km (0.3-13 h before entry), random
+// plane orientation. Bounds: time of the crossing 1e-6 s (Brent's tolerance in FindEvent is
+// 1e-9 s; the integrated flow is good to ~1e-9 relative, the previous test: at ~3 km/s radial
+// speed 1e-9 * 6500 km is 2e-3 s, so a wrong conic or a wrong root is seconds to hours off); entry
+// state 1e-8 relative (3x the ~3e-9 measured there over 8.6 h); the landing conditions from
+// either entry state (phi, crossrange, flight time) 1e-6 relative, the bound for App. D.
+TEST(EvaluateLanding, AnalyticEntryMatchesTheIntegratorOverSampledStatesInclNearParabolic) {
+  const Fixture f;
+  testing::SeedTestRandom(15);
+  transition::PropagatorOptions opt;
+  opt.rel_tol = 1e-13;
+  opt.abs_tol = 1e-13;
+  const transition::Propagator prop(PointMassGravity::EarthOnly(), opt);
+  const double eccentricities[] = {0.9,        0.97,   0.99, 0.999, 1.0 - 1e-6, 1.0 - 1e-9,
+                                   1.0,        1.0 + 1e-9, 1.0 + 1e-6, 1.001, 1.01, 1.1};
+  constexpr int kPerEccentricity = 10;
+  int near_parabolic = 0;
+  for (const double e : eccentricities) {
+    for (int n = 0; n < kPerEccentricity; ++n) {
+      const double rp = 6380.0 + 55.0 * (1.0 + testing::TestUniform());
+      const double p = rp * (1.0 + e);
+      const double r0_max = e < 1.0 ? std::min(60000.0, 0.95 * p / (1.0 - e)) : 60000.0;
+      const double r0 = 8000.0 + 0.5 * (1.0 + testing::TestUniform()) * (r0_max - 8000.0);
+      // Inbound: true anomaly negative, cos nu = (p / r0 - 1) / e.
+      const double nu = -std::acos(std::clamp((p / r0 - 1.0) / e, -1.0, 1.0));
+      const double vp = std::sqrt(c::kGmEarth / p);
+      Vector6d perifocal;
+      perifocal << r0 * std::cos(nu), r0 * std::sin(nu), 0.0, -vp * std::sin(nu),
+          vp * (e + std::cos(nu)), 0.0;
+      const Eigen::Quaterniond q(testing::TestUniform(), testing::TestUniform(),
+                                 testing::TestUniform(), testing::TestUniform());
+      const Matrix3d rot = q.normalized().toRotationMatrix();
+      Vector6d x0;
+      x0 << rot * perifocal.head<3>(), rot * perifocal.tail<3>();
+      near_parabolic += std::abs(OsculatingConic::FromState(x0, c::kGmEarth).e - 1.0) < 1e-5;
+      SCOPED_TRACE(::testing::Message() << "e = " << e << ", rp = " << rp << " km, r0 = " << r0
+                                        << " km");
+
+      const std::optional<double> tau = TimeToRadius(x0, c::kEntryRadius, c::kGmEarth);
+      ASSERT_TRUE(tau.has_value());
+      const Vector6d kepler = PropagateKepler(x0, *tau, c::kGmEarth);
+      const auto t_event = prop.FindEvent(0.0, x0, 2.0 * *tau + 3600.0, [](double, const Vector6d& x) {
+        return x.head<3>().norm() - c::kEntryRadius;
+      });
+      ASSERT_TRUE(t_event.has_value());
+      EXPECT_NEAR(*t_event, *tau, 1e-6);
+      const Vector6d integrated = prop.Propagate(0.0, x0, *tau);
+      constexpr double kStateRelative = 1e-8;
+      EXPECT_LT((kepler.head<3>() - integrated.head<3>()).norm(),
+                kStateRelative * integrated.head<3>().norm());
+      EXPECT_LT((kepler.tail<3>() - integrated.tail<3>()).norm(),
+                kStateRelative * integrated.tail<3>().norm());
+      const double t_entry = f.t_landing - 3600.0;
+      const LandingConditions lk = EvaluateLanding(t_entry, kepler, f.earth, f.site);
+      const LandingConditions li = EvaluateLanding(t_entry, integrated, f.earth, f.site);
+      constexpr double kLandingRelative = 1e-6;
+      EXPECT_NEAR(lk.entry_range_angle, li.entry_range_angle,
+                  kLandingRelative * std::abs(li.entry_range_angle));
+      EXPECT_NEAR(lk.crossrange_km, li.crossrange_km,
+                  kLandingRelative * std::max(std::abs(li.crossrange_km), c::kRadiusEarth * 1e-3));
+      EXPECT_NEAR(lk.flight_time, li.flight_time, kLandingRelative * li.flight_time);
+    }
+  }
+  EXPECT_GE(near_parabolic, 5 * kPerEccentricity);  // the five eccentricities within 1e-5 of 1
 }
 
 // Oracle: the definition on a sphere with pole z at the point x: an equatorial prograde plane

@@ -5,7 +5,9 @@
 //   (c) RunLunarReturn: 8 cases x 2 laws with the entry phase (App. D, 1000 samples per law)
 //   (d) one validation sample (both laws) and RunValidation of 1000 samples (case 1b)
 // and the growth of (a), (b) and (d) with the number of observations (40, 400, 4000);
-//   (e) the circumlunar linear analysis, one Monte Carlo sample, 1000 samples (1 and 2 threads).
+//   (e) the circumlunar linear analysis, one Monte Carlo sample, 1000 samples (1 and 2 threads);
+//   (f) one App. D landing evaluation (analytic two-body step and landing model) and the seeding
+//       of one sample's random stream.
 //
 // Run (Release):
 //   build/bench/lincov_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
@@ -20,6 +22,7 @@
 #include "lincov/engine/engine.h"
 #include "lincov/engine/guidance_law.h"
 #include "lincov/lunar_return/config_loader.h"
+#include "lincov/lunar_return/entry_phase.h"
 #include "lincov/lunar_return/lunar_return.h"
 #include "lincov/lunar_return/lunar_return_run.h"
 #include "lincov/lunar_return/validation.h"
@@ -128,6 +131,31 @@ void BM_Validation1000(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_Validation1000)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// (f) One App. D landing evaluation (issue 15): the analytic two-body step to r = 6500 km
+// (models::TimeToRadius + PropagateKepler) and the landing model, from a dispersed state just
+// after the final correction of case 1b (x_ref + F z, the entry Monte Carlo's sample), and the
+// cost of seeding one sample's stream, which StandardDraws now pays once per (seed, samples).
+void BM_LandingFromState(benchmark::State& state) {
+  const LunarReturnScenario& sc = Scenario(0);
+  double t = 0.0;  // the final correction
+  for (const Event& e : sc.events) t = e.kind == EventKind::kCorrection ? e.t : t;
+  const Vector6d x_ref = sc.table->State(t);
+  Matrix6d f = Matrix6d::Zero();
+  f.diagonal() << 10.0, 10.0, 10.0, 1e-3, 1e-3, 1e-3;  // km, km/s: the size of W_3's dispersion
+  std::uint64_t i = 0;
+  for (auto _ : state) {
+    const Vector6d x = x_ref + f * StandardDraw(1965, i++ % 1000);
+    benchmark::DoNotOptimize(LandingFromState(t, x, *sc.dynamics.earth, sc.spec.site));
+  }
+}
+BENCHMARK(BM_LandingFromState)->Unit(benchmark::kMicrosecond);
+
+void BM_StandardDraw(benchmark::State& state) {
+  std::uint64_t i = 0;
+  for (auto _ : state) benchmark::DoNotOptimize(StandardDraw(1965, i++));
+}
+BENCHMARK(BM_StandardDraw)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 }  // namespace lincov

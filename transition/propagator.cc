@@ -22,19 +22,28 @@ using Stepper = odeint::runge_kutta_fehlberg78<State>;
 
 // Drives a controlled RKF78 stepper from t0 to t1 exactly (forward or backward), calling
 // on_step(t, x) after each accepted step. Returns the number of steps.
+// step_hint (may be null): in, |first trial step| (0: opt.initial_step_s); out, |the step the
+// controller proposes next| (before it was cut to land on t1).
 template <typename State, typename System, typename OnStep>
 long Integrate(const PropagatorOptions& opt, System&& system, State& x, double t0, double t1,
-               OnStep&& on_step) {
+               OnStep&& on_step, double* step_hint = nullptr) {
   if (t1 == t0) return 0;
   auto stepper = odeint::make_controlled(opt.abs_tol, opt.rel_tol, Stepper<State>());
   const double direction = t1 > t0 ? 1.0 : -1.0;
   double t = t0;
-  double dt = direction * std::min(opt.initial_step_s, std::abs(t1 - t0));
+  const double first = step_hint != nullptr && *step_hint > 0.0 ? *step_hint : opt.initial_step_s;
+  double dt = direction * std::min(first, std::abs(t1 - t0));
   long steps = 0;
   while (direction * (t1 - t) > 0.0) {
-    if (direction * (t + dt - t1) > 0.0) dt = t1 - t;
+    const double dt_wanted = dt;
+    const bool cut = direction * (t + dt - t1) > 0.0;
+    if (cut) dt = t1 - t;
     const double dt_before = dt;
     const auto result = stepper.try_step(system, x, t, dt);
+    if (step_hint != nullptr) {
+      // A step cut short to land on t1 says nothing about the step the dynamics allow.
+      *step_hint = std::abs(cut && result == odeint::success ? dt_wanted : dt);
+    }
     if (result == odeint::success) {
       ++steps;
       on_step(t, x);
@@ -62,7 +71,7 @@ long Integrate(const PropagatorOptions& opt, System&& system, State& x, double t
 Propagator::Propagator(models::PointMassGravity gravity, PropagatorOptions options)
     : gravity_(std::move(gravity)), options_(options) {}
 
-Vector6d Propagator::Propagate(double t0, const Vector6d& x0, double t1) const {
+Vector6d Propagator::Propagate(double t0, const Vector6d& x0, double t1, double* step) const {
   State6 x;
   Eigen::Map<Vector6d>(x.data()) = x0;
   auto system = [this](const State6& s, State6& ds, double t) {
@@ -73,11 +82,13 @@ Vector6d Propagator::Propagate(double t0, const Vector6d& x0, double t1) const {
       ds[3 + i] = a(i);
     }
   };
-  Integrate(options_, system, x, t0, t1, [](double, const State6&) {});
+  Integrate(
+      options_, system, x, t0, t1, [](double, const State6&) {}, step);
   return Eigen::Map<Vector6d>(x.data());
 }
 
-StateAndStm Propagator::PropagateWithStm(double t0, const Vector6d& x0, double t1) const {
+StateAndStm Propagator::PropagateWithStm(double t0, const Vector6d& x0, double t1,
+                                         double* step) const {
   State42 x{};
   Eigen::Map<Vector6d>(x.data()) = x0;
   Eigen::Map<Matrix6d>(x.data() + 6) = Matrix6d::Identity();
@@ -96,7 +107,8 @@ StateAndStm Propagator::PropagateWithStm(double t0, const Vector6d& x0, double t
     dphi.topRows<3>() = phi.bottomRows<3>();
     dphi.bottomRows<3>().noalias() = grad * phi.topRows<3>();
   };
-  Integrate(options_, system, x, t0, t1, [](double, const State42&) {});
+  Integrate(
+      options_, system, x, t0, t1, [](double, const State42&) {}, step);
   return {Eigen::Map<Vector6d>(x.data()), Eigen::Map<Matrix6d>(x.data() + 6)};
 }
 

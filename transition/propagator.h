@@ -29,10 +29,15 @@ class Propagator {
   Propagator(models::PointMassGravity gravity, PropagatorOptions options);
 
   /// State at t1 from (t0, x0). Throws std::runtime_error on a non-finite state or step limit.
-  Vector6d Propagate(double t0, const Vector6d& x0, double t1) const;
+  /// step (may be null): in, the first trial step, s (0 or null: options().initial_step_s); out,
+  /// the step the controller would take next. A flight cut into many short legs (a sighting
+  /// every ~30 min) passes the same variable from leg to leg instead of growing from 60 s again
+  /// at each restart; the error control is the same, so is the accuracy (not the bits).
+  Vector6d Propagate(double t0, const Vector6d& x0, double t1, double* step = nullptr) const;
 
-  /// State and Phi(t1, t0) from (t0, x0) with Phi(t0, t0) = I.
-  StateAndStm PropagateWithStm(double t0, const Vector6d& x0, double t1) const;
+  /// State and Phi(t1, t0) from (t0, x0) with Phi(t0, t0) = I. step: as Propagate.
+  StateAndStm PropagateWithStm(double t0, const Vector6d& x0, double t1,
+                               double* step = nullptr) const;
 
   /// Integrates from (t0, x0) towards t_max and returns the first time where g(t, x) changes sign
   /// (found on the step points, refined by Brent's method on short propagations to 1e-9 s), or

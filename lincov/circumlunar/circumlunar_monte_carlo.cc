@@ -127,9 +127,13 @@ CircumlunarSample FlyCircumlunarSample(const CircumlunarScenario& s, const std::
   double t = s.reference.tli_time;
   try {
     const std::vector<FlightEvent> events = CircumlunarEvents(s, plan);
+    // Step sizes carried from leg to leg (Propagator::Propagate): the legs between sightings are
+    // shorter than the steps the integrator takes there, so restarting each from 60 s cost
+    // more steps than the flight itself (issue 15). A correction changes v, not the step scale.
+    double step_x = 0.0, step_xh = 0.0;
     for (const FlightEvent& e : events) {
-      x = prop.Propagate(t, x, e.t);
-      const transition::StateAndStm est = prop.PropagateWithStm(t, xh, e.t);
+      x = prop.Propagate(t, x, e.t, &step_x);
+      const transition::StateAndStm est = prop.PropagateWithStm(t, xh, e.t, &step_xh);
       xh = est.x;
       P = Symmetrize(est.phi * P * est.phi.transpose());
       t = e.t;

@@ -169,8 +169,7 @@ Vector6d DrawSample(const Matrix6d& F, std::uint64_t seed, std::uint64_t i) {
 
 std::shared_ptr<const std::vector<Vector6d>> StandardDraws(std::uint64_t seed, int samples) {
   static std::mutex mutex;
-  static std::map<std::pair<std::uint64_t, int>, std::shared_ptr<const std::vector<Vector6d>>>
-      memo;
+  static std::map<std::pair<std::uint64_t, int>, std::shared_ptr<const std::vector<Vector6d>>> memo;
   const std::lock_guard<std::mutex> lock(mutex);
   auto& slot = memo[{seed, samples}];
   if (slot == nullptr) {

@@ -40,7 +40,8 @@ transition::LunarReturnSpec MakeLunarReturnSpec(const ScenarioConfig& config) {
   return spec;
 }
 
-LunarReturnScenario BuildLunarReturn(const ScenarioConfig& config) {
+LunarReturnScenario BuildLunarReturn(const ScenarioConfig& config,
+                                     const transition::LunarReturnReference* targeted) {
   LunarReturnScenario s;
   s.config = config;
   s.spec = MakeLunarReturnSpec(config);
@@ -51,7 +52,7 @@ LunarReturnScenario BuildLunarReturn(const ScenarioConfig& config) {
   const bool moon = std::find(bodies.begin(), bodies.end(), "moon") != bodies.end();
   const bool sun = std::find(bodies.begin(), bodies.end(), "sun") != bodies.end();
   s.dynamics = transition::MakeLunarReturnDynamics(s.spec, options, moon, sun);
-  s.reference = transition::TargetLunarReturn(s.spec, s.dynamics);
+  s.reference = targeted != nullptr ? *targeted : transition::TargetLunarReturn(s.spec, s.dynamics);
 
   s.events = BuildSchedule(config.schedule, s.reference.tei_time);
   for (const Event& e : s.events) {

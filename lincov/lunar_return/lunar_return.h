@@ -43,7 +43,11 @@ struct LunarReturnScenario {
 
 /// Builds the scenario. Throws std::runtime_error (numerical: reference targeting failed) or
 /// std::invalid_argument (a correction at or after reference perigee, schedule errors).
-LunarReturnScenario BuildLunarReturn(const ScenarioConfig& config);
+/// targeted (may be null): the reference TargetLunarReturn gave for a config with the same
+/// reference and dynamics sections (the only ones it reads), e.g. another point of a sweep over
+/// schedule or error keys; it is used as is instead of targeting again (~25 ms, the same bits).
+LunarReturnScenario BuildLunarReturn(const ScenarioConfig& config,
+                                     const transition::LunarReturnReference* targeted = nullptr);
 
 /// The spec of the reference from the config (unit conversion only).
 transition::LunarReturnSpec MakeLunarReturnSpec(const ScenarioConfig& config);

@@ -84,11 +84,13 @@ SweepCaseSummary Summarize(const CaseResult& cr) {
 }
 
 /// One grid point's run: its cases' summaries, or its numerical failure in `error`.
+/// targeted: as BuildLunarReturn (null: the point targets its own reference).
 /// @throws std::invalid_argument if BuildLunarReturn rejects the point's schedule.
-SweepPointResult RunPoint(const ScenarioConfig& config) {
+SweepPointResult RunPoint(const ScenarioConfig& config,
+                          const transition::LunarReturnReference* targeted) {
   SweepPointResult slot;
   try {
-    const LunarReturnScenario sc = BuildLunarReturn(config);
+    const LunarReturnScenario sc = BuildLunarReturn(config, targeted);
     const LunarReturnResults res = RunLunarReturn(sc, 1);
     for (const CaseResult& cr : res.cases) slot.cases.push_back(Summarize(cr));
   } catch (const std::invalid_argument&) {
@@ -98,6 +100,29 @@ SweepPointResult RunPoint(const ScenarioConfig& config) {
   }
   return slot;
 }
+
+/// The top-level config sections that BuildLunarReturn reads after the reference is targeted,
+/// never for it (targeting reads `reference` and `dynamics` only). An allow-list: a section not
+/// named here (a new one included) is taken to change the reference.
+constexpr const char* kSectionsAfterTargeting[] = {"schedule", "errors", "injection",
+                                                   "guidance", "cases",  "entry"};
+
+/// The top-level section of a config path such as "schedule.corrections[2].time_h".
+std::string TopSection(const std::string& key) { return key.substr(0, key.find_first_of(".[")); }
+
+}  // namespace
+
+bool SweepSharesReference(const std::vector<VarySpec>& vary) {
+  for (const VarySpec& v : vary) {
+    const std::string top = TopSection(v.key);
+    bool after = false;
+    for (const char* section : kSectionsAfterTargeting) after = after || top == section;
+    if (!after) return false;
+  }
+  return true;
+}
+
+namespace {
 
 /// A point's result as the bytes DistributedFor gathers (the point itself is known everywhere).
 std::string EncodePoint(const SweepPointResult& p) {
@@ -281,12 +306,23 @@ SweepResults RunSweep(const std::string& config_path,
   // Points over ranks and threads (DistributedFor: contiguous blocks per rank, static stride
   // per thread), each point's summaries as bytes; a cancelled sweep skips the rest. A point's
   // bad input (std::invalid_argument from BuildLunarReturn) is rethrown, the lowest point first.
+  // Only keys read after targeting vary: every point has the same reference, targeted once here
+  // (point 1's; if point 1 cannot be built, each point builds its own and reports its own error).
+  std::optional<transition::LunarReturnReference> shared;
+  if (SweepSharesReference(vary) && configs.size() > 1) {
+    try {
+      shared = BuildLunarReturn(configs.front()).reference;
+    } catch (const std::exception&) {
+      shared.reset();
+    }
+  }
+  const transition::LunarReturnReference* targeted = shared ? &*shared : nullptr;
   auto cancelled = [&] { return options.cancel != nullptr && options.cancel->load(); };
   const DistributedResults gathered =
       DistributedFor(static_cast<int>(grid.size()), std::max(options.threads, 1), "sweep point",
                      true, options.cancel, [&](int i) -> std::string {
                        if (cancelled()) return "";
-                       return EncodePoint(RunPoint(configs[static_cast<std::size_t>(i)]));
+                       return EncodePoint(RunPoint(configs[static_cast<std::size_t>(i)], targeted));
                      });
   if (gathered.cancelled) throw Interrupted();
   out.points.resize(grid.size());

@@ -86,6 +86,12 @@ struct SweepResults {
   int failed_points() const;
 };
 
+/// Whether every varied key lies in a section read only after the reference is targeted
+/// (schedule, errors, injection, guidance, cases, entry): then RunSweep targets the reference once
+/// and every point uses it (the same bits as targeting per point; a sweep of schedule keys runs
+/// ~1.3x faster, docs/performance.md).
+bool SweepSharesReference(const std::vector<VarySpec>& vary);
+
 /// Validates every grid point (LoadScenarioConfig with base_overrides then the point's
 /// overrides, and that the case exists), then runs them (BuildLunarReturn, RunLunarReturn).
 /// A point whose run fails numerically keeps its error message; the others are unaffected.

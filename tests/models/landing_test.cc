@@ -203,8 +203,8 @@ TEST(EvaluateLanding, AnalyticEntryMatchesTheIntegratorOverSampledStatesInclNear
   opt.rel_tol = 1e-13;
   opt.abs_tol = 1e-13;
   const transition::Propagator prop(PointMassGravity::EarthOnly(), opt);
-  const double eccentricities[] = {0.9,        0.97,   0.99, 0.999, 1.0 - 1e-6, 1.0 - 1e-9,
-                                   1.0,        1.0 + 1e-9, 1.0 + 1e-6, 1.001, 1.01, 1.1};
+  const double eccentricities[] = {0.9, 0.97,       0.99,       0.999, 1.0 - 1e-6, 1.0 - 1e-9,
+                                   1.0, 1.0 + 1e-9, 1.0 + 1e-6, 1.001, 1.01,       1.1};
   constexpr int kPerEccentricity = 10;
   int near_parabolic = 0;
   for (const double e : eccentricities) {
@@ -225,15 +225,15 @@ TEST(EvaluateLanding, AnalyticEntryMatchesTheIntegratorOverSampledStatesInclNear
       Vector6d x0;
       x0 << rot * perifocal.head<3>(), rot * perifocal.tail<3>();
       near_parabolic += std::abs(OsculatingConic::FromState(x0, c::kGmEarth).e - 1.0) < 1e-5;
-      SCOPED_TRACE(::testing::Message() << "e = " << e << ", rp = " << rp << " km, r0 = " << r0
-                                        << " km");
+      SCOPED_TRACE(::testing::Message()
+                   << "e = " << e << ", rp = " << rp << " km, r0 = " << r0 << " km");
 
       const std::optional<double> tau = TimeToRadius(x0, c::kEntryRadius, c::kGmEarth);
       ASSERT_TRUE(tau.has_value());
       const Vector6d kepler = PropagateKepler(x0, *tau, c::kGmEarth);
-      const auto t_event = prop.FindEvent(0.0, x0, 2.0 * *tau + 3600.0, [](double, const Vector6d& x) {
-        return x.head<3>().norm() - c::kEntryRadius;
-      });
+      const auto t_event = prop.FindEvent(
+          0.0, x0, 2.0 * *tau + 3600.0,
+          [](double, const Vector6d& x) { return x.head<3>().norm() - c::kEntryRadius; });
       ASSERT_TRUE(t_event.has_value());
       EXPECT_NEAR(*t_event, *tau, 1e-6);
       const Vector6d integrated = prop.Propagate(0.0, x0, *tau);

@@ -94,6 +94,23 @@ TEST(DrawSample, IsAFunctionOfSeedAndIndexAndHasCovarianceW) {
   }
 }
 
+// The shared table of standard draws is DrawSample's z bit for bit (so the Monte Carlo that
+// reads it is unchanged), the same object for the same (seed, samples), another for another seed.
+TEST(StandardDraws, AreDrawSamplesZAndSharedPerSeedAndCount) {
+  const auto z = StandardDraws(1965, 300);
+  ASSERT_EQ(z->size(), 300u);
+  Matrix6d f = Matrix6d::Identity();
+  f(0, 1) = 0.3;
+  f(5, 2) = -2.0;
+  for (int i : {0, 1, 17, 299}) {
+    EXPECT_EQ(f * (*z)[static_cast<std::size_t>(i)], DrawSample(f, 1965, i)) << i;
+    EXPECT_EQ((*z)[static_cast<std::size_t>(i)], StandardDraw(1965, i)) << i;
+  }
+  EXPECT_EQ(StandardDraws(1965, 300).get(), z.get());
+  EXPECT_NE((*StandardDraws(1966, 300))[0], (*z)[0]);
+  EXPECT_EQ((*StandardDraws(1965, 10))[9], (*z)[9]);  // a prefix of the same streams
+}
+
 // MeanSquareInterval and its coverage: tests/lincov/sampling/statistics_test.cc.
 
 TEST(MakeEntryTables, TotalsAreDeviationsForFtaAndRootSumSquaresForFls) {

@@ -101,6 +101,47 @@ TEST(RunSweep, PointEqualsADirectRunAndThreadsDoNotMatter) {
   EXPECT_EQ(figs[0].series[0].x, (std::vector<double>{0.05, 0.1}));
 }
 
+// Which sweeps target the reference once: only keys of the sections read after targeting. A
+// one-line bug that lets a reference or dynamics key through (or matches on a prefix such as
+// "reference_x") fails here; one that shares wrongly fails the next test.
+TEST(SweepSharesReference, OnlyKeysReadAfterTargeting) {
+  EXPECT_TRUE(SweepSharesReference({ParseVary("schedule.corrections[2].time_h=41:49:2")}));
+  EXPECT_TRUE(SweepSharesReference(
+      {ParseVary("errors.cutoff_sigma_mps=0.05,0.1"), ParseVary("entry.samples=50,100")}));
+  EXPECT_FALSE(SweepSharesReference({ParseVary("reference.tei_to_entry_h=57,58")}));
+  EXPECT_FALSE(SweepSharesReference({ParseVary("dynamics.rel_tol=1e-12,1e-11")}));
+  EXPECT_FALSE(SweepSharesReference(
+      {ParseVary("errors.cutoff_sigma_mps=0.05,0.1"), ParseVary("dynamics.abs_tol=1e-12")}));
+  EXPECT_FALSE(SweepSharesReference({ParseVary("schedules.x=1,2")}));  // not a known section
+}
+
+// A schedule-key sweep (the README example's key) targets once and shares the reference: every
+// point, including the first, has bit for bit the numbers of a direct, unshared run with the same
+// overrides (LoadScenarioConfig, BuildLunarReturn with its own targeting, RunLunarReturn).
+TEST(RunSweep, SharedReferenceGivesTheDirectRunsBitForBit) {
+  const std::vector<VarySpec> vary = {ParseVary("schedule.corrections[2].time_h=45:47:2")};
+  ASSERT_TRUE(SweepSharesReference(vary));
+  SweepOptions opt;
+  opt.threads = 2;
+  const SweepResults a = RunSweep(kConfig, kFast, vary, opt);
+  ASSERT_EQ(a.points.size(), 2u);
+  for (std::size_t p = 0; p < a.points.size(); ++p) {
+    std::vector<std::string> ov = kFast;
+    ov.push_back(a.points[p].point.overrides.front());
+    const LunarReturnResults direct =
+        RunLunarReturn(BuildLunarReturn(LoadScenarioConfig(kConfig, ov)), 1);
+    ASSERT_EQ(a.points[p].cases.size(), direct.cases.size());
+    for (std::size_t i = 0; i < direct.cases.size(); ++i) {
+      const SweepCaseSummary& s = a.points[p].cases[i];
+      const CaseResult& d = direct.cases[i];
+      EXPECT_EQ(s.fta_total_rms_mps, d.fta.total_rms_mps) << p << " " << d.config.id;
+      EXPECT_EQ(s.fls_total_rms_mps, d.fls.total_rms_mps) << p << " " << d.config.id;
+      EXPECT_EQ(s.fta_final_rms_mps, d.fta.corrections_rms_mps.back()) << p;
+      EXPECT_EQ(s.fls_perigee_altitude_rms_km, d.fls.entry.perigee_altitude_rms_km) << p;
+    }
+  }
+}
+
 TEST(RunSweep, InvalidPointsAreRefusedNamingTheKey) {
   SweepOptions opt;
   for (const char* bad : {"errors.no_such_key=1,2", "errors.cutoff_sigma_mps=0.1,abc",

@@ -130,6 +130,37 @@ TEST(StmTable, SymplecticInverseEqualsInverse) {
 }
 
 // Oracle: two-body perigee time from the Kepler module.
+// The step carried from leg to leg (the circumlunar Monte Carlo's 133 legs): 120 legs of 20 min,
+// state and STM, each starting from the step the last one proposed, land on every leg end and
+// agree with Kepler (independent oracle) as one propagation does: rel_tol 1e-12 gives ~1e-10
+// relative over 40 h (the test above), bound 1e-8. A hint not cut to the leg (overshooting t1)
+// or a hint in the wrong direction fails: the legs would end elsewhere, or the run throws.
+TEST(Propagator, StepCarriedFromLegToLegKeepsTheAccuracy) {
+  const Propagator prop(models::PointMassGravity::EarthOnly(), PropagatorOptions{});
+  const Vector6d x0 = ReturnLikeState();
+  constexpr double kLegS = 1200.0;
+  constexpr int kLegs = 120;
+  for (const double direction : {1.0, -1.0}) {
+    Vector6d x = x0, xs = x0;
+    Matrix6d phi = Matrix6d::Identity();
+    double step = 0.0, step_stm = 0.0, t = 0.0;
+    for (int k = 0; k < kLegs; ++k) {
+      x = prop.Propagate(t, x, t + direction * kLegS, &step);
+      const StateAndStm leg = prop.PropagateWithStm(t, xs, t + direction * kLegS, &step_stm);
+      xs = leg.x;
+      phi = leg.phi * phi;
+      t += direction * kLegS;
+      EXPECT_GT(step, 0.0);
+    }
+    const Vector6d kepler = models::PropagateKepler(x0, t, c::kGmEarth);
+    EXPECT_TRUE(CompareMatrices(x, kepler, 1e-8, Tolerance::kRelative)) << direction;
+    EXPECT_TRUE(CompareMatrices(xs, kepler, 1e-8, Tolerance::kRelative)) << direction;
+    EXPECT_TRUE(
+        CompareMatrices(phi, models::KeplerStm(x0, t, c::kGmEarth), 1e-8, Tolerance::kRelative))
+        << direction;
+  }
+}
+
 TEST(Propagator, FindEventLocatesPerigee) {
   const Propagator prop(models::PointMassGravity::EarthOnly(), PropagatorOptions{});
   const Vector6d x0 = ReturnLikeState();

@@ -118,7 +118,8 @@ std::string UnreachableConfigText(const ScenarioConfig& config,
       what, e.what(), change, r.epoch_search_window_days);
 }
 
-LunarReturnScenario BuildLunarReturn(const ScenarioConfig& config) {
+LunarReturnScenario BuildLunarReturn(const ScenarioConfig& config,
+                                     const transition::LunarReturnReference* targeted) {
   LunarReturnScenario s;
   s.config = config;
   s.spec = MakeLunarReturnSpec(config);
@@ -130,7 +131,8 @@ LunarReturnScenario BuildLunarReturn(const ScenarioConfig& config) {
   const bool sun = std::find(bodies.begin(), bodies.end(), "sun") != bodies.end();
   s.dynamics = transition::MakeLunarReturnDynamics(s.spec, options, moon, sun);
   try {
-    s.reference = transition::TargetLunarReturn(s.spec, s.dynamics);
+    s.reference =
+        targeted != nullptr ? *targeted : transition::TargetLunarReturn(s.spec, s.dynamics);
   } catch (const transition::UnreachableGeometry& e) {
     throw transition::UnreachableGeometry(UnreachableConfigText(config, e),
                                           e.reachable_latitude_deg(), e.angle_min_rad(),

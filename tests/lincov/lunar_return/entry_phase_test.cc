@@ -562,7 +562,9 @@ TEST_F(EntryPhaseTest, RunReportsTablesForEveryCase) {
     EXPECT_EQ(c4.entry_samples, sc().config.entry.samples) << cr.config.id;
     EXPECT_LT(c4.entry_samples_failed, c4.entry_samples / 4) << cr.config.id;
     EXPECT_EQ(c4.entry_samples_failed > 0, !c4.entry_first_failure.empty()) << cr.config.id;
-    if (cr.config.id[0] != '3') EXPECT_EQ(c4.entry_samples_failed, 0) << cr.config.id;
+    if (cr.config.id[0] != '3') {
+      EXPECT_EQ(c4.entry_samples_failed, 0) << cr.config.id;
+    }
     EXPECT_FALSE(cr.fta.entry_c4.has_value());
     EXPECT_EQ(cr.fta.entry.entry_range_total_rms_km, cr.fta.entry.entry_range_deviation_rms_km);
     // (C4) W already holds the accepted part: its deviations are the totals.

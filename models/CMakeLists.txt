@@ -1,6 +1,7 @@
 # Physics: gravity, ephemerides, time, observation models, error models, guidance, landing.
 add_library(lincov_models STATIC
   time_scales.cc
+  reference_frames.cc
   kepler.cc
   ephemeris.cc
   gravity.cc

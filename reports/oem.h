@@ -72,6 +72,7 @@
 #include <Eigen/Core>
 
 #include <array>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -84,6 +85,7 @@ struct OemEpochState {
   double x, y, z;     ///< position, km, in the segment's REF_FRAME about CENTER_NAME
   double vx, vy, vz;  ///< velocity, km/s
   std::optional<std::array<double, 3>> acceleration{};  ///< km/s², written only if present
+  int line{0};  ///< 1-based line of the data line in a parsed message (0 when made in memory)
 };
 
 /// One 6x6 covariance matrix of [x y z vx vy vz] in the OEM covariance section.
@@ -117,6 +119,9 @@ struct OemSegment {
   std::string interpolation{};                ///< INTERPOLATION, e.g. "HERMITE", "LAGRANGE"
   std::optional<int> interpolation_degree{};  ///< INTERPOLATION_DEGREE; required with it
   std::vector<std::string> data_comments{};   ///< COMMENT lines before the first data line
+  /// Parsed messages only: the 1-based line of each metadata keyword ("REF_FRAME" -> 9) and of
+  /// "META_START" and "META_STOP", so that a reader of the values can point at the line.
+  std::map<std::string, int> keyword_lines{};
 };
 
 /// A whole message: header and segments.

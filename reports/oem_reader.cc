@@ -96,8 +96,19 @@ std::vector<SourceLine> SplitLines(const std::string& text) {
   return lines;
 }
 
-[[noreturn]] void Fail(int line, const std::string& message) {
-  throw std::runtime_error(fmt::format("OEM line {}: {}", line, message));
+// Every error: line, the keyword (or the construct, e.g. "ephemeris data line"), what the line
+// should have held and what it holds.
+[[noreturn]] void Fail(int line, std::string_view keyword, const std::string& expected,
+                       const std::string& found) {
+  throw OemSyntaxError(line, std::string(keyword),
+                       fmt::format("expected {}, found {}", expected, found));
+}
+
+// A line or token as quoted in a message: 'text', cut to kMaxQuoted characters.
+constexpr std::size_t kMaxQuoted = 60;
+std::string Quoted(std::string_view text) {
+  if (text.size() > kMaxQuoted) return fmt::format("'{}...'", text.substr(0, kMaxQuoted));
+  return fmt::format("'{}'", text);
 }
 
 bool IsComment(std::string_view text) {
@@ -122,22 +133,21 @@ std::optional<KeyValue> SplitKeyValue(const SourceLine& line) {
   if (eq == std::string_view::npos) return std::nullopt;
   const std::string_view key = Trim(line.text.substr(0, eq));
   const std::string_view value = Trim(line.text.substr(eq + 1));
-  if (key.empty()) Fail(line.number, fmt::format("no keyword before '=' in '{}'", line.text));
+  if (key.empty()) Fail(line.number, "keyword", "a keyword before '='", Quoted(line.text));
   for (char c : key) {
     if (!IsKeywordChar(c)) {
-      Fail(line.number,
-           fmt::format("malformed keyword '{}' (502.0 7.4.4: upper case, no blanks)", key));
+      Fail(line.number, "keyword", "an upper-case keyword without blanks (502.0 7.4.4)",
+           "the malformed keyword " + Quoted(key));
     }
   }
-  if (value.empty()) Fail(line.number, fmt::format("empty value for {}", key));
+  if (value.empty()) Fail(line.number, key, "a value", "an empty value");
   return KeyValue{std::string(key), std::string(value)};
 }
 
 void RequireEpoch(const SourceLine& line, std::string_view what, const std::string& value) {
   if (!IsOemEpoch(value)) {
-    Fail(line.number, fmt::format("{} '{}' is not a 502.0 epoch (YYYY-MM-DDThh:mm:ss[.d...] or "
-                                  "YYYY-DDDThh:mm:ss[.d...])",
-                                  what, value));
+    Fail(line.number, what,
+         "a 502.0 epoch (YYYY-MM-DDThh:mm:ss[.d...] or YYYY-DDDThh:mm:ss[.d...])", Quoted(value));
   }
 }
 
@@ -148,7 +158,10 @@ class Parser {
   Oem Run() {
     std::size_t i = 0;
     while (i < lines_.size() && lines_[i].text.empty()) ++i;
-    if (i == lines_.size()) Fail(lines_.back().number, "empty message (no CCSDS_OEM_VERS)");
+    if (i == lines_.size()) {
+      Fail(lines_.back().number, kVersionKeyword, "'CCSDS_OEM_VERS = 2.0' first",
+           "an empty message");
+    }
     ParseVersion(lines_[i]);
     for (++i; i < lines_.size(); ++i) {
       const SourceLine& line = lines_[i];
@@ -177,14 +190,14 @@ class Parser {
     }
     switch (state_) {
       case State::kHeader:
-        Fail(last, "end of message before the first META_START (no segment)");
+        Fail(last, "META_START", "a segment (META_START)", "the end of the message (no segment)");
       case State::kMetadata:
-        Fail(last, fmt::format("end of message: missing META_STOP (META_START at line {})",
-                               block_start_line_));
+        Fail(last, "META_STOP", fmt::format("META_STOP (META_START at line {})", block_start_line_),
+             "the end of the message");
       case State::kCovariance:
-        Fail(last, fmt::format("end of message: missing COVARIANCE_STOP (COVARIANCE_START at "
-                               "line {})",
-                               block_start_line_));
+        Fail(last, "COVARIANCE_STOP",
+             fmt::format("COVARIANCE_STOP (COVARIANCE_START at line {})", block_start_line_),
+             "the end of the message");
       case State::kData:
       case State::kAfterCovariance:
         FinishSegment(last);
@@ -199,17 +212,19 @@ class Parser {
   void ParseVersion(const SourceLine& line) {
     const auto kv = SplitKeyValue(line);
     if (!kv || kv->key != kVersionKeyword) {
-      Fail(line.number,
-           fmt::format("the first line must be '{} = 2.0', got '{}'", kVersionKeyword, line.text));
+      Fail(line.number, kVersionKeyword, "the first line 'CCSDS_OEM_VERS = 2.0'",
+           Quoted(line.text));
     }
     if (kv->value != "1.0" && kv->value != "2.0") {
-      Fail(line.number, fmt::format("unsupported {} '{}' (this reader knows 1.0 and 2.0)",
-                                    kVersionKeyword, kv->value));
+      Fail(line.number, kVersionKeyword, "version 1.0 or 2.0 (the versions this reader knows)",
+           "the unsupported version " + Quoted(kv->value));
     }
   }
 
   void CheckNotSeen(const SourceLine& line, const std::string& key) {
-    if (!seen_.insert(key).second) Fail(line.number, fmt::format("repeated keyword {}", key));
+    if (!seen_.insert(key).second) {
+      Fail(line.number, key, "each keyword once per block", "a repeated keyword");
+    }
   }
 
   void HeaderLine(const SourceLine& line) {
@@ -218,15 +233,19 @@ class Parser {
       return;
     }
     if (line.text == "META_START") {
-      if (!seen_.count("CREATION_DATE")) Fail(line.number, "header has no CREATION_DATE");
-      if (!seen_.count("ORIGINATOR")) Fail(line.number, "header has no ORIGINATOR");
+      for (const char* key : {"CREATION_DATE", "ORIGINATOR"}) {
+        if (!seen_.count(key)) {
+          Fail(line.number, key, fmt::format("{} in the header (before META_START)", key), "none");
+        }
+      }
       StartSegment(line);
       return;
     }
     const auto kv = SplitKeyValue(line);
-    if (!kv)
-      Fail(line.number,
-           fmt::format("expected a header keyword or META_START, got '{}'", line.text));
+    if (!kv) {
+      Fail(line.number, "header", "a header keyword (CREATION_DATE, ORIGINATOR) or META_START",
+           Quoted(line.text));
+    }
     CheckNotSeen(line, kv->key);
     if (kv->key == "CREATION_DATE") {
       RequireEpoch(line, kv->key, kv->value);
@@ -234,7 +253,8 @@ class Parser {
     } else if (kv->key == "ORIGINATOR") {
       oem_.originator = kv->value;
     } else {
-      Fail(line.number, fmt::format("unknown header keyword {}", kv->key));
+      Fail(line.number, kv->key, "a header keyword (CREATION_DATE, ORIGINATOR)",
+           "an unknown header keyword");
     }
   }
 
@@ -243,13 +263,16 @@ class Parser {
     seen_.clear();
     block_start_line_ = line.number;
     segment_start_line_ = line.number;
+    segment().keyword_lines["META_START"] = line.number;
     state_ = State::kMetadata;
   }
 
   void FinishSegment(int line_number) {
     if (segment().states.empty()) {
-      Fail(line_number, fmt::format("segment starting at line {} has no ephemeris data lines",
-                                    segment_start_line_));
+      Fail(line_number, "ephemeris data line",
+           fmt::format("ephemeris data lines in the segment starting at line {}",
+                       segment_start_line_),
+           "none");
     }
   }
 
@@ -285,19 +308,25 @@ class Parser {
       for (const char* key : {"OBJECT_NAME", "OBJECT_ID", "CENTER_NAME", "REF_FRAME", "TIME_SYSTEM",
                               "START_TIME", "STOP_TIME"}) {
         if (!seen_.count(key)) {
-          Fail(line.number, fmt::format("metadata block (META_START at line {}) has no {}",
-                                        block_start_line_, key));
+          Fail(line.number, key,
+               fmt::format("{} in the metadata block (META_START at line {})", key,
+                           block_start_line_),
+               "none");
         }
       }
+      segment().keyword_lines["META_STOP"] = line.number;
       state_ = State::kData;
       return;
     }
     const auto kv = SplitKeyValue(line);
     if (!kv) {
-      Fail(line.number, fmt::format("missing META_STOP (META_START at line {}) before '{}'",
-                                    block_start_line_, line.text));
+      Fail(
+          line.number, "META_STOP",
+          fmt::format("a metadata keyword or META_STOP (META_START at line {})", block_start_line_),
+          Quoted(line.text));
     }
     CheckNotSeen(line, kv->key);
+    segment().keyword_lines[kv->key] = line.number;
     if (std::string* text = MetadataText(kv->key)) {
       *text = kv->value;
     } else if (std::string* epoch = MetadataEpoch(kv->key)) {
@@ -306,12 +335,12 @@ class Parser {
     } else if (kv->key == "INTERPOLATION_DEGREE") {
       int degree = 0;
       if (!ParseInt(kv->value, &degree) || degree < 0) {
-        Fail(line.number,
-             fmt::format("INTERPOLATION_DEGREE '{}' is not a non-negative integer", kv->value));
+        Fail(line.number, kv->key, "a non-negative integer", Quoted(kv->value));
       }
       segment().interpolation_degree = degree;
     } else {
-      Fail(line.number, fmt::format("unknown metadata keyword {} (502.0 table 5-3)", kv->key));
+      Fail(line.number, kv->key, "a metadata keyword of 502.0 table 5-3",
+           "an unknown metadata keyword");
     }
   }
 
@@ -319,9 +348,9 @@ class Parser {
     OemSegment& s = segment();
     if (IsComment(line.text)) {
       if (!s.states.empty()) {
-        Fail(line.number,
-             "COMMENT between ephemeris data lines (502.0 7.8.9 allows comments "
-             "only before the first one)");
+        Fail(line.number, kComment,
+             "comments only before the first ephemeris data line (502.0 7.8.9)",
+             "a COMMENT between ephemeris data lines");
       }
       s.data_comments.push_back(CommentText(line.text));
       return;
@@ -337,30 +366,34 @@ class Parser {
     }
     if (line.text.find('=') != std::string_view::npos || line.text == "META_STOP" ||
         line.text == "COVARIANCE_STOP") {
-      Fail(line.number, fmt::format("unexpected '{}' in the ephemeris data (META_START at line "
-                                    "{})",
-                                    line.text, segment_start_line_));
+      Fail(
+          line.number, "ephemeris data line",
+          fmt::format("an ephemeris data line, META_START or COVARIANCE_START (segment of line {})",
+                      segment_start_line_),
+          Quoted(line.text));
     }
     const std::vector<std::string_view> tokens = SplitBlanks(line.text);
     const std::string epoch(tokens.front());
     RequireEpoch(line, "ephemeris epoch", epoch);
     const std::size_t n = tokens.size() - 1;
     if (n != kStateNumbers && n != kStateWithAccelerationNumbers) {
-      Fail(line.number, fmt::format("ephemeris data line has {} numbers after the epoch, expected "
-                                    "{} (position, velocity) or {} (and acceleration)",
-                                    n, kStateNumbers, kStateWithAccelerationNumbers));
+      Fail(line.number, "ephemeris data line",
+           fmt::format("{} numbers after the epoch (position, velocity) or {} (and acceleration)",
+                       kStateNumbers, kStateWithAccelerationNumbers),
+           fmt::format("{} numbers", n));
     }
     std::array<double, kStateWithAccelerationNumbers> v{};
     for (std::size_t i = 0; i < n; ++i) v[i] = Number(line, tokens[i + 1]);
     OemEpochState state{epoch, v[0], v[1], v[2], v[3], v[4], v[5]};
     if (n == kStateWithAccelerationNumbers) state.acceleration = {v[6], v[7], v[8]};
+    state.line = line.number;
     s.states.push_back(std::move(state));
   }
 
   static double Number(const SourceLine& line, std::string_view token) {
     double value = 0.0;
     if (!ParseDouble(token, &value)) {
-      Fail(line.number, fmt::format("'{}' is not a finite number", token));
+      Fail(line.number, "number", "a finite number", Quoted(token));
     }
     return value;
   }
@@ -376,9 +409,10 @@ class Parser {
   void CloseMatrix(const SourceLine& line) {
     if (!matrix_open_) return;
     if (matrix_count_ != kLowerTriangleSize) {
-      Fail(line.number, fmt::format("covariance matrix (EPOCH at line {}) has {} values, "
-                                    "expected {} (lower triangle of 6x6)",
-                                    matrix_epoch_line_, matrix_count_, kLowerTriangleSize));
+      Fail(line.number, "covariance matrix",
+           fmt::format("{} values (lower triangle of 6x6) after the EPOCH at line {}",
+                       kLowerTriangleSize, matrix_epoch_line_),
+           fmt::format("{} values", matrix_count_));
     }
     segment().covariances.push_back(std::move(matrix_));
     matrix_open_ = false;
@@ -387,8 +421,10 @@ class Parser {
   void CovarianceLine(const SourceLine& line) {
     if (IsComment(line.text)) {
       if (matrix_open_ && matrix_count_ == 0) {
-        Fail(line.number, fmt::format("COMMENT inside the covariance matrix with EPOCH at line {}",
-                                      matrix_epoch_line_));
+        Fail(line.number, kComment,
+             fmt::format("the values of the covariance matrix with EPOCH at line {}",
+                         matrix_epoch_line_),
+             "a COMMENT");
       }
       CloseMatrix(line);
       pending_comments_.push_back(CommentText(line.text));
@@ -397,9 +433,8 @@ class Parser {
     if (line.text == "COVARIANCE_STOP") {
       CloseMatrix(line);
       if (!pending_comments_.empty()) {
-        Fail(line.number,
-             "COMMENT lines at the end of the covariance section, not followed by "
-             "a matrix");
+        Fail(line.number, kComment, "a covariance matrix after the COMMENT lines",
+             "COVARIANCE_STOP (COMMENT lines at the end of the covariance section)");
       }
       state_ = State::kAfterCovariance;
       return;
@@ -420,30 +455,32 @@ class Parser {
         matrix_epoch_line_ = line.number;
       } else if (kv->key == "COV_REF_FRAME") {
         if (!matrix_open_ || matrix_count_ > 0 || !matrix_.ref_frame.empty()) {
-          Fail(line.number,
-               "COV_REF_FRAME must follow a covariance EPOCH, once, before the "
-               "matrix values");
+          Fail(line.number, kv->key,
+               "COV_REF_FRAME once, right after a covariance EPOCH, before the matrix values",
+               "it elsewhere");
         }
         matrix_.ref_frame = kv->value;
       } else {
-        Fail(line.number, fmt::format("unknown covariance keyword {} (502.0 table 5-4)", kv->key));
+        Fail(line.number, kv->key, "EPOCH or COV_REF_FRAME (502.0 table 5-4)",
+             "an unknown covariance keyword");
       }
       return;
     }
     if (line.text == "META_START" || line.text == "COVARIANCE_START" || line.text == "META_STOP") {
-      Fail(line.number, fmt::format("missing COVARIANCE_STOP (COVARIANCE_START at line {}) "
-                                    "before '{}'",
-                                    block_start_line_, line.text));
+      Fail(line.number, "COVARIANCE_STOP",
+           fmt::format("COVARIANCE_STOP (COVARIANCE_START at line {})", block_start_line_),
+           Quoted(line.text));
     }
     if (!matrix_open_) {
-      Fail(line.number, fmt::format("covariance values before any EPOCH: '{}'", line.text));
+      Fail(line.number, "EPOCH", "a covariance EPOCH before the values", Quoted(line.text));
     }
     for (std::string_view token : SplitBlanks(line.text)) {
       const double value = Number(line, token);
       if (matrix_count_ == kLowerTriangleSize) {
-        Fail(line.number, fmt::format("covariance matrix (EPOCH at line {}) has more than {} "
-                                      "values",
-                                      matrix_epoch_line_, kLowerTriangleSize));
+        Fail(line.number, "covariance matrix",
+             fmt::format("{} values (lower triangle of 6x6) after the EPOCH at line {}",
+                         kLowerTriangleSize, matrix_epoch_line_),
+             "more");
       }
       matrix_.lower[matrix_count_++] = value;
     }
@@ -456,9 +493,9 @@ class Parser {
     } else if (line.text == "COVARIANCE_START") {
       StartCovariance(line);
     } else {
-      Fail(line.number, fmt::format("expected META_START or the end of the message after "
-                                    "COVARIANCE_STOP, got '{}'",
-                                    line.text));
+      Fail(line.number, "COVARIANCE_STOP",
+           "META_START, COVARIANCE_START or the end of the message after COVARIANCE_STOP",
+           Quoted(line.text));
     }
   }
 
@@ -477,6 +514,12 @@ class Parser {
 };
 
 }  // namespace
+
+OemSyntaxError::OemSyntaxError(int line, std::string keyword, std::string detail)
+    : std::runtime_error(fmt::format("OEM line {}: {}: {}", line, keyword, detail)),
+      line_(line),
+      keyword_(std::move(keyword)),
+      detail_(std::move(detail)) {}
 
 Oem ParseOemKvn(const std::string& text) { return Parser(text).Run(); }
 

@@ -6,6 +6,8 @@ add_library(lincov_transition STATIC
   lunar_return_reference.cc
   circumlunar_reference.cc
   shooting.cc
+  state_interpolation.cc
+  imported_reference.cc
   site_crossing.cc
   return_geometry.cc
 )

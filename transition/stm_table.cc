@@ -34,18 +34,24 @@ double SymplecticDefect(const Matrix6d& phi, double time_scale_s) {
   return (p.transpose() * j * p - j).cwiseAbs().maxCoeff();
 }
 
-StmTable::StmTable(const Propagator& propagator, double t0, const Vector6d& x0,
-                   std::vector<double> node_times) {
+std::vector<double> StmTable::SortedNodeTimes(double t0, std::vector<double> node_times) {
   node_times.push_back(t0);
   std::sort(node_times.begin(), node_times.end());
   if (node_times.front() < t0 - kNodeTimeTolerance) {
     throw std::invalid_argument("StmTable: node time " + std::to_string(node_times.front()) +
                                 " before the reference start " + std::to_string(t0));
   }
+  std::vector<double> times;
   for (double t : node_times) {
-    if (times_.empty() || t - times_.back() > kNodeTimeTolerance) times_.push_back(t);
+    if (times.empty() || t - times.back() > kNodeTimeTolerance) times.push_back(t);
   }
-  times_.front() = t0;
+  times.front() = t0;
+  return times;
+}
+
+StmTable::StmTable(const Propagator& propagator, double t0, const Vector6d& x0,
+                   std::vector<double> node_times) {
+  times_ = SortedNodeTimes(t0, std::move(node_times));
   states_.reserve(times_.size());
   segments_.reserve(times_.size());
   states_.push_back(x0);

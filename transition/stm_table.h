@@ -4,6 +4,7 @@
 // t_k (so no product ever mixes a huge and a small matrix). Phi(t2, t1) for nodes t1 < t2 is the
 // product of the segments; for t2 < t1 it is the symplectic inverse of Phi(t1, t2) (seed 001 (C9))
 // rather than a general matrix inverse.
+#include <utility>
 #include <vector>
 
 #include "models/types.h"
@@ -28,6 +29,24 @@ class StmTable {
   /// are sorted and de-duplicated to 1e-6 s; all must be >= t0).
   StmTable(const Propagator& propagator, double t0, const Vector6d& x0,
            std::vector<double> node_times);
+
+  /// Along given states (an imported reference): the node times as above (t0 added, sorted,
+  /// de-duplicated), the reference state at each node state_at(t) (not our propagation), and
+  /// each segment STM integrated with `propagator` from the identity at the given state of its
+  /// first node. With state_at the propagation from (t0, x0) this is the table above.
+  template <typename StateAt>
+  StmTable(const Propagator& propagator, double t0, std::vector<double> node_times,
+           const StateAt& state_at) {
+    times_ = SortedNodeTimes(t0, std::move(node_times));
+    for (double t : times_) states_.push_back(state_at(t));
+    for (std::size_t k = 0; k + 1 < times_.size(); ++k) {
+      segments_.push_back(propagator.PropagateWithStm(times_[k], states_[k], times_[k + 1]).phi);
+    }
+  }
+
+  /// t0 and node_times sorted and de-duplicated to 1e-6 s (the first is t0). Throws
+  /// std::invalid_argument if a node is before t0.
+  static std::vector<double> SortedNodeTimes(double t0, std::vector<double> node_times);
 
   const std::vector<double>& times() const { return times_; }
   /// Reference state at a node. Throws std::out_of_range if t is not a node.

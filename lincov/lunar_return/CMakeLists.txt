@@ -8,6 +8,7 @@ add_library(lincov_lunar_return STATIC
   validation.cc
   sweep.cc
   oem_export.cc
+  oem_reference.cc
   results_json.cc
   lunar_return_report.cc
   lunar_return_kind.cc

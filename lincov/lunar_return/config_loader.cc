@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <climits>
 #include <cmath>
+#include <filesystem>
 #include <limits>
 #include <map>
 
@@ -51,7 +52,8 @@ const KeyTable& KnownKeys() {
         "cases", "entry"}},
       {"reference",
        {"epoch_utc", "parking_orbit_altitude_km", "tei_to_entry_h", "vacuum_perigee_altitude_km",
-        "landing_latitude_deg", "landing_longitude_deg", "entry_range_angle_guess_rad"}},
+        "landing_latitude_deg", "landing_longitude_deg", "entry_range_angle_guess_rad", "oem",
+        "oem_max_drift_km"}},
       {"dynamics", {"third_bodies", "rel_tol", "abs_tol"}},
       {"injection",
        {"standard_upper", "spherical_position_sigma_km", "spherical_velocity_sigma_mps"}},
@@ -95,8 +97,15 @@ std::string Num(double x) { return fmt::format("{}", x); }
 
 // --- Sections ---
 
+ReferenceConfig ReadOemReference(const Context& c, const Section& sec);
+
 ReferenceConfig ReadReference(const Context& c, const Section& sec) {
+  if (Child(c, sec, "oem", false).IsDefined()) return ReadOemReference(c, sec);
   ReferenceConfig r;
+  if (Child(c, sec, "oem_max_drift_km", false).IsDefined()) {
+    c.Fail(Join(sec.path, "oem_max_drift_km"), KeyMark(sec.node, "oem_max_drift_km"),
+           "expected it only with reference.oem, found it without");
+  }
   {
     const YAML::Node n = Child(c, sec, "epoch_utc", true);
     const std::string path = Join(sec.path, "epoch_utc");
@@ -120,6 +129,41 @@ ReferenceConfig ReadReference(const Context& c, const Section& sec) {
              &r.landing_longitude_deg);
   ReadNumber(c, sec, "entry_range_angle_guess_rad", Between(0.0, true, constants::kPi, true, "rad"),
              true, &r.entry_range_angle_guess_rad);
+  return r;
+}
+
+/// reference: {oem: FILE, landing_latitude_deg, [entry_range_angle_guess_rad],
+/// [oem_max_drift_km]}: the file (relative to the config's folder) read and checked now, so a bad
+/// file fails like a bad config; tei_to_entry_h is the file's TEI-to-entry time (the schedule's
+/// checks use it).
+ReferenceConfig ReadOemReference(const Context& c, const Section& sec) {
+  ReferenceConfig r;
+  for (const char* key : {"epoch_utc", "parking_orbit_altitude_km", "tei_to_entry_h",
+                          "vacuum_perigee_altitude_km", "landing_longitude_deg"}) {
+    if (Child(c, sec, key, false).IsDefined()) {
+      c.Fail(Join(sec.path, key), KeyMark(sec.node, key),
+             "expected no targeting key with reference.oem (the file is the reference), found it");
+    }
+  }
+  const YAML::Node n = Child(c, sec, "oem", true);
+  r.oem = String(c, n, Join(sec.path, "oem"), "an OEM file name");
+  ReadNumber(c, sec, "oem_max_drift_km", Positive("km"), false, &r.oem_max_drift_km);
+  ReadNumber(c, sec, "landing_latitude_deg",
+             Between(-kMaxLatitudeDeg, false, kMaxLatitudeDeg, false, "deg"), true,
+             &r.landing_latitude_deg);
+  ReadNumber(c, sec, "entry_range_angle_guess_rad", Between(0.0, true, constants::kPi, true, "rad"),
+             false, &r.entry_range_angle_guess_rad);
+  std::filesystem::path file(r.oem);
+  if (file.is_relative()) file = std::filesystem::path(c.source()).parent_path() / file;
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(file, ec)) {
+    c.Fail(Join(sec.path, "oem"), n.Mark(),
+           fmt::format("expected a readable OEM file, found no file {}", file.string()));
+  }
+  auto states = std::make_shared<OemReference>(
+      LoadOemReference(file.lexically_normal().string(), constants::kEntryRadius));
+  r.tei_to_entry_h = (states->entry_time - states->times.front()) / constants::kSecondsPerHour;
+  r.oem_states = std::move(states);
   return r;
 }
 
@@ -368,13 +412,20 @@ std::string DumpScenarioConfig(const ScenarioConfig& cfg) {
 
   const ReferenceConfig& r = cfg.reference;
   out << YAML::Key << "reference" << YAML::Value << YAML::BeginMap;
-  out << YAML::Key << "epoch_utc" << YAML::Value << YAML::DoubleQuoted << r.epoch_utc;
-  EmitNumber(out, "parking_orbit_altitude_km", r.parking_orbit_altitude_km);
-  EmitNumber(out, "tei_to_entry_h", r.tei_to_entry_h);
-  EmitNumber(out, "vacuum_perigee_altitude_km", r.vacuum_perigee_altitude_km);
-  EmitNumber(out, "landing_latitude_deg", r.landing_latitude_deg);
-  EmitNumber(out, "landing_longitude_deg", r.landing_longitude_deg);
-  EmitNumber(out, "entry_range_angle_guess_rad", r.entry_range_angle_guess_rad);
+  if (!r.oem.empty()) {
+    out << YAML::Key << "oem" << YAML::Value << YAML::DoubleQuoted << r.oem;
+    EmitNumber(out, "oem_max_drift_km", r.oem_max_drift_km);
+    EmitNumber(out, "landing_latitude_deg", r.landing_latitude_deg);
+    EmitNumber(out, "entry_range_angle_guess_rad", r.entry_range_angle_guess_rad);
+  } else {
+    out << YAML::Key << "epoch_utc" << YAML::Value << YAML::DoubleQuoted << r.epoch_utc;
+    EmitNumber(out, "parking_orbit_altitude_km", r.parking_orbit_altitude_km);
+    EmitNumber(out, "tei_to_entry_h", r.tei_to_entry_h);
+    EmitNumber(out, "vacuum_perigee_altitude_km", r.vacuum_perigee_altitude_km);
+    EmitNumber(out, "landing_latitude_deg", r.landing_latitude_deg);
+    EmitNumber(out, "landing_longitude_deg", r.landing_longitude_deg);
+    EmitNumber(out, "entry_range_angle_guess_rad", r.entry_range_angle_guess_rad);
+  }
   out << YAML::EndMap;
 
   out << YAML::Key << "dynamics" << YAML::Value << YAML::BeginMap;
@@ -460,7 +511,8 @@ bool operator==(const ReferenceConfig& a, const ReferenceConfig& b) {
          a.vacuum_perigee_altitude_km == b.vacuum_perigee_altitude_km &&
          a.landing_latitude_deg == b.landing_latitude_deg &&
          a.landing_longitude_deg == b.landing_longitude_deg &&
-         a.entry_range_angle_guess_rad == b.entry_range_angle_guess_rad;
+         a.entry_range_angle_guess_rad == b.entry_range_angle_guess_rad && a.oem == b.oem &&
+         a.oem_max_drift_km == b.oem_max_drift_km;
 }
 bool operator==(const DynamicsConfig& a, const DynamicsConfig& b) {
   return a.third_bodies == b.third_bodies && a.rel_tol == b.rel_tol && a.abs_tol == b.abs_tol;

@@ -4,7 +4,11 @@
 #include <stdexcept>
 #include <string>
 
+#include <fmt/format.h>
+
+#include "lincov/config/config_error.h"
 #include "models/constants.h"
+#include "models/kepler.h"
 #include "models/time_scales.h"
 
 namespace lincov {
@@ -40,6 +44,38 @@ transition::LunarReturnSpec MakeLunarReturnSpec(const ScenarioConfig& config) {
   return spec;
 }
 
+namespace {
+
+// reference.oem: the imported reference (its TEI, entry, the site on its track) and our drift
+// from it; the spec's times and perigee radius become the file's.
+void ImportReference(LunarReturnScenario* s) {
+  const ReferenceConfig& r = s->config.reference;
+  const OemReference& oem = *r.oem_states;
+  const transition::StateInterpolator states = oem.Interpolator();
+  transition::ImportedLunarReturn imported;
+  try {
+    imported = transition::ImportLunarReturn(states, oem.entry_time, s->dynamics,
+                                             r.landing_latitude_deg * c::kDegToRad,
+                                             r.entry_range_angle_guess_rad);
+  } catch (const transition::SiteNotOnTrack& e) {
+    throw ConfigError(s->config.source_path, "reference.landing_latitude_deg", e.what());
+  }
+  if (!(imported.drift.at_entry_km <= r.oem_max_drift_km)) {
+    throw ConfigError(
+        s->config.source_path, "reference.oem",
+        fmt::format("expected our dynamics from the imported TEI state within "
+                    "reference.oem_max_drift_km = {} km of the imported entry state ({}), found "
+                    "{:.6g} km",
+                    r.oem_max_drift_km, oem.path, imported.drift.at_entry_km));
+  }
+  s->reference = imported.reference;
+  s->oem_drift = imported.drift;
+  s->spec.perigee_radius_km = models::PerigeeRadius(s->reference.entry_state, c::kGmEarth);
+  s->spec.site = s->reference.site;
+}
+
+}  // namespace
+
 LunarReturnScenario BuildLunarReturn(const ScenarioConfig& config) {
   LunarReturnScenario s;
   s.config = config;
@@ -50,8 +86,18 @@ LunarReturnScenario BuildLunarReturn(const ScenarioConfig& config) {
   const auto& bodies = config.dynamics.third_bodies;
   const bool moon = std::find(bodies.begin(), bodies.end(), "moon") != bodies.end();
   const bool sun = std::find(bodies.begin(), bodies.end(), "sun") != bodies.end();
+  const OemReference* oem = config.reference.oem_states.get();
+  if (oem != nullptr) {
+    // The file's span: the dynamics' ephemeris and Earth orientation about its TEI.
+    s.spec.tei_epoch_guess_tdb = oem->times.front();
+    s.spec.tei_to_entry_s = oem->entry_time - oem->times.front();
+  }
   s.dynamics = transition::MakeLunarReturnDynamics(s.spec, options, moon, sun);
-  s.reference = transition::TargetLunarReturn(s.spec, s.dynamics);
+  if (oem != nullptr) {
+    ImportReference(&s);
+  } else {
+    s.reference = transition::TargetLunarReturn(s.spec, s.dynamics);
+  }
 
   s.events = BuildSchedule(config.schedule, s.reference.tei_time);
   for (const Event& e : s.events) {
@@ -65,8 +111,20 @@ LunarReturnScenario BuildLunarReturn(const ScenarioConfig& config) {
   for (const Event& e : s.events) nodes.push_back(e.t);
   nodes.push_back(s.reference.entry_time);
   nodes.push_back(s.reference.perigee_time);
-  s.table = std::make_unique<transition::StmTable>(*s.dynamics.propagator, s.reference.tei_time,
-                                                   s.reference.tei_state, nodes);
+  if (oem != nullptr) {
+    // STMs along the imported states up to entry, along our dynamics from the entry state after.
+    const transition::StateInterpolator states = oem->Interpolator();
+    const transition::LunarReturnReference& ref = s.reference;
+    const transition::Propagator& prop = *s.dynamics.propagator;
+    s.table = std::make_unique<transition::StmTable>(
+        prop, ref.tei_time, nodes, [&](double t) -> Vector6d {
+          return t <= ref.entry_time ? states.State(t)
+                                     : prop.Propagate(ref.entry_time, ref.entry_state, t);
+        });
+  } else {
+    s.table = std::make_unique<transition::StmTable>(*s.dynamics.propagator, s.reference.tei_time,
+                                                     s.reference.tei_state, nodes);
+  }
 
   // Observation geometry at the reference (H, Q of App. B).
   s.observation_noise.base_sigma_arcsec = config.errors.observation_base_sigma_arcsec;

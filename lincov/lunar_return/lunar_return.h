@@ -3,6 +3,7 @@
 // reference, the event schedule, one STM table shared by every case and law, the observation
 // geometry along the reference, and the arrival-parameter Jacobian psi_p (A9).
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "lincov/engine/schedule.h"
@@ -11,6 +12,7 @@
 #include "models/earth_rotation.h"
 #include "models/mechanization.h"
 #include "models/observation.h"
+#include "transition/imported_reference.h"
 #include "transition/lunar_return_reference.h"
 #include "transition/stm_table.h"
 
@@ -33,6 +35,8 @@ struct LunarReturnScenario {
   models::MechanizationErrors mechanization;  ///< App. B, km/s and rad
   Matrix3d S_M{Matrix3d::Zero()};             ///< velocity-correction measurement, km^2/s^2
   models::ObservationNoise observation_noise;
+  /// With reference.oem: how far our dynamics drift from the imported states (TEI to entry).
+  std::optional<transition::ReferenceDrift> oem_drift;
 
   double t_tei() const { return reference.tei_time; }
   double t_perigee() const { return reference.perigee_time; }
@@ -42,7 +46,10 @@ struct LunarReturnScenario {
 };
 
 /// Builds the scenario. Throws std::runtime_error (numerical: reference targeting failed) or
-/// std::invalid_argument (a correction at or after reference perigee, schedule errors).
+/// std::invalid_argument (a correction at or after reference perigee, schedule errors). With
+/// reference.oem the reference is the file's (transition/imported_reference) and the STMs are
+/// integrated from its states at every node; ConfigError if our dynamics drift more than
+/// reference.oem_max_drift_km from it by entry, or the site's latitude is not on its track.
 LunarReturnScenario BuildLunarReturn(const ScenarioConfig& config);
 
 /// The spec of the reference from the config (unit conversion only).

@@ -207,6 +207,14 @@ std::string TrajectorySummary(const LunarReturnScenario& s) {
       s.spec.site.east_longitude_rad * c::kRadToDeg, r.landing_declination * c::kRadToDeg);
   fmt::format_to(o, "  arrival params   phi {:.6f} rad, alpha {:.4f} deg, t_F {:.2f} s\n",
                  r.entry_range_angle, r.azimuth * c::kRadToDeg, r.landing_time - r.entry_time);
+  if (s.oem_drift) {
+    fmt::format_to(o, "  imported from    {} ({}, {})\n", s.config.reference.oem_states->path,
+                   s.config.reference.oem_states->ref_frame,
+                   s.config.reference.oem_states->time_system);
+    fmt::format_to(o, "  drift            {:.6g} km at entry (max {:.6g} km over the flight)\n",
+                   s.oem_drift->at_entry_km, s.oem_drift->max_km);
+    return out;
+  }
   fmt::format_to(o, "  Ceres            {}\n", r.ceres_report);
   fmt::format_to(o, "  residuals (km)   {:.2e} {:.2e} {:.2e} {:.2e}\n", r.final_residual_km[0],
                  r.final_residual_km[1], r.final_residual_km[2], r.final_residual_km[3]);

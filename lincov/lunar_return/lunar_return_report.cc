@@ -621,6 +621,19 @@ reports::KeyValueList ScenarioSummary(const LunarReturnScenario& s) {
   };
   add("Scenario", cfg.name);
   add("Config file", cfg.source_path);
+  if (s.oem_drift) {
+    const OemReference& oem = *cfg.reference.oem_states;
+    add("Reference",
+        fmt::format(
+            "imported from {} ({}, {}, {} degree {}; {} states)", oem.path, oem.ref_frame,
+            oem.time_system,
+            oem.method == transition::InterpolationMethod::kLagrange ? "LAGRANGE" : "HERMITE",
+            oem.degree, oem.times.size()));
+    add("Drift of our dynamics",
+        fmt::format("{:.6g} km at entry (largest over the flight {:.6g} km; bound "
+                    "reference.oem_max_drift_km = {:g} km)",
+                    s.oem_drift->at_entry_km, s.oem_drift->max_km, cfg.reference.oem_max_drift_km));
+  }
   add("TEI epoch", models::TdbSecondsToIso(ref.tei_time, "UTC") + " UTC");
   add("Lunar parking orbit", fmt::format("{:.1f} km altitude; TEI speed {:.4f} km/s relative to "
                                          "the Moon",

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <utility>
 
+#include "models/reference_frames.h"
 #include "models/time_scales.h"
 
 namespace lincov {
@@ -14,8 +15,14 @@ constexpr int kEpochDecimals = 6;  // microseconds
 }
 
 reports::OemCovariance OemCovarianceBlock(const StateCovariance& covariance, std::string comment) {
+  Matrix6d matrix = covariance.matrix;
+  if (covariance.frame == CovarianceFrame::kGcrs) {  // written as EME2000
+    Matrix6d b = Matrix6d::Zero();
+    b.topLeftCorner<3, 3>() = b.bottomRightCorner<3, 3>() = models::FrameBiasGcrsToEme2000();
+    matrix = b * covariance.matrix * b.transpose();
+  }
   return {OemEpoch(covariance.epoch_tdb_s), std::string(CcsdsRefFrame(covariance.frame)),
-          reports::PackLowerTriangle(covariance.matrix), std::move(comment)};
+          reports::PackLowerTriangle(matrix), std::move(comment)};
 }
 
 std::string OemEpoch(double t_tdb) { return models::TdbSecondsToIso(t_tdb, "TDB", kEpochDecimals); }
@@ -67,13 +74,17 @@ reports::Oem ReferenceOem(const LunarReturnScenario& s, const OemOptions& option
   times.erase(std::unique(times.begin(), times.end(),
                           [](double a, double b) { return std::abs(a - b) < 1e-3; }),
               times.end());
+  const Matrix3d to_eme2000 = models::FrameBiasGcrsToEme2000();
   Vector6d x = s.reference.tei_state;
   double t = t0;
   for (double tk : times) {
     x = s.dynamics.propagator->Propagate(t, x, tk);
     t = tk;
-    seg.states.push_back({OemEpoch(tk), x(0), x(1), x(2), x(3), x(4), x(5)});
+    const Vector6d e = models::RotateState(to_eme2000, x);
+    seg.states.push_back({OemEpoch(tk), e(0), e(1), e(2), e(3), e(4), e(5)});
   }
+  seg.interpolation = options.interpolation;
+  seg.interpolation_degree = options.interpolation_degree;
   seg.start_time = seg.states.front().epoch;
   seg.stop_time = seg.states.back().epoch;
   if (options.covariances != nullptr) AddCovariances(options, &seg);

@@ -1,9 +1,11 @@
 #pragma once
 // CCSDS OEM 2.0 export of the lunar-return reference (issue 2 item 5, issue 5 item 5): the
-// reference state on a regular grid plus every event, TDB, EME2000 (= GCRS axes to ~20 mas,
-// the frame GMAT, Orekit and STK expect in an OEM), and optionally the covariances W and P of one
-// case and law after each correction as COVARIANCE blocks (km^2, km^2/s, km^2/s^2), W or P
-// (one kind per message, OemOptions::covariance_kind).
+// reference state on a regular grid plus every event, TDB, EME2000 (our GCRS states and
+// covariances rotated by the IAU 2000 frame bias, models/reference_frames: ~23 mas; the frame
+// GMAT, Orekit and STK expect in an OEM), the interpolation a reader should use declared
+// (INTERPOLATION, INTERPOLATION_DEGREE; reference.oem reads it back), and optionally the
+// covariances W and P of one case and law after each correction as COVARIANCE blocks (km^2, km^2/s,
+// km^2/s^2), W or P (one kind per message, OemOptions::covariance_kind).
 #include <string>
 
 #include "lincov/engine/engine.h"
@@ -22,6 +24,9 @@ enum class OemCovarianceKind {
 
 struct OemOptions {
   double step_s{600.0};  ///< grid spacing of the states, s
+  /// INTERPOLATION and INTERPOLATION_DEGREE declared in the metadata (502.0 table 5-3).
+  std::string interpolation{"LAGRANGE"};
+  int interpolation_degree{8};
   /// CREATION_DATE (UTC); empty = reports::OemCreationDate() (SOURCE_DATE_EPOCH or the clock).
   std::string creation_date;
   const EngineResult* covariances{nullptr};  ///< W or P after each correction, if not null
@@ -36,7 +41,8 @@ std::string EstimationOemPath(const std::string& path);
 reports::Oem ReferenceOem(const LunarReturnScenario& scenario, const OemOptions& options);
 
 /// The OEM covariance block of `covariance`: its epoch as OemEpoch text, COV_REF_FRAME its
-/// frame's CCSDS name, the lower triangle of its matrix (km^2, km^2/s, km^2/s^2), `comment`.
+/// frame's CCSDS name, the lower triangle of its matrix (km^2, km^2/s, km^2/s^2; a GCRS matrix
+/// rotated to EME2000, B C B^T with B the frame bias on both halves), `comment`.
 reports::OemCovariance OemCovarianceBlock(const StateCovariance& covariance, std::string comment);
 
 /// TDB seconds past J2000 as an OEM epoch in TDB with microseconds.

@@ -108,6 +108,17 @@ nlohmann::json TrajectoryJson(const LunarReturnScenario& s) {
   j["ceres_iterations"] = r.ceres_iterations;
   j["ceres_final_cost_km2"] = r.ceres_final_cost;
   j["ceres_report"] = r.ceres_report;
+  // reference.oem: where the reference came from and how far our dynamics drift from it.
+  j["source"] = s.oem_drift ? "oem" : "targeted";
+  if (s.oem_drift) {
+    j["oem_file"] = s.config.reference.oem_states->path;
+    j["oem_ref_frame"] = s.config.reference.oem_states->ref_frame;
+    j["oem_time_system"] = s.config.reference.oem_states->time_system;
+    j["oem_drift_at_entry_km"] = s.oem_drift->at_entry_km;
+    j["oem_drift_max_km"] = s.oem_drift->max_km;
+    j["oem_drift_velocity_at_entry_kms"] = s.oem_drift->velocity_at_entry_kms;
+    j["oem_max_drift_km"] = s.config.reference.oem_max_drift_km;
+  }
   j["tei_state_gcrs"] = std::vector<double>(r.tei_state.data(), r.tei_state.data() + 6);
   j["tei_speed_relative_to_moon_kms"] = r.tei_speed_mci;
   j["tei_position_angle_rad"] = r.tei_position_angle;

@@ -2,11 +2,13 @@
 // The lunar-return scenario as plain structs with in-class defaults (seed 001). Every field is
 // documented with its unit; LoadScenarioConfig() (config_loader.h) fills and validates them from
 // YAML. Units are in the names; conversion to km, km/s, s, rad happens in the code that uses them.
+#include <memory>
 #include <string>
 #include <vector>
 
-#include "lincov/engine/covariance_events.h"  // WUpdate
-#include "lincov/engine/schedule.h"           // ScheduleConfig, ObservationBlock
+#include "lincov/engine/covariance_events.h"    // WUpdate
+#include "lincov/engine/schedule.h"             // ScheduleConfig, ObservationBlock
+#include "lincov/lunar_return/oem_reference.h"  // OemReference
 #include "models/types.h"
 
 namespace lincov {
@@ -20,6 +22,17 @@ struct ReferenceConfig {
   double landing_latitude_deg{13.3};             ///< geodetic latitude of the site, WGS84
   double landing_longitude_deg{-169.15};         ///< east longitude of the site
   double entry_range_angle_guess_rad{0.4};       ///< starting value of phi for the solver
+  /// reference.oem: a CCSDS OEM file of the reference from TEI to entry, as written in the config
+  /// (relative to the config file's folder); empty = the targeted reference. With it the
+  /// targeting keys are refused and landing_latitude_deg places the site on the entry track.
+  std::string oem;
+  /// reference.oem_max_drift_km: the import is refused when our dynamics from the imported TEI
+  /// state end farther than this from the imported entry state (km). Default 10 km: a quarter of
+  /// the ~40 km vacuum-perigee corridor of an Apollo-type entry, i.e. our force model still
+  /// returns the vehicle to the same corridor.
+  double oem_max_drift_km{10.0};
+  /// The file's states (loaded and checked with the config); null without reference.oem.
+  std::shared_ptr<const OemReference> oem_states;
 };
 
 /// Dynamics of the reference and of every propagation.

@@ -262,119 +262,140 @@ TEST(OemParseErrorTest, TheValidBaseParses) {
 TEST(OemParseErrorTest, MissingMetaStop) {
   // A data line at line 13 where META_STOP should be.
   EXPECT_PARSE_ERROR(kHeader + kMetaOpen + "2024-01-01T00:00:00 1 2 3 4 5 6\n", 13,
-                     "missing META_STOP (META_START at line 5)");
+                     "META_STOP: expected a metadata keyword or META_STOP (META_START at line 5), "
+                     "found '2024-01-01T00:00:00 1 2 3 4 5 6'");
   // A second META_START at line 13.
-  EXPECT_PARSE_ERROR(kHeader + kMetaOpen + "META_START\n", 13, "missing META_STOP");
+  EXPECT_PARSE_ERROR(kHeader + kMetaOpen + "META_START\n", 13, "META_STOP: expected");
   // End of message inside the metadata: reported at the last non-blank line, 12.
-  EXPECT_PARSE_ERROR(kHeader + kMetaOpen + "\n\n", 12, "missing META_STOP");
+  EXPECT_PARSE_ERROR(kHeader + kMetaOpen + "\n\n", 12,
+                     "META_STOP: expected META_STOP (META_START at line 5), found the end");
 }
 
 TEST(OemParseErrorTest, WrongNumberOfNumbersOnADataLine) {
   EXPECT_PARSE_ERROR(kHeader + kMetaOpen + "META_STOP\n2024-01-01T00:00:00 1 2 3 4 5\n", 14,
-                     "has 5 numbers after the epoch, expected 6");
+                     "ephemeris data line: expected 6 numbers after the epoch (position, "
+                     "velocity) or 9 (and acceleration), found 5 numbers");
   EXPECT_PARSE_ERROR(kHeader + kMetaOpen +
                          "META_STOP\n\n2024-01-01T00:00:00 1 2 3 4 5 6\n"
                          "2024-01-01T00:01:00 1 2 3 4 5 6 7\n",
-                     16, "has 7 numbers");
-  EXPECT_PARSE_ERROR(kHeader + kMetaOpen + "META_STOP\n2024-01-01T00:00:00\n", 14, "has 0 numbers");
+                     16, "found 7 numbers");
+  EXPECT_PARSE_ERROR(kHeader + kMetaOpen + "META_STOP\n2024-01-01T00:00:00\n", 14,
+                     "found 0 numbers");
 }
 
 TEST(OemParseErrorTest, BadNumbersAndEpochs) {
   EXPECT_PARSE_ERROR(kHeader + kMetaOpen + "META_STOP\n2024-01-01T00:00:00 1 2 3 4 1.2.3 6\n", 14,
-                     "'1.2.3' is not a finite number");
+                     "number: expected a finite number, found '1.2.3'");
   EXPECT_PARSE_ERROR(kHeader + kMetaOpen + "META_STOP\n2024-01-01T00:00:00 1 2 nan 4 5 6\n", 14,
-                     "'nan' is not a finite number");
+                     "found 'nan'");
   EXPECT_PARSE_ERROR(kHeader + kMetaOpen + "META_STOP\n2024-01-01T00:00:00 1 2 3 4 5 1e999\n", 14,
-                     "'1e999' is not a finite number");
+                     "found '1e999'");
   EXPECT_PARSE_ERROR(kHeader + kMetaOpen + "META_STOP\n2024-13-01T00:00:00 1 2 3 4 5 6\n", 14,
-                     "'2024-13-01T00:00:00' is not a 502.0 epoch");
-  EXPECT_PARSE_ERROR(kHeader + kMetaOpen + "META_STOP\nX 1 2 3 4 5 6\n", 14,
-                     "'X' is not a 502.0 epoch");
+                     "ephemeris epoch: expected a 502.0 epoch (YYYY-MM-DDThh:mm:ss[.d...] or "
+                     "YYYY-DDDThh:mm:ss[.d...]), found '2024-13-01T00:00:00'");
+  EXPECT_PARSE_ERROR(kHeader + kMetaOpen + "META_STOP\nX 1 2 3 4 5 6\n", 14, "found 'X'");
 }
 
 TEST(OemParseErrorTest, UnknownOrRepeatedKeywords) {
-  EXPECT_PARSE_ERROR(kHeader + "META_START\nOBJECT_NAME = X\nORBIT_TYPE = HALO\n", 7,
-                     "unknown metadata keyword ORBIT_TYPE");
+  EXPECT_PARSE_ERROR(
+      kHeader + "META_START\nOBJECT_NAME = X\nORBIT_TYPE = HALO\n", 7,
+      "ORBIT_TYPE: expected a metadata keyword of 502.0 table 5-3, found an unknown");
   EXPECT_PARSE_ERROR(kHeader + "META_START\nOBJECT_NAME = X\nOBJECT_NAME = Y\n", 7,
-                     "repeated keyword OBJECT_NAME");
-  EXPECT_PARSE_ERROR("CCSDS_OEM_VERS = 2.0\nMESSAGE_ID = 12\n", 2,
-                     "unknown header keyword MESSAGE_ID");
-  EXPECT_PARSE_ERROR(kHeader + "META_START\nobject_name = X\n", 6, "malformed keyword");
-  EXPECT_PARSE_ERROR(kHeader + "META_START\nOBJECT_NAME =\n", 6, "empty value for OBJECT_NAME");
+                     "OBJECT_NAME: expected each keyword once per block, found a repeated keyword");
+  EXPECT_PARSE_ERROR(
+      "CCSDS_OEM_VERS = 2.0\nMESSAGE_ID = 12\n", 2,
+      "MESSAGE_ID: expected a header keyword (CREATION_DATE, ORIGINATOR), found an unknown");
+  EXPECT_PARSE_ERROR(kHeader + "META_START\nobject_name = X\n", 6,
+                     "found the malformed keyword 'object_name'");
+  EXPECT_PARSE_ERROR(kHeader + "META_START\nOBJECT_NAME =\n", 6,
+                     "OBJECT_NAME: expected a value, found an empty value");
 }
 
 TEST(OemParseErrorTest, MissingMandatoryItems) {
   // No OBJECT_ID: reported at META_STOP (line 12).
-  EXPECT_PARSE_ERROR(kHeader +
-                         "META_START\nOBJECT_NAME = X\nCENTER_NAME = EARTH\nREF_FRAME = GCRF\n"
-                         "TIME_SYSTEM = TDB\nSTART_TIME = 2024-01-01T00:00:00\n"
-                         "STOP_TIME = 2024-01-01T00:00:00\nMETA_STOP\n",
-                     12, "has no OBJECT_ID");
-  EXPECT_PARSE_ERROR("CCSDS_OEM_VERS = 2.0\nCREATION_DATE = 2024-01-01T00:00:00\nMETA_START\n", 3,
-                     "header has no ORIGINATOR");
+  EXPECT_PARSE_ERROR(
+      kHeader +
+          "META_START\nOBJECT_NAME = X\nCENTER_NAME = EARTH\nREF_FRAME = GCRF\n"
+          "TIME_SYSTEM = TDB\nSTART_TIME = 2024-01-01T00:00:00\n"
+          "STOP_TIME = 2024-01-01T00:00:00\nMETA_STOP\n",
+      12, "OBJECT_ID: expected OBJECT_ID in the metadata block (META_START at line 5), found none");
+  EXPECT_PARSE_ERROR(
+      "CCSDS_OEM_VERS = 2.0\nCREATION_DATE = 2024-01-01T00:00:00\nMETA_START\n", 3,
+      "ORIGINATOR: expected ORIGINATOR in the header (before META_START), found none");
   // A segment without ephemeris lines, followed by another segment (line 14).
-  EXPECT_PARSE_ERROR(kHeader + kMetaOpen + "META_STOP\nMETA_START\n", 14,
-                     "segment starting at line 5 has no ephemeris data lines");
-  EXPECT_PARSE_ERROR(kHeader + kMetaOpen + "META_STOP\n", 13, "has no ephemeris data lines");
-  EXPECT_PARSE_ERROR(kHeader, 3, "no segment");
+  EXPECT_PARSE_ERROR(
+      kHeader + kMetaOpen + "META_STOP\nMETA_START\n", 14,
+      "ephemeris data line: expected ephemeris data lines in the segment starting at "
+      "line 5, found none");
+  EXPECT_PARSE_ERROR(kHeader + kMetaOpen + "META_STOP\n", 13,
+                     "expected ephemeris data lines in the segment");
+  EXPECT_PARSE_ERROR(kHeader, 3, "found the end of the message (no segment)");
 }
 
 TEST(OemParseErrorTest, VersionLine) {
   EXPECT_PARSE_ERROR("\n\nCREATION_DATE = 2024-01-01T00:00:00\n", 3,
-                     "the first line must be 'CCSDS_OEM_VERS = 2.0'");
-  EXPECT_PARSE_ERROR("CCSDS_OEM_VERS = 3.0\n", 1, "unsupported CCSDS_OEM_VERS '3.0'");
-  EXPECT_PARSE_ERROR("", 1, "empty message");
+                     "CCSDS_OEM_VERS: expected the first line 'CCSDS_OEM_VERS = 2.0', found "
+                     "'CREATION_DATE = 2024-01-01T00:00:00'");
+  EXPECT_PARSE_ERROR("CCSDS_OEM_VERS = 3.0\n", 1, "found the unsupported version '3.0'");
+  EXPECT_PARSE_ERROR("", 1, "found an empty message");
 }
 
 TEST(OemParseErrorTest, CommentBetweenDataLines) {
   EXPECT_PARSE_ERROR(
       kHeader + kMetaOpen + "META_STOP\n2024-01-01T00:00:00 1 2 3 4 5 6\nCOMMENT late\n", 15,
-      "COMMENT between ephemeris data lines");
+      "COMMENT: expected comments only before the first ephemeris data line (502.0 7.8.9), "
+      "found a COMMENT between ephemeris data lines");
 }
 
 TEST(OemParseErrorTest, CovarianceWithTooFewOrTooManyValues) {
   // 20 values: row 6 (line 23) has 5; detected at COVARIANCE_STOP, line 24.
   EXPECT_PARSE_ERROR(kHeader + kMetaOpen + kMetaStopAndStates + kCovarianceOpen +
                          "1\n0 1\n0 0 1\n0 0 0 1\n0 0 0 0 1\n0 0 0 0 0\nCOVARIANCE_STOP\n",
-                     24, "covariance matrix (EPOCH at line 17) has 20 values, expected 21");
+                     24,
+                     "covariance matrix: expected 21 values (lower triangle of 6x6) after the "
+                     "EPOCH at line 17, found 20 values");
   // 20 values followed by the next EPOCH (line 24).
   EXPECT_PARSE_ERROR(kHeader + kMetaOpen + kMetaStopAndStates + kCovarianceOpen +
                          "1\n0 1\n0 0 1\n0 0 0 1\n0 0 0 0 1\n0 0 0 0 0\n"
                          "EPOCH = 2024-01-01T00:01:00\n",
-                     24, "has 20 values");
+                     24, "found 20 values");
   // 22 values: the 22nd is on line 23.
   EXPECT_PARSE_ERROR(kHeader + kMetaOpen + kMetaStopAndStates + kCovarianceOpen +
                          "1\n0 1\n0 0 1\n0 0 0 1\n0 0 0 0 1\n0 0 0 0 0 1 0\nCOVARIANCE_STOP\n",
-                     23, "has more than 21 values");
+                     23, "after the EPOCH at line 17, found more");
 }
 
 TEST(OemParseErrorTest, CovarianceSectionStructure) {
   // Values before any EPOCH (line 17).
   EXPECT_PARSE_ERROR(kHeader + kMetaOpen + kMetaStopAndStates + "COVARIANCE_START\n1\n", 17,
-                     "covariance values before any EPOCH");
+                     "EPOCH: expected a covariance EPOCH before the values, found '1'");
   // End of message inside the section: last line is 23.
   EXPECT_PARSE_ERROR(kHeader + kMetaOpen + kMetaStopAndStates + kCovarianceOpen + kIdentityRows, 23,
-                     "missing COVARIANCE_STOP (COVARIANCE_START at line 16)");
+                     "COVARIANCE_STOP: expected COVARIANCE_STOP (COVARIANCE_START at line 16), "
+                     "found the end of the message");
   // META_START inside the section (line 24).
   EXPECT_PARSE_ERROR(
       kHeader + kMetaOpen + kMetaStopAndStates + kCovarianceOpen + kIdentityRows + "META_START\n",
-      24, "missing COVARIANCE_STOP");
+      24,
+      "COVARIANCE_STOP: expected COVARIANCE_STOP (COVARIANCE_START at line 16), found "
+      "'META_START'");
   EXPECT_PARSE_ERROR(
       kHeader + kMetaOpen + kMetaStopAndStates + kCovarianceOpen + "COV_FRAME = RTN\n", 18,
-      "unknown covariance keyword COV_FRAME");
+      "COV_FRAME: expected EPOCH or COV_REF_FRAME (502.0 table 5-4), found an unknown");
   EXPECT_PARSE_ERROR(
       kHeader + kMetaOpen + kMetaStopAndStates + kCovarianceOpen + "1\n" + "COV_REF_FRAME = RTN\n",
-      19, "COV_REF_FRAME must follow a covariance EPOCH");
+      19, "COV_REF_FRAME: expected COV_REF_FRAME once, right after a covariance EPOCH");
   EXPECT_PARSE_ERROR(
       kHeader + kMetaOpen + kMetaStopAndStates + kCovarianceOpen + "1 0\n" + "COMMENT here\n", 19,
-      "has 2 values");
+      "found 2 values");
   EXPECT_PARSE_ERROR(kHeader + kMetaOpen + kMetaStopAndStates + kCovarianceOpen + kIdentityRows +
                          "COMMENT dangling\nCOVARIANCE_STOP\n",
-                     25, "COMMENT lines at the end of the covariance section");
+                     25, "COMMENT: expected a covariance matrix after the COMMENT lines");
   // A data line after COVARIANCE_STOP (line 25).
-  EXPECT_PARSE_ERROR(kHeader + kMetaOpen + kMetaStopAndStates + kCovarianceOpen + kIdentityRows +
-                         "COVARIANCE_STOP\n2024-01-01T00:02:00 1 2 3 4 5 6\n",
-                     25, "expected META_START or the end of the message");
+  EXPECT_PARSE_ERROR(
+      kHeader + kMetaOpen + kMetaStopAndStates + kCovarianceOpen + kIdentityRows +
+          "COVARIANCE_STOP\n2024-01-01T00:02:00 1 2 3 4 5 6\n",
+      25, "COVARIANCE_STOP: expected META_START, COVARIANCE_START or the end of the message");
 }
 
 TEST(OemParseErrorTest, LineNumbersCountCrLfOnce) {
@@ -382,7 +403,33 @@ TEST(OemParseErrorTest, LineNumbersCountCrLfOnce) {
   std::string text = kHeader + kMetaOpen + "META_STOP\n2024-01-01T00:00:00 1 2 3 4 5\n";
   std::string crlf;
   for (char c : text) crlf += c == '\n' ? std::string("\r\n") : std::string(1, c);
-  EXPECT_PARSE_ERROR(crlf, 14, "has 5 numbers");
+  EXPECT_PARSE_ERROR(crlf, 14, "found 5 numbers");
+}
+
+TEST(OemParseErrorTest, TheErrorKeepsLineKeywordAndDetail) {
+  // The parts a caller formats as FILE:LINE: KEYWORD: DETAIL (lincov/lunar_return/oem_reference).
+  try {
+    ParseOemKvn(kHeader + kMetaOpen + "META_STOP\n2024-01-01T00:00:00 1 2 3 4 x 6\n");
+    FAIL() << "no error";
+  } catch (const OemSyntaxError& e) {
+    EXPECT_EQ(e.line(), 14);
+    EXPECT_EQ(e.keyword(), "number");
+    EXPECT_EQ(e.detail(), "expected a finite number, found 'x'");
+    EXPECT_EQ(std::string(e.what()), "OEM line 14: number: expected a finite number, found 'x'");
+  }
+}
+
+TEST(OemParseTest, StatesAndKeywordsKeepTheirLines) {
+  // Lines counted by hand: kHeader is 1-4, META_START 5, REF_FRAME 9, META_STOP 13, states 14-15.
+  const Oem oem = ParseOemKvn(kHeader + kMetaOpen + kMetaStopAndStates);
+  const OemSegment& seg = oem.segments.at(0);
+  EXPECT_EQ(seg.keyword_lines.at("META_START"), 5);
+  EXPECT_EQ(seg.keyword_lines.at("REF_FRAME"), 9);
+  EXPECT_EQ(seg.keyword_lines.at("STOP_TIME"), 12);
+  EXPECT_EQ(seg.keyword_lines.at("META_STOP"), 13);
+  ASSERT_EQ(seg.states.size(), 2u);
+  EXPECT_EQ(seg.states[0].line, 14);
+  EXPECT_EQ(seg.states[1].line, 15);
 }
 
 }  // namespace

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "lincov/lunar_return/lunar_return_run.h"
+#include "models/reference_frames.h"
 #include "models/time_scales.h"
 #include "reports/oem.h"
 #include "reports/oem_reader.h"
@@ -47,7 +48,9 @@ TEST(OemExport, ParsesBackToTheReference) {
                      [&](const reports::OemEpochState& st) { return st.epoch == epoch; });
     ASSERT_NE(it, seg.states.end()) << epoch;
     const Vector6d x_file(it->x, it->y, it->z, it->vx, it->vy, it->vz);
-    const Vector6d x_ref = s.table->State(e.t);
+    // Our GCRS state rotated to EME2000 by the frame bias (models/reference_frames).
+    const Vector6d x_ref =
+        models::RotateState(models::FrameBiasGcrsToEme2000(), s.table->State(e.t));
     EXPECT_LT((x_file.head<3>() - x_ref.head<3>()).norm(), 1e-4) << epoch;
     EXPECT_LT((x_file.tail<3>() - x_ref.tail<3>()).norm(), 1e-8) << epoch;
   }
@@ -78,7 +81,12 @@ TEST(OemExport, CovarianceBlocksRoundTrip) {
           w ? run.corrections[n].W_c4_after : run.corrections[n].P_after;
       const Matrix6d back = reports::UnpackLowerTriangle(covs[n].lower);
       const double scale = expected.matrix.cwiseAbs().maxCoeff();
-      EXPECT_LE((back - expected.matrix).cwiseAbs().maxCoeff(), 5e-16 * scale) << n;
+      // Written in EME2000: B W B^T with the frame bias B on both halves (a ~23 mas rotation,
+      // changing elements by ~1e-7 relative: a missing rotation fails by 1e8 times the bound).
+      Matrix6d b = Matrix6d::Zero();
+      b.topLeftCorner<3, 3>() = b.bottomRightCorner<3, 3>() = models::FrameBiasGcrsToEme2000();
+      const Matrix6d rotated = b * expected.matrix * b.transpose();
+      EXPECT_LE((back - rotated).cwiseAbs().maxCoeff(), 5e-16 * scale) << n;
       EXPECT_EQ(covs[n].epoch, OemEpoch(run.corrections[n].t));
       EXPECT_EQ(covs[n].ref_frame, "EME2000");
     }

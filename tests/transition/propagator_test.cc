@@ -130,6 +130,36 @@ TEST(StmTable, SymplecticInverseEqualsInverse) {
 }
 
 // Oracle: two-body perigee time from the Kepler module.
+// The table along given states (an imported reference): with the first table's node states (its
+// node-to-node propagation from (t0, x0)) as the given states it is that table bit for bit (same
+// segment integrations); with other states its node states are the given ones, not a propagation,
+// and each segment STM starts from its node's given state (a table that propagated node to node,
+// ignoring the given states, fails the second half).
+TEST(StmTable, AlongGivenStatesUsesThemAtEveryNode) {
+  const Propagator prop(models::PointMassGravity::EarthOnly(), PropagatorOptions{});
+  Vector6d x0;
+  x0 << 7000.0, 0.0, 0.0, 0.0, 7.5, 1.0;
+  const std::vector<double> nodes = {600.0, 1800.0, 3000.0};
+  const StmTable table(prop, 0.0, x0, nodes);
+  const StmTable along(prop, 0.0, nodes, [&](double t) { return table.State(t); });
+  for (std::size_t k = 0; k + 1 < table.times().size(); ++k) {
+    EXPECT_EQ(along.Segment(k), table.Segment(k)) << k;
+  }
+  auto shifted = [&](double t) {
+    Vector6d x = prop.Propagate(0.0, x0, t);
+    x(0) += t / 600.0;  // km: a different trajectory at each node
+    return x;
+  };
+  const StmTable given(prop, 0.0, nodes, shifted);
+  for (std::size_t k = 0; k < given.times().size(); ++k) {
+    const double t = given.times()[k];
+    EXPECT_EQ(given.State(t), shifted(t)) << t;
+    if (k + 1 < given.times().size()) {
+      EXPECT_EQ(given.Segment(k), prop.PropagateWithStm(t, shifted(t), given.times()[k + 1]).phi);
+    }
+  }
+}
+
 TEST(Propagator, FindEventLocatesPerigee) {
   const Propagator prop(models::PointMassGravity::EarthOnly(), PropagatorOptions{});
   const Vector6d x0 = ReturnLikeState();

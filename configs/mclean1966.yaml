@@ -107,3 +107,9 @@ entry:
   # Entry-phase Monte Carlo (seed 001 App. D): 1000 samples as the seed; fixed seed.
   samples: 1000
   seed: 1965
+
+report:
+  # Geometry section (issue 14): FLS/FTA ratios and perigee-altitude error at this many entry
+  # range angles across the reachable range at the site's latitude, each a re-targeted
+  # reference (engine and linearized values; ~0.1 s of CPU each). 0 leaves the section out.
+  geometry_points: 10

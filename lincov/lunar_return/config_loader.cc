@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <climits>
 #include <cmath>
+#include <filesystem>
 #include <limits>
 #include <map>
 
@@ -48,6 +49,8 @@ constexpr double kMaxPointingSigmaDeg = 90.0;
 constexpr double kEntryAltitudeKm = constants::kEntryRadius - constants::kRadiusEarth;
 /// Number of rows of the upper triangle of a 6x6 covariance (6-5-4-3-2-1 entries).
 constexpr int kStateSize = 6;
+/// report.geometry_points at most: each point is a re-targeted reference (~0.1 s of CPU).
+constexpr long long kMaxGeometryStudyPoints = 100;
 
 // --- The schema's keys, one table shared by the validator and the override walker ---
 // Patterns: dotted paths with "[]" for "any list entry"; "" is the top level.
@@ -55,11 +58,11 @@ const KeyTable& KnownKeys() {
   static const KeyTable keys = {
       {"",
        {"scenario", "name", "reference", "dynamics", "injection", "errors", "schedule", "guidance",
-        "cases", "entry"}},
+        "cases", "entry", "report"}},
       {"reference",
        {"epoch_utc", "parking_orbit_altitude_km", "tei_to_entry_h", "vacuum_perigee_altitude_km",
         "landing_latitude_deg", "landing_longitude_deg", "entry_range_angle_rad",
-        "entry_range_angle_guess_rad", "epoch_search_window_days"}},
+        "entry_range_angle_guess_rad", "epoch_search_window_days", "oem", "oem_max_drift_km"}},
       {"dynamics", {"third_bodies", "rel_tol", "abs_tol"}},
       {"injection",
        {"standard_upper", "spherical_position_sigma_km", "spherical_velocity_sigma_mps"}},
@@ -72,6 +75,7 @@ const KeyTable& KnownKeys() {
       {"guidance", {"fls_w_update"}},
       {"cases[]", {"id", "k_sigma", "mechanization_errors", "injection"}},
       {"entry", {"samples", "seed"}},
+      {"report", {"geometry_points"}},
   };
   return keys;
 }
@@ -103,8 +107,15 @@ std::string Num(double x) { return fmt::format("{}", x); }
 
 // --- Sections ---
 
+ReferenceConfig ReadOemReference(const Context& c, const Section& sec);
+
 ReferenceConfig ReadReference(const Context& c, const Section& sec) {
+  if (Child(c, sec, "oem", false).IsDefined()) return ReadOemReference(c, sec);
   ReferenceConfig r;
+  if (Child(c, sec, "oem_max_drift_km", false).IsDefined()) {
+    c.Fail(Join(sec.path, "oem_max_drift_km"), KeyMark(sec.node, "oem_max_drift_km"),
+           "expected it only with reference.oem, found it without");
+  }
   {
     const YAML::Node n = Child(c, sec, "epoch_utc", true);
     const std::string path = Join(sec.path, "epoch_utc");
@@ -154,6 +165,44 @@ ReferenceConfig ReadReference(const Context& c, const Section& sec) {
   ReadNumber(c, sec, "epoch_search_window_days",
              Between(0.0, true, kMaxEpochSearchWindowDays, false, "days", "half a lunar month"),
              false, &r.epoch_search_window_days);
+  return r;
+}
+
+/// reference: {oem: FILE, landing_latitude_deg, [entry_range_angle_guess_rad],
+/// [oem_max_drift_km]}: the file (relative to the config's folder) read and checked now, so a bad
+/// file fails like a bad config; tei_to_entry_h is the file's TEI-to-entry time (the schedule's
+/// checks use it).
+ReferenceConfig ReadOemReference(const Context& c, const Section& sec) {
+  ReferenceConfig r;
+  r.landing_longitude_deg.reset();  // the site follows from the file's entry state
+  for (const char* key :
+       {"epoch_utc", "parking_orbit_altitude_km", "tei_to_entry_h", "vacuum_perigee_altitude_km",
+        "landing_longitude_deg", "entry_range_angle_rad", "epoch_search_window_days"}) {
+    const YAML::Node k = Child(c, sec, key, false);
+    if (k.IsDefined() && !k.IsNull()) {
+      c.Fail(Join(sec.path, key), KeyMark(sec.node, key),
+             "expected no targeting key with reference.oem (the file is the reference), found it");
+    }
+  }
+  const YAML::Node n = Child(c, sec, "oem", true);
+  r.oem = String(c, n, Join(sec.path, "oem"), "an OEM file name");
+  ReadNumber(c, sec, "oem_max_drift_km", Positive("km"), false, &r.oem_max_drift_km);
+  ReadNumber(c, sec, "landing_latitude_deg",
+             Between(-kMaxLatitudeDeg, false, kMaxLatitudeDeg, false, "deg"), true,
+             &r.landing_latitude_deg);
+  ReadNumber(c, sec, "entry_range_angle_guess_rad", Between(0.0, true, constants::kPi, true, "rad"),
+             false, &r.entry_range_angle_guess_rad);
+  std::filesystem::path file(r.oem);
+  if (file.is_relative()) file = std::filesystem::path(c.source()).parent_path() / file;
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(file, ec)) {
+    c.Fail(Join(sec.path, "oem"), n.Mark(),
+           fmt::format("expected a readable OEM file, found no file {}", file.string()));
+  }
+  auto states = std::make_shared<OemReference>(
+      LoadOemReference(file.lexically_normal().string(), constants::kEntryRadius));
+  r.tei_to_entry_h = (states->entry_time - states->times.front()) / constants::kSecondsPerHour;
+  r.oem_states = std::move(states);
   return r;
 }
 
@@ -329,6 +378,20 @@ EntryConfig ReadEntry(const Context& c, const Section& sec) {
   return e;
 }
 
+ReportConfig ReadReport(const Context& c, const Section& sec) {
+  ReportConfig r;
+  const YAML::Node n = Child(c, sec, "geometry_points", false);
+  if (n.IsDefined()) {
+    const std::string path = Join(sec.path, "geometry_points");
+    r.geometry_points =
+        static_cast<int>(Integer(c, n, path, 0, kMaxGeometryStudyPoints, "geometry points"));
+    if (r.geometry_points == 1) {
+      c.Fail(path, n.Mark(), "expected 0 (no geometry section) or 2 or more points, found 1");
+    }
+  }
+  return r;
+}
+
 ScenarioConfig Validate(const Context& c, const YAML::Node& root) {
   const Section top = Root(c, root);
   ScenarioConfig cfg;
@@ -359,6 +422,8 @@ ScenarioConfig Validate(const Context& c, const YAML::Node& root) {
   cfg.cases = ReadCases(c, top);
   const Section ent = SubSection(c, top, "entry", false, &present);
   if (present) cfg.entry = ReadEntry(c, ent);
+  const Section rep = SubSection(c, top, "report", false, &present);
+  if (present) cfg.report = ReadReport(c, rep);
   return cfg;
 }
 
@@ -402,15 +467,22 @@ std::string DumpScenarioConfig(const ScenarioConfig& cfg) {
 
   const ReferenceConfig& r = cfg.reference;
   out << YAML::Key << "reference" << YAML::Value << YAML::BeginMap;
-  out << YAML::Key << "epoch_utc" << YAML::Value << YAML::DoubleQuoted << r.epoch_utc;
-  EmitNumber(out, "parking_orbit_altitude_km", r.parking_orbit_altitude_km);
-  EmitNumber(out, "tei_to_entry_h", r.tei_to_entry_h);
-  EmitNumber(out, "vacuum_perigee_altitude_km", r.vacuum_perigee_altitude_km);
-  EmitNumber(out, "landing_latitude_deg", r.landing_latitude_deg);
-  if (r.landing_longitude_deg) EmitNumber(out, "landing_longitude_deg", *r.landing_longitude_deg);
-  if (r.entry_range_angle_rad) EmitNumber(out, "entry_range_angle_rad", *r.entry_range_angle_rad);
-  EmitNumber(out, "entry_range_angle_guess_rad", r.entry_range_angle_guess_rad);
-  EmitNumber(out, "epoch_search_window_days", r.epoch_search_window_days);
+  if (!r.oem.empty()) {
+    out << YAML::Key << "oem" << YAML::Value << YAML::DoubleQuoted << r.oem;
+    EmitNumber(out, "oem_max_drift_km", r.oem_max_drift_km);
+    EmitNumber(out, "landing_latitude_deg", r.landing_latitude_deg);
+    EmitNumber(out, "entry_range_angle_guess_rad", r.entry_range_angle_guess_rad);
+  } else {
+    out << YAML::Key << "epoch_utc" << YAML::Value << YAML::DoubleQuoted << r.epoch_utc;
+    EmitNumber(out, "parking_orbit_altitude_km", r.parking_orbit_altitude_km);
+    EmitNumber(out, "tei_to_entry_h", r.tei_to_entry_h);
+    EmitNumber(out, "vacuum_perigee_altitude_km", r.vacuum_perigee_altitude_km);
+    EmitNumber(out, "landing_latitude_deg", r.landing_latitude_deg);
+    if (r.landing_longitude_deg) EmitNumber(out, "landing_longitude_deg", *r.landing_longitude_deg);
+    if (r.entry_range_angle_rad) EmitNumber(out, "entry_range_angle_rad", *r.entry_range_angle_rad);
+    EmitNumber(out, "entry_range_angle_guess_rad", r.entry_range_angle_guess_rad);
+    EmitNumber(out, "epoch_search_window_days", r.epoch_search_window_days);
+  }
   out << YAML::EndMap;
 
   out << YAML::Key << "dynamics" << YAML::Value << YAML::BeginMap;
@@ -484,6 +556,9 @@ std::string DumpScenarioConfig(const ScenarioConfig& cfg) {
   out << YAML::Key << "samples" << YAML::Value << cfg.entry.samples;
   out << YAML::Key << "seed" << YAML::Value << cfg.entry.seed;
   out << YAML::EndMap;
+  out << YAML::Key << "report" << YAML::Value << YAML::BeginMap;
+  out << YAML::Key << "geometry_points" << YAML::Value << cfg.report.geometry_points;
+  out << YAML::EndMap;
   out << YAML::EndMap;
   return std::string(out.c_str()) + "\n";
 }
@@ -498,7 +573,8 @@ bool operator==(const ReferenceConfig& a, const ReferenceConfig& b) {
          a.landing_longitude_deg == b.landing_longitude_deg &&
          a.entry_range_angle_rad == b.entry_range_angle_rad &&
          a.entry_range_angle_guess_rad == b.entry_range_angle_guess_rad &&
-         a.epoch_search_window_days == b.epoch_search_window_days;
+         a.epoch_search_window_days == b.epoch_search_window_days && a.oem == b.oem &&
+         a.oem_max_drift_km == b.oem_max_drift_km;
 }
 bool operator==(const DynamicsConfig& a, const DynamicsConfig& b) {
   return a.third_bodies == b.third_bodies && a.rel_tol == b.rel_tol && a.abs_tol == b.abs_tol;
@@ -534,11 +610,14 @@ bool operator==(const CaseConfig& a, const CaseConfig& b) {
 bool operator==(const EntryConfig& a, const EntryConfig& b) {
   return a.samples == b.samples && a.seed == b.seed;
 }
+bool operator==(const ReportConfig& a, const ReportConfig& b) {
+  return a.geometry_points == b.geometry_points;
+}
 bool operator==(const ScenarioConfig& a, const ScenarioConfig& b) {
   return a.scenario == b.scenario && a.name == b.name && a.reference == b.reference &&
          a.dynamics == b.dynamics && a.injection == b.injection && a.errors == b.errors &&
          a.schedule == b.schedule && a.guidance == b.guidance && a.cases == b.cases &&
-         a.entry == b.entry;
+         a.entry == b.entry && a.report == b.report;
 }
 
 }  // namespace lincov

@@ -67,6 +67,7 @@ bool operator==(const ScheduleConfig& a, const ScheduleConfig& b);
 bool operator==(const GuidanceConfig& a, const GuidanceConfig& b);
 bool operator==(const CaseConfig& a, const CaseConfig& b);
 bool operator==(const EntryConfig& a, const EntryConfig& b);
+bool operator==(const ReportConfig& a, const ReportConfig& b);
 bool operator==(const ScenarioConfig& a, const ScenarioConfig& b);
 inline bool operator!=(const ReferenceConfig& a, const ReferenceConfig& b) { return !(a == b); }
 inline bool operator!=(const DynamicsConfig& a, const DynamicsConfig& b) { return !(a == b); }

@@ -166,9 +166,10 @@ GeometryStudy RunGeometryStudy(const LunarReturnScenario& s, int threads,
   study.latitude_deg = s.spec.site.geodetic_latitude_rad * c::kRadToDeg;
   study.reference_phi_rad = s.reference.entry_range_angle;
   study.range = ReachablePhiRange(s);
-  study.points.resize(kGeometryStudyPoints);
-  const double step = (study.range.hi - study.range.lo) / kGeometryStudyPoints;
-  ParallelFor(kGeometryStudyPoints, std::max(threads, 1), [&](int k) {
+  const int n = s.config.report.geometry_points;
+  study.points.resize(n);
+  const double step = (study.range.hi - study.range.lo) / n;
+  ParallelFor(n, std::max(threads, 1), [&](int k) {
     CheckCancel(cancel);
     study.points[k] = RunPoint(s.config, study.range.lo + (k + 0.5) * step);
   });

@@ -25,9 +25,6 @@
 
 namespace lincov {
 
-/// Number of geometries of the study (issue 14: 8-12).
-inline constexpr int kGeometryStudyPoints = 10;
-
 /// The cases the study runs when the config has them (issue 14 item 4).
 inline const std::vector<std::string>& GeometryStudyCases() {
   static const std::vector<std::string> ids = {"1a", "1b", "3a", "1c"};
@@ -71,7 +68,8 @@ struct GeometryStudy {
   std::vector<GeometryPoint> points;
 };
 
-/// The study at kGeometryStudyPoints values of phi, the midpoints of equal parts of the
+/// The study at config.report.geometry_points (default 10; issue 14: 8-12) values of phi, the
+/// midpoints of equal parts of the
 /// reachable range (the ends, where the epoch found reaches the window's edge, are avoided).
 /// @throws Interrupted if cancel became true.
 GeometryStudy RunGeometryStudy(const LunarReturnScenario& scenario, int threads,

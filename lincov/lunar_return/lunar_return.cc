@@ -7,7 +7,11 @@
 #include <stdexcept>
 #include <string>
 
+#include <fmt/format.h>
+
+#include "lincov/config/config_error.h"
 #include "models/constants.h"
+#include "models/kepler.h"
 #include "models/time_scales.h"
 
 namespace lincov {
@@ -51,6 +55,57 @@ transition::LunarReturnSpec MakeLunarReturnSpec(const ScenarioConfig& config) {
   return spec;
 }
 
+namespace {
+
+// reference.oem: the imported reference (its TEI, entry, the site on its track) and our drift
+// from it; the spec's times and perigee radius become the file's.
+void ImportReference(LunarReturnScenario* s) {
+  const ReferenceConfig& r = s->config.reference;
+  const OemReference& oem = *r.oem_states;
+  const transition::StateInterpolator states = oem.Interpolator();
+  transition::ImportedLunarReturn imported;
+  try {
+    imported = transition::ImportLunarReturn(states, oem.entry_time, s->dynamics,
+                                             r.landing_latitude_deg * c::kDegToRad,
+                                             r.entry_range_angle_guess_rad);
+  } catch (const transition::SiteNotOnTrack& e) {
+    throw ConfigError(s->config.source_path, "reference.landing_latitude_deg", e.what());
+  }
+  if (!(imported.drift.at_entry_km <= r.oem_max_drift_km)) {
+    throw ConfigError(
+        s->config.source_path, "reference.oem",
+        fmt::format("expected our dynamics from the imported TEI state within "
+                    "reference.oem_max_drift_km = {} km of the imported entry state ({}), found "
+                    "{:.6g} km",
+                    r.oem_max_drift_km, oem.path, imported.drift.at_entry_km));
+  }
+  s->reference = imported.reference;
+  s->oem_drift = imported.drift;
+  s->spec.perigee_radius_km = models::PerigeeRadius(s->reference.entry_state, c::kGmEarth);
+  s->spec.site = s->reference.site;
+}
+
+/// The STM table at `nodes` on the scenario's reference: integrated from the TEI state, or with
+/// reference.oem along the imported states up to entry and along our dynamics from the entry state
+/// after it.
+std::unique_ptr<transition::StmTable> MakeStmTable(const LunarReturnScenario& s,
+                                                   const std::vector<double>& nodes) {
+  const transition::LunarReturnReference& ref = s.reference;
+  const transition::Propagator& prop = *s.dynamics.propagator;
+  const OemReference* oem = s.config.reference.oem_states.get();
+  if (oem == nullptr) {
+    return std::make_unique<transition::StmTable>(prop, ref.tei_time, ref.tei_state, nodes);
+  }
+  const transition::StateInterpolator states = oem->Interpolator();
+  return std::make_unique<transition::StmTable>(
+      prop, ref.tei_time, nodes, [&](double t) -> Vector6d {
+        return t <= ref.entry_time ? states.State(t)
+                                   : prop.Propagate(ref.entry_time, ref.entry_state, t);
+      });
+}
+
+}  // namespace
+
 void ApplySchedule(const ScheduleConfig& schedule, LunarReturnScenario* scenario) {
   LunarReturnScenario& s = *scenario;
   std::vector<Event> events = BuildSchedule(schedule, s.reference.tei_time);
@@ -65,8 +120,7 @@ void ApplySchedule(const ScheduleConfig& schedule, LunarReturnScenario* scenario
   for (const Event& e : events) nodes.push_back(e.t);
   nodes.push_back(s.reference.entry_time);
   nodes.push_back(s.reference.perigee_time);
-  auto table = std::make_unique<transition::StmTable>(*s.dynamics.propagator, s.reference.tei_time,
-                                                      s.reference.tei_state, nodes);
+  std::unique_ptr<transition::StmTable> table = MakeStmTable(s, nodes);
 
   // Observation geometry at the reference (H, Q of App. B).
   models::ObservationNoise noise = s.observation_noise;
@@ -95,9 +149,10 @@ std::string UnreachableConfigText(const ScenarioConfig& config,
                                   const transition::UnreachableGeometry& e) {
   // The file name is not repeated here: the command line prefixes it already.
   const ReferenceConfig& r = config.reference;
-  const std::string what = r.entry_range_angle_rad
-                               ? "reference.landing_latitude_deg with reference.entry_range_angle_rad"
-                               : "reference.landing_latitude_deg with reference.landing_longitude_deg";
+  const std::string what =
+      r.entry_range_angle_rad
+          ? "reference.landing_latitude_deg with reference.entry_range_angle_rad"
+          : "reference.landing_latitude_deg with reference.landing_longitude_deg";
   std::string change;
   if (!std::isfinite(e.angle_min_rad())) {
     change = fmt::format("set reference.landing_latitude_deg within \u00b1{:.1f} deg",
@@ -129,18 +184,28 @@ LunarReturnScenario BuildLunarReturn(const ScenarioConfig& config,
   const auto& bodies = config.dynamics.third_bodies;
   const bool moon = std::find(bodies.begin(), bodies.end(), "moon") != bodies.end();
   const bool sun = std::find(bodies.begin(), bodies.end(), "sun") != bodies.end();
-  s.dynamics = transition::MakeLunarReturnDynamics(s.spec, options, moon, sun);
-  try {
-    s.reference =
-        targeted != nullptr ? *targeted : transition::TargetLunarReturn(s.spec, s.dynamics);
-  } catch (const transition::UnreachableGeometry& e) {
-    throw transition::UnreachableGeometry(UnreachableConfigText(config, e),
-                                          e.reachable_latitude_deg(), e.angle_min_rad(),
-                                          e.angle_max_rad());
+  const OemReference* oem = config.reference.oem_states.get();
+  if (oem != nullptr) {
+    // The file's span: the dynamics' ephemeris and Earth orientation about its TEI.
+    s.spec.tei_epoch_guess_tdb = oem->times.front();
+    s.spec.tei_to_entry_s = oem->entry_time - oem->times.front();
   }
-  // The site landed at (with the geometry given, the solved longitude) is the scenario's site:
-  // every report and results.json show it.
-  s.spec.site = s.reference.site;
+  s.dynamics = transition::MakeLunarReturnDynamics(s.spec, options, moon, sun);
+  if (oem != nullptr) {
+    ImportReference(&s);
+  } else {
+    try {
+      s.reference =
+          targeted != nullptr ? *targeted : transition::TargetLunarReturn(s.spec, s.dynamics);
+    } catch (const transition::UnreachableGeometry& e) {
+      throw transition::UnreachableGeometry(UnreachableConfigText(config, e),
+                                            e.reachable_latitude_deg(), e.angle_min_rad(),
+                                            e.angle_max_rad());
+    }
+    // The site landed at (with the geometry given, the solved longitude) is the scenario's site:
+    // every report and results.json show it.
+    s.spec.site = s.reference.site;
+  }
 
   ApplySchedule(config.schedule, &s);
 

@@ -3,6 +3,7 @@
 // reference, the event schedule, one STM table shared by every case and law, the observation
 // geometry along the reference, and the arrival-parameter Jacobian psi_p (A9).
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -12,6 +13,7 @@
 #include "models/earth_rotation.h"
 #include "models/mechanization.h"
 #include "models/observation.h"
+#include "transition/imported_reference.h"
 #include "transition/lunar_return_reference.h"
 #include "transition/stm_table.h"
 
@@ -34,6 +36,8 @@ struct LunarReturnScenario {
   models::MechanizationErrors mechanization;  ///< App. B, km/s and rad
   Matrix3d S_M{Matrix3d::Zero()};             ///< velocity-correction measurement, km^2/s^2
   models::ObservationNoise observation_noise;
+  /// With reference.oem: how far our dynamics drift from the imported states (TEI to entry).
+  std::optional<transition::ReferenceDrift> oem_drift;
 
   double t_tei() const { return reference.tei_time; }
   double t_perigee() const { return reference.perigee_time; }
@@ -44,7 +48,10 @@ struct LunarReturnScenario {
 
 /// Builds the scenario. Throws std::runtime_error (numerical: reference targeting failed) or
 /// std::invalid_argument (a correction at or after reference perigee, schedule errors; a
-/// transition::UnreachableGeometry whose what() is UnreachableConfigText).
+/// transition::UnreachableGeometry whose what() is UnreachableConfigText). With
+/// reference.oem the reference is the file's (transition/imported_reference) and the STMs are
+/// integrated from its states at every node; ConfigError if our dynamics drift more than
+/// reference.oem_max_drift_km from it by entry, or the site's latitude is not on its track.
 /// targeted (may be null): the reference TargetLunarReturn gave for a config with the same
 /// reference and dynamics sections (the only ones it reads), e.g. another point of a sweep over
 /// schedule or error keys; it is used as is instead of targeting again (~25 ms, the same bits).

@@ -2,12 +2,14 @@
 // The lunar-return scenario as plain structs with in-class defaults (seed 001). Every field is
 // documented with its unit; LoadScenarioConfig() (config_loader.h) fills and validates them from
 // YAML. Units are in the names; conversion to km, km/s, s, rad happens in the code that uses them.
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
-#include "lincov/engine/covariance_events.h"  // WUpdate
-#include "lincov/engine/schedule.h"           // ScheduleConfig, ObservationBlock
+#include "lincov/engine/covariance_events.h"    // WUpdate
+#include "lincov/engine/schedule.h"             // ScheduleConfig, ObservationBlock
+#include "lincov/lunar_return/oem_reference.h"  // OemReference
 #include "models/types.h"
 
 namespace lincov {
@@ -27,6 +29,17 @@ struct ReferenceConfig {
   double entry_range_angle_guess_rad{0.4};  ///< starting value of phi for the solver
   /// TEI epochs searched: epoch_utc +- this, days (at most half a lunar month).
   double epoch_search_window_days{1.0};
+  /// reference.oem: a CCSDS OEM file of the reference from TEI to entry, as written in the config
+  /// (relative to the config file's folder); empty = the targeted reference. With it the
+  /// targeting keys are refused and landing_latitude_deg places the site on the entry track.
+  std::string oem;
+  /// reference.oem_max_drift_km: the import is refused when our dynamics from the imported TEI
+  /// state end farther than this from the imported entry state (km). Default 10 km: a quarter of
+  /// the ~40 km vacuum-perigee corridor of an Apollo-type entry, i.e. our force model still
+  /// returns the vehicle to the same corridor.
+  double oem_max_drift_km{10.0};
+  /// The file's states (loaded and checked with the config); null without reference.oem.
+  std::shared_ptr<const OemReference> oem_states;
 };
 
 /// Dynamics of the reference and of every propagation.
@@ -76,6 +89,15 @@ struct EntryConfig {
   unsigned long long seed{1965};
 };
 
+/// report: what the report adds beyond the seed's tables.
+struct ReportConfig {
+  /// Geometry section (issue 14): the number of entry range angles phi across the reachable range
+  /// at the site's latitude, each a re-targeted reference (engine and linearized landing values
+  /// only); 0 leaves the section out (and is what a reference.oem import implies: its geometry is
+  /// the file's). 1 is refused: a study needs two points.
+  int geometry_points{10};
+};
+
 /// The whole scenario file.
 struct ScenarioConfig {
   std::string scenario{"lunar_return"};
@@ -88,6 +110,7 @@ struct ScenarioConfig {
   GuidanceConfig guidance;
   std::vector<CaseConfig> cases;
   EntryConfig entry;
+  ReportConfig report;
   std::string source_path;  ///< file it was read from (for messages)
 };
 

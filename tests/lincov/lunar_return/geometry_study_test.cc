@@ -36,7 +36,7 @@ TEST(GeometryStudy, ReachableRangeContainsTheReferencePhi) {
 TEST(GeometryStudy, PointsAreRetargetedAndAgreeWithTheRun) {
   const LunarReturnScenario& s = ShippedScenario();
   const GeometryStudy g = RunGeometryStudy(s, 2);
-  ASSERT_EQ(g.points.size(), static_cast<std::size_t>(kGeometryStudyPoints));
+  ASSERT_EQ(g.points.size(), 10u);  // report.geometry_points defaults to 10 (issue 14: 8-12)
   EXPECT_NEAR(g.latitude_deg, 25.0, 1e-9);
   ScenarioConfig cfg = s.config;
   cfg.entry.samples = 2;

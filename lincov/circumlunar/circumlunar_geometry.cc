@@ -30,8 +30,8 @@ double AngleAboutMotion(const Vector3d& a, const Vector3d& b, const Vector3d& n)
 
 std::string FirstLine(const std::string& text) { return text.substr(0, text.find('\n')); }
 
-GeometryPoint StudyOne(const CircumlunarScenario& s, double alpha0_rad, int mc_samples) {
-  GeometryPoint p;
+CircumlunarGeometryPoint StudyOne(const CircumlunarScenario& s, double alpha0_rad, int mc_samples) {
+  CircumlunarGeometryPoint p;
   p.alpha0_rad = alpha0_rad;
   CircumlunarConfig cfg = s.config;
   cfg.reference.landing_longitude_deg.reset();
@@ -124,9 +124,9 @@ std::vector<Alpha0Band> ReachableAlpha0Bands(const CircumlunarScenario& s) {
   }
 }
 
-GeometryStudy StudyCircumlunarGeometry(const CircumlunarScenario& s, int points, int mc_samples,
-                                       const RunContext& context) {
-  GeometryStudy study;
+CircumlunarGeometryStudy StudyCircumlunarGeometry(const CircumlunarScenario& s, int points,
+                                                  int mc_samples, const RunContext& context) {
+  CircumlunarGeometryStudy study;
   study.latitude_deg = s.config.reference.landing_latitude_deg;
   const double alpha_ref = s.reference.perigee_to_site_angle_rad;
   const std::vector<Alpha0Band> bands = ReachableAlpha0Bands(s);

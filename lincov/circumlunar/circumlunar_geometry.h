@@ -55,7 +55,7 @@ std::vector<Alpha0Band> ReachableAlpha0Bands(const CircumlunarScenario& s);
 std::vector<Alpha0Band> BandsFromMessage(const std::string& message);
 
 /// One geometry of the study.
-struct GeometryPoint {
+struct CircumlunarGeometryPoint {
   double alpha0_rad{0.0};
   bool ok{false};
   std::string failure;                  ///< why the geometry was not analysed (if !ok)
@@ -68,16 +68,16 @@ struct GeometryPoint {
   int mc_failed{0};
 };
 
-struct GeometryStudy {
+struct CircumlunarGeometryStudy {
   Alpha0Band band;  ///< the band swept
   double latitude_deg{0.0};
-  std::vector<GeometryPoint> points;  ///< in increasing alpha0
+  std::vector<CircumlunarGeometryPoint> points;  ///< in increasing alpha0
 };
 
 /// The study with `points` geometries (>= 2) and `mc_samples` Monte Carlo samples each (0: none;
 /// else >= 2), geometries on context.threads workers (results do not depend on it).
 /// @throws Interrupted (context.cancel), std::runtime_error if no band holds the reference.
-GeometryStudy StudyCircumlunarGeometry(const CircumlunarScenario& s, int points, int mc_samples,
-                                       const RunContext& context);
+CircumlunarGeometryStudy StudyCircumlunarGeometry(const CircumlunarScenario& s, int points,
+                                                  int mc_samples, const RunContext& context);
 
 }  // namespace lincov

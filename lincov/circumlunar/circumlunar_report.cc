@@ -173,9 +173,9 @@ CircumlunarResults RunCircumlunar(const CircumlunarScenario& s, const RunContext
 
 namespace {
 
-nlohmann::json GeometryJson(const GeometryStudy& g) {
+nlohmann::json GeometryJson(const CircumlunarGeometryStudy& g) {
   nlohmann::json pts = nlohmann::json::array();
-  for (const GeometryPoint& p : g.points) {
+  for (const CircumlunarGeometryPoint& p : g.points) {
     nlohmann::json pj = {{"alpha0_deg", p.alpha0_rad * c::kRadToDeg}, {"ok", p.ok}};
     if (!p.ok) {
       pj["failure"] = p.failure;
@@ -391,7 +391,8 @@ reports::Table ConditioningTable(const CircumlunarResults& r) {
 }
 
 // Procedure 3's corrections 4-6 against alpha0 (the geometry study).
-reports::Table GeometryTable(const GeometryStudy& g, std::uint64_t seed, const Units& u) {
+reports::Table GeometryTable(const CircumlunarGeometryStudy& g, std::uint64_t seed,
+                             const Units& u) {
   reports::Table t;
   t.id = "geometry";
   t.title = fmt::format(
@@ -408,7 +409,7 @@ reports::Table GeometryTable(const GeometryStudy& g, std::uint64_t seed, const U
   for (int k = 4; k <= 6; ++k) t.columns.push_back({std::to_string(k), "", 2, "MC / linear"});
   t.columns.push_back({"flagged points", "", 0});
   int samples = 0;
-  for (const GeometryPoint& p : g.points) {
+  for (const CircumlunarGeometryPoint& p : g.points) {
     std::vector<reports::Cell> cells;
     const std::string label = fmt::format("{:.1f}", p.alpha0_rad * c::kRadToDeg);
     if (!p.ok) {
@@ -791,7 +792,7 @@ std::vector<reports::Figure> CircumlunarFigures(const CircumlunarScenario& s,
     figs.push_back(f);
   }
   if (r.geometry) {
-    const GeometryStudy& g = *r.geometry;
+    const CircumlunarGeometryStudy& g = *r.geometry;
     reports::Figure f;
     f.name = "geometry";
     f.title =
@@ -800,7 +801,7 @@ std::vector<reports::Figure> CircumlunarFigures(const CircumlunarScenario& s,
     f.y = {"RMS correction", u.speed_unit, true};
     for (int k = 0; k < 3; ++k) {
       std::vector<double> x, y, xm, ym;
-      for (const GeometryPoint& p : g.points) {
+      for (const CircumlunarGeometryPoint& p : g.points) {
         if (!p.ok) continue;
         x.push_back(p.alpha0_rad * c::kRadToDeg);
         y.push_back(p.linear_mph[k] * u.speed);

@@ -64,7 +64,7 @@ struct CircumlunarResults {
   /// (perigee guidance's plane is that of r0 and r_L: ill-conditioned near 180 deg).
   std::array<double, 3> psi_rad{};
   /// The geometry study (absent when report.geometry_points is 0).
-  std::optional<GeometryStudy> geometry;
+  std::optional<CircumlunarGeometryStudy> geometry;
 };
 
 /// Runs everything the config asks for; the Monte Carlo on context.threads workers (the results

@@ -207,7 +207,9 @@ TEST(CircumlunarGeometry, DefaultGeometryMeetsTheAcceptanceAtTheSeedsErrors) {
         EXPECT_GE(hi, (1.0 - kAgreement) * lin.rms_mph[k]) << id << " point " << k + 1;
         EXPECT_LE(lo, (1.0 + kAgreement) * lin.rms_mph[k]) << id << " point " << k + 1;
       }
-      if (std::string(id) == "3" && k >= 4) EXPECT_LT(lo, kLargeMph) << "point " << k + 1;
+      if (std::string(id) == "3" && k >= 4) {
+        EXPECT_LT(lo, kLargeMph) << "point " << k + 1;
+      }
     }
   }
 }

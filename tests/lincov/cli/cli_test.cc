@@ -307,10 +307,12 @@ TEST_F(CliTest, BadSetIsRejectedNamingTheKeyAndWritesNothing) {
 }
 
 TEST_F(CliTest, NumericalFailureExitsWithOne) {
-  // A 300-hour return from this parking orbit cannot be targeted (Ceres does not converge).
+  // A 300-hour return from this parking orbit to a given site cannot be targeted (Ceres does not
+  // converge). The site-given config: with the geometry given as phi (the default) the epoch
+  // search refuses it first, as bad input.
   const fs::path dir = tmp_ / "numerical";
-  const Result r =
-      Run({"run", kConfig, "-o", dir.string(), "--set", "reference.tei_to_entry_h=300"});
+  const Result r = Run({"run", "configs/mclean1966_apollo11_site.yaml", "-o", dir.string(), "--set",
+                        "reference.tei_to_entry_h=300"});
   EXPECT_EQ(r.status, 1) << r.err;
   EXPECT_EQ(Lines(r.err), 1) << r.err;
   EXPECT_FALSE(fs::exists(dir));
@@ -542,15 +544,18 @@ TEST_F(CliTest, IndexHtmlRendersInHeadlessChromium) {
                                        flags, Quote(url), Quote(dom.string()), Quote(log.string()));
   ASSERT_EQ(std::system(dump.c_str()), 0) << ReadFile(log);
   const std::string html = ReadFile(dom);
-  // Every table (7 seed tables and the comparison = 8) and every figure is in the DOM.
+  // Every table (7 seed tables, the comparison, conditioning and geometry = 10) and every figure
+  // is in the DOM.
   auto count = [&](const std::string& what) {
     std::size_t n = 0;
     for (std::size_t p = html.find(what); p != std::string::npos; p = html.find(what, p + 1)) ++n;
     return n;
   };
-  EXPECT_EQ(count("<table"), 8u);
-  for (const char* id : {"Table II.", "Table III.", "Table IV.", "Table V.", "Table VI.",
-                         "Table VII.", "Seed vs lincov", "Schedule comparison"}) {
+  EXPECT_EQ(count("<table"), 10u);
+  for (const char* id :
+       {"Table II.", "Table III.", "Table IV.", "Table V.", "Table VI.", "Table VII.",
+        "Seed vs lincov", "Schedule comparison", "Conditioning of the fixed-landing-site family",
+        "Reference geometry: FLS/FTA ratios"}) {
     EXPECT_NE(html.find(id), std::string::npos) << id;
   }
   std::size_t figures = 0;

@@ -106,18 +106,58 @@ def case_fault(lincov, src, tmp):
 
 
 def rank_wrapper(status_dir, cmd):
-    """Runs as each rank under mpirun: runs lincov, records its exit status per rank. Ignores
-    SIGTERM/SIGINT itself (lincov installs its own handlers)."""
-    signal.signal(signal.SIGTERM, signal.SIG_IGN)
-    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    """Runs as each rank under mpirun: starts lincov through a recorder (sh) in a session of its
+    own, writes lincov's pid to started<RANK> and, from the recorder, its exit status to
+    rank<RANK>. The recorder is outside mpirun's process group, so the status is written even when
+    mpirun kills this wrapper (Open MPI 4.1 sends SIGTERM and, 1 s later, SIGKILL to the rest of
+    the job once one rank has ended non-zero)."""
     rank = os.environ.get("OMPI_COMM_WORLD_RANK", "x")
-    child = subprocess.Popen(cmd)
-    # The test interrupts only once every rank's lincov has started (a loaded CI machine once
-    # took over 4 s to start the second rank, which then was not running when the signal came).
-    Path(status_dir, f"started{rank}").write_text(str(child.pid))
-    rc = child.wait()
-    Path(status_dir, f"rank{rank}").write_text(str(rc))
-    return rc
+    started, status = Path(status_dir, f"started{rank}"), Path(status_dir, f"rank{rank}")
+    script = 'lincov="$1"; shift; "$lincov" "$@" & echo $! > "$STARTED"; wait $!; echo $? > "$STATUS"'
+    env = dict(os.environ, STARTED=str(started), STATUS=str(status))
+    recorder = subprocess.Popen(["sh", "-c", script, "sh"] + cmd, env=env, start_new_session=True)
+    return recorder.wait()
+
+
+def wait_for(paths, seconds, what):
+    deadline = time.monotonic() + seconds
+    while not all(p.exists() and p.read_text().strip() for p in paths):
+        if time.monotonic() > deadline:
+            sys.exit(f"FAIL: {what} (have {[p.name for p in paths if p.exists()]})")
+        time.sleep(0.1)
+
+
+def alive(pid):
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    return True
+
+
+def interrupted_sweep(lincov, base, tmp, name):
+    """Starts a 1000-point sweep on 2 ranks through rank_wrapper; returns (mpirun, status dir,
+    lincov pids) once both ranks' lincov runs and has had 2 s to get into the points."""
+    status = Path(tmp, name)
+    status.mkdir()
+    # 1000 points: minutes of work even at 20+ points/s, so the interrupt lands mid-sweep.
+    long_sweep = base + ["--vary", "errors.cutoff_sigma_mps=0.001:1:0.001"]
+    p = subprocess.Popen(MPIRUN + ["-n", "2", sys.executable, __file__, "--rank-wrapper",
+                                   str(status), lincov] + long_sweep,
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    wait_for([status / "started0", status / "started1"], TIMEOUT_S, "the ranks did not start")
+    time.sleep(2)  # past MPI_Init (< 1 s here) and into the points
+    pids = [int((status / f"started{r}").read_text()) for r in (0, 1)]
+    return p, status, pids
+
+
+def end_of(p, what):
+    try:
+        _, err = p.communicate(timeout=60)
+    except subprocess.TimeoutExpired:
+        p.kill()
+        sys.exit(f"FAIL: mpirun did not end within 60 s of {what}")
+    return err
 
 
 def case_interrupt(lincov, src, tmp):
@@ -126,34 +166,33 @@ def case_interrupt(lincov, src, tmp):
     first = run([lincov] + base + ["--vary", "errors.cutoff_sigma_mps=0.1"])
     check(first.returncode == 0, "previous report", first)
     before = tree(f"{tmp}/rep")
-    status = Path(tmp, "status")
-    status.mkdir()
-    # 1000 points: minutes of work even at 20+ points/s, so the interrupt lands mid-sweep.
-    long_sweep = base + ["--vary", "errors.cutoff_sigma_mps=0.001:1:0.001"]
-    p = subprocess.Popen(MPIRUN + ["-n", "2", sys.executable, __file__, "--rank-wrapper",
-                                   str(status), lincov] + long_sweep,
-                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    deadline = time.monotonic() + TIMEOUT_S
-    while not all(Path(status, f"started{r}").exists() for r in (0, 1)):
-        if p.poll() is not None or time.monotonic() > deadline:
-            sys.exit(f"FAIL: the ranks did not start (mpirun status {p.poll()})")
-        time.sleep(0.1)
-    # Both ranks run lincov; 2 s more puts them past MPI_Init (< 1 s here) and into the points
-    # (the sweep takes minutes), where the interrupt has to reach the computation.
-    time.sleep(2)
-    p.send_signal(signal.SIGINT)
-    try:
-        out, err = p.communicate(timeout=60)
-    except subprocess.TimeoutExpired:
-        p.kill()
-        sys.exit("FAIL: mpirun did not end within 60 s of SIGINT")
-    ranks = {f.name: f.read_text() for f in status.iterdir() if f.name.startswith("rank")}
-    check(ranks == {"rank0": "130", "rank1": "130"},
-          f"every rank ends with 130, got {ranks} (mpirun {p.returncode})\n{err}")
-    # Open MPI 4.1's mpirun itself exits 1 after it forwarded the interrupt as SIGTERM.
+
+    # 1. SIGTERM to every rank (a batch scheduler's cancel): each rank ends by itself with 130.
+    p, status, pids = interrupted_sweep(lincov, base, tmp, "term")
+    for pid in pids:
+        os.kill(pid, signal.SIGTERM)
+    err = end_of(p, "SIGTERM to the ranks")
+    wait_for([status / "rank0", status / "rank1"], 30, "a rank recorded no exit status")
+    ranks = {r: (status / f"rank{r}").read_text().strip() for r in (0, 1)}
+    check(ranks == {0: "130", 1: "130"}, f"every rank ends with 130, got {ranks}\n{err}")
     check(p.returncode != 0, "mpirun exits non-zero")
-    check(tree(f"{tmp}/rep") == before, "the previous report is intact")
-    print(f"ok: ranks {ranks}, mpirun {p.returncode}, previous report intact")
+    check(tree(f"{tmp}/rep") == before, "the previous report is intact after SIGTERM")
+
+    # 2. Ctrl-C on mpirun: Open MPI 4.1 forwards SIGTERM and kills what is left 1 s later, so a
+    # rank may end with 130 or be killed; either way nothing is left running, mpirun exits
+    # non-zero (1) and the previous report is intact.
+    p, status, pids = interrupted_sweep(lincov, base, tmp, "int")
+    p.send_signal(signal.SIGINT)
+    end_of(p, "SIGINT")
+    deadline = time.monotonic() + 30
+    while any(alive(pid) for pid in pids):
+        if time.monotonic() > deadline:
+            sys.exit(f"FAIL: a rank still runs 30 s after mpirun ended: {pids}")
+        time.sleep(0.1)
+    check(p.returncode != 0, "mpirun exits non-zero after SIGINT")
+    check(tree(f"{tmp}/rep") == before, "the previous report is intact after SIGINT")
+    print(f"ok: SIGTERM: ranks {ranks}; SIGINT: mpirun {p.returncode}, no rank left; "
+          "previous report intact")
 
 
 def main():

@@ -104,7 +104,8 @@ TEST_F(CircumlunarReportTest, WritesTheIssueKeysAndIsThreadIndependent) {
 
 TEST_F(CircumlunarReportTest, SiUnitsConvertTheTables) {
   const fs::path a = tmp_ / "imp", b = tmp_ / "si";
-  std::vector<std::string> o = {"monte_carlo.samples=0", "guidance.procedures=[\"1\"]"};
+  std::vector<std::string> o = {"monte_carlo.samples=0", "guidance.procedures=[\"1\"]",
+                                "report.geometry_points=0"};
   ASSERT_EQ(testing::RunScenario("configs/levine1963.yaml", o, a.string()), 0);
   o.push_back("report.units=si");
   ASSERT_EQ(testing::RunScenario("configs/levine1963.yaml", o, b.string()), 0);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -11,6 +12,12 @@ namespace lincov::models {
 namespace {
 constexpr int kMaxIterations = 100;
 constexpr double kAngleTolerance = 1e-15;  // rad; the contraction reaches it in ~15 steps
+/// The landing time t_E + t_F(phi) is a double of magnitude ~1e9 s (TDB from J2000), so u_L moves
+/// in steps of omega_E x ulp(t) ~ 7.3e-5 rad/s x 1.2e-7 s ~ 9e-12 rad: a step of phi below
+/// kFloorUlps of those that no longer shrinks is that rounding, not divergence, and the iteration
+/// stops there. Seen with clang -O2 on one of 120 sampled near-parabolic entries
+/// (models/landing_test): a 2-cycle of 8.25e-12 rad instead of a step under 1e-15.
+constexpr double kFloorUlps = 4.0;
 }  // namespace
 
 double FlightTimeFromEntry(double phi_rad) {
@@ -32,6 +39,7 @@ LandingConditions EvaluateLanding(double t_entry, const Vector6d& entry_state,
   // Start from the site's angle at entry time; iterate phi <- acos(u_E . u_L(t_E + t_F(phi))).
   double phi = std::acos(std::clamp(u_e.dot(earth.SiteUnitGcrs(site, t_entry)), -1.0, 1.0));
   int it = 0;
+  double last_change = std::numeric_limits<double>::infinity();
   for (; it < kMaxIterations; ++it) {
     const Vector3d u_l = earth.SiteUnitGcrs(site, t_entry + FlightTimeFromEntry(phi));
     // atan2 form of acos: accurate for small and near-pi angles.
@@ -39,6 +47,11 @@ LandingConditions EvaluateLanding(double t_entry, const Vector6d& entry_state,
     const double change = std::abs(next - phi);
     phi = next;
     if (change < kAngleTolerance) break;
+    const double t_land = std::abs(t_entry + FlightTimeFromEntry(phi));
+    const double floor = kFloorUlps * constants::kEarthRotationRate *
+                         (std::nextafter(t_land, std::numeric_limits<double>::infinity()) - t_land);
+    if (change < floor && change >= last_change) break;
+    last_change = change;
   }
   if (it == kMaxIterations) {
     throw std::runtime_error("landing model: entry range angle iteration did not converge (phi = " +

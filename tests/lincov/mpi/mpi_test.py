@@ -113,7 +113,8 @@ def rank_wrapper(status_dir, cmd):
     the job once one rank has ended non-zero)."""
     rank = os.environ.get("OMPI_COMM_WORLD_RANK", "x")
     started, status = Path(status_dir, f"started{rank}"), Path(status_dir, f"rank{rank}")
-    script = 'lincov="$1"; shift; "$lincov" "$@" & echo $! > "$STARTED"; wait $!; echo $? > "$STATUS"'
+    script = ('lincov="$1"; shift; "$lincov" "$@" & echo $! > "$STARTED"; wait $!; rc=$?; '
+              'echo $rc > "$STATUS"; exit $rc')
     env = dict(os.environ, STARTED=str(started), STATUS=str(status))
     recorder = subprocess.Popen(["sh", "-c", script, "sh"] + cmd, env=env, start_new_session=True)
     return recorder.wait()

@@ -25,11 +25,12 @@ cmake -S . -B build-asan -DCMAKE_CXX_COMPILER="$cxx" -DCMAKE_BUILD_TYPE=RelWithD
   -DLINCOV_BUILD_BENCH=OFF -DLINCOV_WITH_MPI=OFF -DLINCOV_BUILD_PYTHON=OFF >/dev/null
 cmake --build build-asan -j"$jobs"
 
-# Three statistical acceptance tests are left to the Release suite (scripts/test.sh): under ASan
-# they cost ~3 min of CPU and reach no code the other sanitized tests do not (the circumlunar
-# Monte Carlo, the optimizer, the report page); Chromium is not instrumented anyway. Measured on
+# Three statistical acceptance tests and the 8-s targeting failure are left to the Release suite
+# (scripts/test.sh): under ASan they cost minutes of CPU and reach no code the other sanitized
+# tests do not (the circumlunar Monte Carlo, the optimizer, the report page, Ceres' iterations);
+# Chromium is not instrumented anyway. Measured on
 # 2 cores, ASan ctest -j2: 429 s wall with them.
-export GTEST_FILTER="${GTEST_FILTER:--*DefaultGeometryMeetsTheAcceptanceAtTheSeedsErrors*:*TwoVariableSubproblemMatchesAnExhaustiveGrid*:*IndexHtmlRendersInHeadlessChromium*}"
+export GTEST_FILTER="${GTEST_FILTER:--*DefaultGeometryMeetsTheAcceptanceAtTheSeedsErrors*:*TwoVariableSubproblemMatchesAnExhaustiveGrid*:*IndexHtmlRendersInHeadlessChromium*:*TargetingFailureExitsWithOne*}"
 export ASAN_OPTIONS=detect_leaks=1:halt_on_error=1
 export UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
 status=0

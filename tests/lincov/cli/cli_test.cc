@@ -307,13 +307,26 @@ TEST_F(CliTest, BadSetIsRejectedNamingTheKeyAndWritesNothing) {
 }
 
 TEST_F(CliTest, NumericalFailureExitsWithOne) {
-  // A 300-hour return from this parking orbit to a given site cannot be targeted (Ceres does not
-  // converge). The site-given config: with the geometry given as phi (the default) the epoch
-  // search refuses it first, as bad input.
+  // An observation noise of 1e12 arcsec overflows the engine's covariance update (NaN in the RMS
+  // correction after correction 1): a NumericalError from the engine, exit 1, in 0.2 s. The
+  // targeting's own failure: TargetingFailureExitsWithOne (8 s; left out under ASan).
   const fs::path dir = tmp_ / "numerical";
+  const Result r = Run(
+      {"run", kConfig, "-o", dir.string(), "--set", "errors.observation_base_sigma_arcsec=1e12"});
+  EXPECT_EQ(r.status, 1) << r.err;
+  EXPECT_EQ(Lines(r.err), 1) << r.err;
+  EXPECT_FALSE(fs::exists(dir));
+}
+
+TEST_F(CliTest, TargetingFailureExitsWithOne) {
+  // A 300-hour return from this parking orbit to a given site cannot be targeted (Ceres does not
+  // converge): a numerical failure from the transition layer, exit 1. The site-given config:
+  // with the geometry given as phi (the default) the epoch search refuses it first, as bad input.
+  const fs::path dir = tmp_ / "targeting";
   const Result r = Run({"run", "configs/mclean1966_apollo11_site.yaml", "-o", dir.string(), "--set",
                         "reference.tei_to_entry_h=300"});
   EXPECT_EQ(r.status, 1) << r.err;
+  EXPECT_NE(r.err.find("reference targeting did not converge"), std::string::npos) << r.err;
   EXPECT_EQ(Lines(r.err), 1) << r.err;
   EXPECT_FALSE(fs::exists(dir));
 }

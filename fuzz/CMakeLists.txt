@@ -10,7 +10,15 @@ add_executable(config_loader_fuzzer config_loader_fuzzer.cc
                                     ${PROJECT_SOURCE_DIR}/lincov/config/schema.cc
                                     ${PROJECT_SOURCE_DIR}/lincov/lunar_return/config_loader.cc
                                     ${PROJECT_SOURCE_DIR}/lincov/config/config_error.cc
-                                    ${PROJECT_SOURCE_DIR}/models/time_scales.cc)
+                                    ${PROJECT_SOURCE_DIR}/models/time_scales.cc
+                                    # reference.oem: the OEM file is read and checked with the
+                                    # config (issue 19)
+                                    ${PROJECT_SOURCE_DIR}/lincov/lunar_return/oem_reference.cc
+                                    ${PROJECT_SOURCE_DIR}/reports/oem_reader.cc
+                                    ${PROJECT_SOURCE_DIR}/reports/oem.cc
+                                    ${PROJECT_SOURCE_DIR}/models/ephemeris.cc
+                                    ${PROJECT_SOURCE_DIR}/models/reference_frames.cc
+                                    ${PROJECT_SOURCE_DIR}/transition/state_interpolation.cc)
 target_include_directories(config_loader_fuzzer PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(config_loader_fuzzer PRIVATE yaml-cpp fmt::fmt Eigen3::Eigen erfa::erfa
                                                    lincov_warnings)

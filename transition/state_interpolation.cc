@@ -70,6 +70,13 @@ Vector6d Hermite(const std::vector<double>& x, const std::vector<Vector6d>& y, s
   return out;
 }
 
+constexpr double kEntryTimeToleranceS = 1e-9;  // bisection stop: far below the microsecond epochs
+constexpr int kMaxBisections = 200;
+
+double RadiusExcess(const StateInterpolator& states, double t, double entry_radius_km) {
+  return states.State(t).head<3>().norm() - entry_radius_km;
+}
+
 }  // namespace
 
 int SamplesNeeded(InterpolationMethod method, int degree) {
@@ -109,6 +116,29 @@ Vector6d StateInterpolator::State(double t) const {
     if (times_[j] == t) return states_[j];
   }
   return Hermite(times_, states_, start, count, t);
+}
+
+std::optional<double> FindEntry(const StateInterpolator& states, double entry_radius_km) {
+  const std::vector<double>& t = states.times();
+  const std::vector<Vector6d>& x = states.states();
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    const double excess = x[i].head<3>().norm() - entry_radius_km;
+    if (excess > kEntryRadiusToleranceKm) continue;
+    if (i == 0) return std::nullopt;
+    double t_entry = t[i];
+    if (excess < -kEntryRadiusToleranceKm) {
+      double lo = t[i - 1], hi = t[i];  // excess(lo) > 0 > excess(hi)
+      for (int k = 0; k < kMaxBisections && hi - lo > kEntryTimeToleranceS; ++k) {
+        const double mid = 0.5 * (lo + hi);
+        (RadiusExcess(states, mid, entry_radius_km) > 0.0 ? lo : hi) = mid;
+      }
+      t_entry = 0.5 * (lo + hi);
+    }
+    const Vector6d at = states.State(t_entry);
+    if (at.head<3>().dot(at.tail<3>()) >= 0.0) return std::nullopt;  // outbound
+    return t_entry;
+  }
+  return std::nullopt;
 }
 
 }  // namespace lincov::transition

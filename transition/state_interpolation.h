@@ -8,6 +8,7 @@
 //     (the convention of Orekit's OEM reader: d + 1 conditions, two per sample).
 // Both reproduce a polynomial of their degree exactly (the tests' oracle) and return the sample
 // itself at a sample time. Times in s, states [r; v] in km, km/s.
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -41,5 +42,16 @@ class StateInterpolator {
   InterpolationMethod method_;
   int degree_;
 };
+
+/// The first inbound crossing of |r| = entry_radius_km by the interpolated states: the first
+/// sample within kEntryRadiusToleranceKm of it or below, refined between it and the sample before
+/// by bisection to 1e-9 s. nullopt if no sample reaches it, the first sample does, or the crossing
+/// is outbound (r . v >= 0 there).
+std::optional<double> FindEntry(const StateInterpolator& states, double entry_radius_km);
+
+/// A sample this close to the entry radius (km) is the entry itself (a file written with a state
+/// at entry holds it to 16 digits: ~1e-12 km at 6500 km; 1e-6 km = 1 mm is far above that and far
+/// below any length the analysis resolves).
+inline constexpr double kEntryRadiusToleranceKm = 1e-6;
 
 }  // namespace lincov::transition

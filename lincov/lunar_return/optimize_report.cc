@@ -358,9 +358,6 @@ std::string OptimizeJson(const OptimizeConfig& p, const OptimizeResult& r,
 void WriteOptimizeReport(const std::filesystem::path& dir, const OptimizeConfig& p,
                          const OptimizeResult& r, const std::vector<ConfirmedSchedule>& confirmed,
                          const ReportOptions& options) {
-  auto check = [&] {
-    if (options.cancel != nullptr && options.cancel->load()) throw Interrupted();
-  };
   std::vector<reports::Table> tables = {SchedulesTable(p, r)};
   for (reports::Table& t : ConfirmedTables(confirmed)) tables.push_back(std::move(t));
   tables.push_back(ParetoTable(p, r));
@@ -370,7 +367,7 @@ void WriteOptimizeReport(const std::filesystem::path& dir, const OptimizeConfig&
     reports::Figure f = ParetoFigure(p, r);
     if (!f.series.empty()) figures.push_back(std::move(f));
   }
-  std::vector<std::pair<std::string, std::string>> files;
+  std::vector<ReportFile> files;
   const std::vector<std::string> svgs = RenderSvgs(figures, options);
   for (std::size_t i = 0; i < figures.size(); ++i) {
     files.emplace_back("figures/" + figures[i].name + ".svg", svgs[i]);
@@ -401,13 +398,7 @@ void WriteOptimizeReport(const std::filesystem::path& dir, const OptimizeConfig&
     page.sections.push_back(std::move(fs));
   }
   files.emplace_back("index.html", reports::RenderHtml(page));
-  reports::ReportDirectory out(dir);
-  for (const auto& [name, contents] : files) {
-    check();
-    out.Write(name, contents);
-  }
-  check();
-  out.Commit();
+  WriteReportFiles(dir.string(), files, options.cancel);
 }
 
 }  // namespace lincov

@@ -512,12 +512,9 @@ std::string SweepJson(const SweepResults& r) {
 
 void WriteSweepReport(const std::filesystem::path& dir, const SweepResults& r,
                       const ReportOptions& options) {
-  auto check = [&] {
-    if (options.cancel != nullptr && options.cancel->load()) throw Interrupted();
-  };
   const std::vector<reports::Table> tables = {SweepDetailTable(r), SweepTotalsTable(r)};
   const std::vector<reports::Figure> figures = SweepFigures(r);
-  std::vector<std::pair<std::string, std::string>> files;
+  std::vector<ReportFile> files;
   const std::vector<std::string> svgs = RenderSvgs(figures, options);
   for (std::size_t i = 0; i < figures.size(); ++i) {
     files.emplace_back("figures/" + figures[i].name + ".svg", svgs[i]);
@@ -548,13 +545,7 @@ void WriteSweepReport(const std::filesystem::path& dir, const SweepResults& r,
     page.sections.push_back(std::move(fs));
   }
   files.emplace_back("index.html", reports::RenderHtml(page));
-  reports::ReportDirectory out(dir);
-  for (const auto& [name, contents] : files) {
-    check();
-    out.Write(name, contents);
-  }
-  check();
-  out.Commit();
+  WriteReportFiles(dir.string(), files, options.cancel);
 }
 
 }  // namespace lincov

@@ -65,10 +65,21 @@ std::vector<std::string> RenderSvgs(const std::vector<reports::Figure>& figures,
   return svgs;
 }
 
+void WriteReportFiles(const std::string& dir, const std::vector<ReportFile>& files,
+                      const std::atomic<bool>* cancel) {
+  reports::ReportDirectory out(dir);
+  for (const auto& [name, contents] : files) {
+    CheckCancel(cancel);
+    out.Write(name, contents);
+  }
+  CheckCancel(cancel);
+  out.Commit();
+}
+
 void WriteScenarioReport(const std::string& dir, const ScenarioReport& report,
                          const ReportWriteOptions& options) {
   // Everything is rendered in memory first; the directory is staged and committed at the end.
-  std::vector<std::pair<std::string, std::string>> files;
+  std::vector<ReportFile> files;
   const bool draw = !report.figures_optional || reports::GnuplotAvailable(options.gnuplot);
   if (draw) {
     const std::vector<std::string> svgs = RenderSvgs(report.figures, options);
@@ -86,13 +97,7 @@ void WriteScenarioReport(const std::string& dir, const ScenarioReport& report,
   if (f.tex) files.emplace_back("tables.tex", reports::ToLatexDocument(report.tables));
   if (f.json) files.emplace_back("results.json", report.results_json);
   if (report.index_html) files.emplace_back("index.html", *report.index_html);
-  reports::ReportDirectory out(dir);
-  for (const auto& [name, contents] : files) {
-    CheckCancel(options.cancel);
-    out.Write(name, contents);
-  }
-  CheckCancel(options.cancel);
-  out.Commit();
+  WriteReportFiles(dir, files, options.cancel);
   if (!draw && !report.figures.empty()) {
     std::fputs("lincov: gnuplot not found: figures not written\n", stderr);
   }

@@ -12,6 +12,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "reports/figure.h"
@@ -69,6 +70,15 @@ struct ReportWriteOptions {
 /// Interrupted, reports::GnuplotError or std::invalid_argument (the first failing figure).
 std::vector<std::string> RenderSvgs(const std::vector<reports::Figure>& figures,
                                     const ReportWriteOptions& options);
+
+/// A report file: its path inside the report directory and its contents.
+using ReportFile = std::pair<std::string, std::string>;
+
+/// Writes `files` to the directory `dir` through a staged reports::ReportDirectory, replacing a
+/// previous report atomically; `cancel` is checked before each file and before the commit.
+/// @throws Interrupted (nothing committed), filesystem errors.
+void WriteReportFiles(const std::string& dir, const std::vector<ReportFile>& files,
+                      const std::atomic<bool>* cancel);
 
 /// Writes `report` to the directory `dir`, replacing a previous report atomically.
 /// @throws Interrupted (nothing committed), reports::GnuplotError, filesystem errors.

@@ -318,6 +318,23 @@ TEST_F(CliTest, NumericalFailureExitsWithOne) {
   EXPECT_FALSE(fs::exists(dir));
 }
 
+// report.geometry_points sets the lunar geometry section's size and 0 leaves it out: a key read
+// but not passed to the study (or the section always run) fails one of the two halves.
+TEST_F(CliTest, GeometryPointsSetTheGeometrySection) {
+  for (const int n : {0, 2}) {
+    const fs::path dir = tmp_ / ("geometry" + std::to_string(n));
+    const Result r = Run({"run", kConfig, "-o", dir.string(), "--set", kFewSamples, "--set",
+                          "report.geometry_points=" + std::to_string(n)});
+    ASSERT_EQ(r.status, 0) << r.err;
+    const nlohmann::json j = nlohmann::json::parse(ReadFile(dir / "results.json"));
+    EXPECT_EQ(fs::exists(dir / "figures" / "geometry_ratio.svg"), n > 0) << n;
+    EXPECT_EQ(j.contains("geometry"), n > 0) << n;
+    if (n > 0) {
+      EXPECT_EQ(j["geometry"]["points"].size(), static_cast<std::size_t>(n));
+    }
+  }
+}
+
 TEST_F(CliTest, TargetingFailureExitsWithOne) {
   // A 300-hour return from this parking orbit to a given site cannot be targeted (Ceres does not
   // converge): a numerical failure from the transition layer, exit 1. The site-given config:

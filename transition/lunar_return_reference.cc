@@ -39,25 +39,50 @@ constexpr int kGuessRefineSteps = 20;
 constexpr double kGuessTimeScaleS = 3600.0;
 constexpr double kGuessRadiusScaleKm = 1000.0;
 // Convergence criterion of the 4x4 solve: cost 0.5 sum r^2 below this (km^2), i.e. residuals
-// below ~1.4e-4 km, far below any quantity the analysis reports (the acceptance asks for the
-// perigee radius within 0.01 km and entry time within 1 s, i.e. ~11 km of radius).
-constexpr double kConvergedCostKm2 = 1e-8;
-// The solver stops as soon as the cost is below this (residuals ~ 5 cm): beyond it, the
-// integrator's step-sequence noise (~1e-5 km) makes further steps fail at random.
+// below ~1.4e-3 km. The residuals carry the integration's step-sequence noise (local errors up to
+// rel_tol x 4e5 km ~ 4e-7 km a step, amplified along the return; the set of steps changes with
+// every change of u): measured 1e-4 to 2e-4 km rms on the entry-timing and range-angle residuals
+// at phi 0.9-1.1 (lunar_return_reference_test, ResidualNoiseIsBelowTheConvergenceCriterion), a
+// cost floor of up to ~3e-8. The criterion sits ~30 times above that floor, so a converged Newton
+// iteration always meets it, and 1e4 times below what the analysis resolves (the acceptance asks
+// for the perigee radius within 0.01 km and entry time within 1 s, i.e. ~11 km of radius).
+constexpr double kConvergedCostKm2 = 1e-6;
+// The final solve stops as soon as the cost is below this (residuals ~ 5 cm: at the noise, by
+// luck), or at the first failed step once it is below kConvergedCostKm2: below that the steps
+// only chase the noise (measured before this rule: after 2 Gauss-Newton steps to 7e-9 km^2, 12
+// more iterations, 9 of them failed, to reach 8e-10).
 constexpr double kStopCostKm2 = 1e-9;
 
-// Central-difference steps of the solver's Jacobian: epoch (h), theta (rad), speed (km/s),
-// phi (rad). Chosen so each residual moves by >= 1e-4 km, 1e5 times the integration noise
-// (~1e-9 km at rel_tol 1e-12), while truncation error stays below 1e-6 relative.
-constexpr std::array<double, 4> kJacobianSteps = {1e-6, 1e-8, 1e-8, 1e-8};
-// With the geometry given, the fourth unknown is the longitude (rad; the site moves at
-// R_earth = 6378 km/rad, a 1e-8 step moves it by 6e-5 km as phi's does), and the epoch and the
-// longitude both turn the site about the pole: only the return plane's motion with the Moon
-// (~5e-7 rad/s, ~3e-3 km/s at the Earth's surface) tells them apart. The epoch step is therefore
-// 1e-3 h (3.6 s: that part then moves the residuals by ~1e-2 km, 1e3 times the integrator's
-// step-sequence noise of ~1e-5 km); the Earth's rotation over 3.6 s (2.6e-4 rad) keeps the
-// central difference's truncation error near (omega dt)^2 ~ 1e-7 relative.
-constexpr std::array<double, 4> kGeometryGivenJacobianSteps = {1e-3, 1e-8, 1e-8, 1e-8};
+// The guess stages (the 2x2 solves on the approach conic) stop here (residuals ~1 m): they only
+// feed the epoch search and the final 4x4 solve's start, which removes what is left; below it
+// their solves would only chase the integration's step-sequence noise (~1e-5 km).
+constexpr double kGuessStopCostKm2 = 1e-6;
+// The solves start undamped (Levenberg-Marquardt radius 1e12, i.e. Gauss-Newton steps): the
+// variational Jacobian is accurate, and with the geometry given the epoch and the longitude are
+// told apart only weakly (both turn the site about the pole; only the return plane's motion with
+// the Moon, ~5e-7 rad/s, separates them), a direction Ceres' default damping (radius 1e4) slows
+// to ~10 iterations instead of 2. The trust region still shrinks after a failed step.
+constexpr double kInitialTrustRegionRadius = 1e12;
+// The variational Jacobian (Shooter::EvaluateWithJacobian): the central difference of the cheap
+// residual map R(x_e, u) moves the end state by this much along each column (km): large against
+// R's rounding (~1e-12 of the 6500 km entry radius, ~1e-8 km: relative error ~1e-7) and small
+// against the scale of its curvature (the entry radius: truncation ~(0.1 / 6500)^2 ~ 2e-10).
+constexpr double kTangentStepKm = 0.1;
+// The same for a column that does not move x_e (the longitude or phi, rad): 1.6e-5 rad moves the
+// site by 0.1 km at the Earth's surface.
+constexpr double kTangentStepRad = kTangentStepKm / c::kRadiusEarth;
+// Step-error tolerance (relative and absolute) of the state + STM propagation that gives the
+// Jacobian's Phi (the residuals keep the dynamics' own, 1e-12 by default): a Newton step needs
+// the Jacobian to ~1e-6 relative to converge quadratically down to the residuals' noise, and the
+// integration at 1e-9 gives Phi to ~1e-8 (checked against central differences of the full
+// residuals in lunar_return_reference_test) with ~(1e3)^(1/8) = 2.4 times fewer RKF78 steps
+// than 1e-12 on the 42 components.
+constexpr double kJacobianTolerance = 1e-10;
+// Epoch step of the TEI state's time derivative (the Moon's motion), s: the Chebyshev ephemeris
+// is smooth, so the central difference's truncation (dt^2/6 times the Moon's jerk, ~omega^3 a
+// ~ 7e-12 km/s^3: ~4e-9 km/s) and rounding (ulp(4e5 km) / 2 dt ~ 5e-13 km/s) are far below the
+// ~1 km/s derivative.
+constexpr double kEpochDerivativeStepS = 60.0;
 // The guess stages stop the full-dynamics integration this long before entry and continue on
 // the Earth conic (6 h out the vehicle is ~70,000 km away, where the Moon's pull on the
 // remaining arc moves perigee by km only; the final 4x4 solve removes that).
@@ -93,7 +118,10 @@ double EntryTimingResidual(const Vector6d& x, double entry_radius_km) {
 
 class Shooter {
  public:
-  Shooter(const LunarReturnSpec& spec, const LunarReturnDynamics& dyn) : spec_(spec), dyn_(dyn) {}
+  Shooter(const LunarReturnSpec& spec, const LunarReturnDynamics& dyn)
+      : spec_(spec),
+        dyn_(dyn),
+        jacobian_propagator_(dyn.propagator->gravity(), JacobianOptions(dyn)) {}
 
   // Geometry given: the fourth unknown is the site's east longitude and phi is the spec's.
   bool GeometryGiven() const { return spec_.entry_range_angle_rad.has_value(); }
@@ -117,25 +145,103 @@ class Shooter {
   // kApproachLeadS before entry instead (smooth and single-valued far from the solution; used to
   // build the guess), and the entry state is that conic's.
   Residuals Evaluate(const double* u, bool approach = false) const {
-    Residuals out;
     const double t0 = Epoch(u[0]);
-    out.entry_time = t0 + spec_.tei_to_entry_s;
+    return FromEnd(u, dyn_.propagator->Propagate(t0, Tei(u), EndTime(u, approach)), approach);
+  }
+
+  // Evaluate, and writes d r_i / d u_k (4 x 4, row-major; r in km, u in h, rad, km/s, rad) to
+  // jacobian, by the chain rule through the propagated end state x_e = x(t_e; t0, x0(u)):
+  //   d r / d u_k = dR/dx_e . dx_e/du_k + dR/du_k|x_e,
+  //   dx_e/du_k = Phi(t_e, t0) dx0/du_k                           (k = 1, 2: theta, speed),
+  //   dx_e/du_0 = 3600 [Phi (dx0/dt0 - f(t0, x0)) + f(t_e, x_e)]  (epoch: t0 and t_e both move),
+  //   dx_e/du_3 = 0,
+  // with Phi from the variational equations (transition/propagator, 42 ODEs) and f = [v; a(t, r)]
+  // the dynamics. R (the residuals from the end state: conics, the site's direction) costs
+  // microseconds, so its derivative along each column is a central difference of R alone along
+  // (dx_e/du_k, e_k), with a step moving x_e by kTangentStepKm: one state + STM propagation per
+  // Jacobian instead of two propagations per free unknown, and no integration noise in the
+  // differences. The residuals come from the same propagation as Evaluate's (Ceres compares
+  // costs from both).
+  Residuals EvaluateWithJacobian(const double* u, bool approach, double* jacobian) const {
+    const double t0 = Epoch(u[0]);
+    const double t_e = EndTime(u, approach);
+    const Vector6d x0 = Tei(u);
+    const Vector6d x_e = dyn_.propagator->Propagate(t0, x0, t_e);
+    const Residuals out = FromEnd(u, x_e, approach);
+    const Matrix6d phi = jacobian_propagator_.PropagateWithStm(t0, x0, t_e).phi;
+    std::array<Vector6d, 4> dx;  // dx_e/du_k
+    const double dt = kEpochDerivativeStepS;
+    const Vector6d dx0_dt0 = (TeiAt(t0 + dt, u[1], u[2]) - TeiAt(t0 - dt, u[1], u[2])) / (2.0 * dt);
+    dx[0] = c::kSecondsPerHour * (phi * (dx0_dt0 - Dynamics(t0, x0)) + Dynamics(t_e, x_e));
+    // TeiState's derivatives in theta and speed (the Moon frame e1, e2 as in TeiState).
+    const models::BodyState moon = dyn_.ephemeris->State(models::Body::kMoon, t0);
+    const Vector3d h = moon.r.cross(moon.v).normalized();
+    const Vector3d e1 = moon.r.normalized();
+    const Vector3d e2 = h.cross(e1);
+    const Vector3d radial = std::cos(u[1]) * e1 + std::sin(u[1]) * e2;
+    const Vector3d along = -std::sin(u[1]) * e1 + std::cos(u[1]) * e2;
+    Vector6d dx0;
+    dx0 << spec_.parking_radius_km * along, -u[2] * radial;
+    dx[1] = phi * dx0;
+    dx0 << Vector3d::Zero(), along;
+    dx[2] = phi * dx0;
+    dx[3].setZero();
+    for (int k = 0; k < 4; ++k) {
+      const double move = dx[k].head<3>().norm();
+      const double h_k = move > 0.0 ? kTangentStepKm / move : kTangentStepRad;
+      std::array<double, 4> up{u[0], u[1], u[2], u[3]};
+      std::array<double, 4> um = up;
+      up[k] += h_k;
+      um[k] -= h_k;
+      const Residuals rp = FromEnd(up.data(), x_e + h_k * dx[k], approach);
+      const Residuals rm = FromEnd(um.data(), x_e - h_k * dx[k], approach);
+      for (int i = 0; i < 4; ++i) jacobian[i * 4 + k] = (rp.r[i] - rm.r[i]) / (2.0 * h_k);
+    }
+    return out;
+  }
+
+ private:
+  static PropagatorOptions JacobianOptions(const LunarReturnDynamics& dyn) {
+    PropagatorOptions o = dyn.propagator->options();
+    o.rel_tol = std::max(o.rel_tol, kJacobianTolerance);
+    o.abs_tol = std::max(o.abs_tol, kJacobianTolerance);
+    return o;
+  }
+
+  // The propagation's end: entry time, or kApproachLeadS before it (approach).
+  double EndTime(const double* u, bool approach) const {
+    const double t_entry = Epoch(u[0]) + spec_.tei_to_entry_s;
+    return approach ? t_entry - kApproachLeadS : t_entry;
+  }
+  Vector6d TeiAt(double t, double theta, double speed) const {
+    return TeiState(*dyn_.ephemeris, t, theta, speed, spec_.parking_radius_km);
+  }
+  // f(t, x) = [v; a(t, r)], km/s and km/s^2.
+  Vector6d Dynamics(double t, const Vector6d& x) const {
+    Vector6d f;
+    f << x.tail<3>(), dyn_.propagator->gravity().Acceleration(t, x.head<3>());
+    return f;
+  }
+
+  // Residuals at u from the state x_e propagated to EndTime(u, approach).
+  Residuals FromEnd(const double* u, const Vector6d& x_e, bool approach) const {
+    Residuals out;
+    out.entry_time = Epoch(u[0]) + spec_.tei_to_entry_s;
     if (approach) {
-      const double t_a = out.entry_time - kApproachLeadS;
-      const Vector6d x_a = dyn_.propagator->Propagate(t0, Tei(u), t_a);
-      if (x_a.head<3>().dot(x_a.tail<3>()) > 0.0) {
+      const double t_a = EndTime(u, true);
+      if (x_e.head<3>().dot(x_e.tail<3>()) > 0.0) {
         throw std::runtime_error("reference: trial trajectory does not return to the Earth");
       }
       // Periapsis above the entry radius: continue with the time to periapsis (continuous where
       // the periapsis touches the entry radius).
       std::optional<double> to_entry =
-          models::TimeToRadius(x_a, spec_.entry_radius_km, c::kGmEarth);
-      if (!to_entry) to_entry = models::TimeToPeriapsis(x_a, c::kGmEarth);
-      out.entry_state = models::PropagateKepler(x_a, *to_entry, c::kGmEarth);
+          models::TimeToRadius(x_e, spec_.entry_radius_km, c::kGmEarth);
+      if (!to_entry) to_entry = models::TimeToPeriapsis(x_e, c::kGmEarth);
+      out.entry_state = models::PropagateKepler(x_e, *to_entry, c::kGmEarth);
       out.r[0] = out.entry_state.tail<3>().norm() * (t_a + *to_entry - out.entry_time);
       out.entry_time = t_a + *to_entry;
     } else {
-      out.entry_state = dyn_.propagator->Propagate(t0, Tei(u), out.entry_time);
+      out.entry_state = x_e;
       out.r[0] = EntryTimingResidual(out.entry_state, spec_.entry_radius_km);
     }
     const Vector3d r = out.entry_state.head<3>();
@@ -150,26 +256,32 @@ class Shooter {
     return out;
   }
 
- private:
   const LunarReturnSpec& spec_;
   const LunarReturnDynamics& dyn_;
+  Propagator jacobian_propagator_;  ///< the dynamics' at kJacobianTolerance, for Phi only
 };
 
 // The targeting's solves: the first `residuals` of the shooter's residuals over the unknowns
 // marked free (e.g. a trial trajectory that hits the Earth throws: Ceres shrinks the step).
-// Jacobian by central differences with the steps above (each evaluation is a full 57.6 h
-// propagation).
+// Jacobian from the variational equations (Shooter::EvaluateWithJacobian).
 ceres::Solver::Summary Solve(const Shooter& shooter, ShootingVector* u, const ShootingMask& free,
                              int residuals, bool approach) {
   ShootingOptions options;
-  options.jacobian_steps = shooter.GeometryGiven() ? kGeometryGivenJacobianSteps : kJacobianSteps;
-  options.stop_cost = kStopCostKm2;
+  options.stop_cost = approach ? kGuessStopCostKm2 : kStopCostKm2;
+  options.floor_cost = approach ? 0.0 : kConvergedCostKm2;
   options.max_num_iterations = 50;
   options.parameter_tolerance = 1e-14;
+  options.initial_trust_region_radius = kInitialTrustRegionRadius;
   return SolveShooting(
       [&](const ShootingVector& x, double* r) {
         const Residuals res = shooter.Evaluate(x.data(), approach);
         std::copy_n(res.r.begin(), residuals, r);
+      },
+      [&](const ShootingVector& x, double* r, double* jacobian) {
+        std::array<double, 16> full{};
+        const Residuals res = shooter.EvaluateWithJacobian(x.data(), approach, full.data());
+        std::copy_n(res.r.begin(), residuals, r);
+        std::copy_n(full.begin(), residuals * kShootingUnknowns, jacobian);
       },
       residuals, free, options, u);
 }
@@ -320,6 +432,15 @@ void CarriedEpochSearch(const LunarReturnSpec& spec, const LunarReturnDynamics& 
 
 }  // namespace
 
+std::array<double, 4> TargetingResiduals(const LunarReturnSpec& spec,
+                                         const LunarReturnDynamics& dynamics,
+                                         const TargetingUnknowns& u, bool approach,
+                                         std::array<double, 16>* jacobian) {
+  const Shooter shooter(spec, dynamics);
+  return jacobian != nullptr ? shooter.EvaluateWithJacobian(u.data(), approach, jacobian->data()).r
+                             : shooter.Evaluate(u.data(), approach).r;
+}
+
 Vector6d TeiState(const models::EphemerisTable& ephemeris, double t, double theta, double speed_mci,
                   double parking_radius_km) {
   const models::BodyState moon = ephemeris.State(models::Body::kMoon, t);
@@ -332,16 +453,26 @@ Vector6d TeiState(const models::EphemerisTable& ephemeris, double t, double thet
   return x;
 }
 
-LunarReturnDynamics MakeLunarReturnDynamics(const LunarReturnSpec& spec,
-                                            const PropagatorOptions& options, bool include_moon,
-                                            bool include_sun) {
+bool TargetingStart::Fits(const LunarReturnSpec& spec) const {
+  return valid && tei_epoch_guess_tdb == spec.tei_epoch_guess_tdb &&
+         parking_radius_km == spec.parking_radius_km && tei_to_entry_s == spec.tei_to_entry_s &&
+         entry_radius_km == spec.entry_radius_km && perigee_radius_km == spec.perigee_radius_km;
+}
+
+LunarReturnDynamics MakeLunarReturnDynamics(
+    const LunarReturnSpec& spec, const PropagatorOptions& options, bool include_moon,
+    bool include_sun, std::shared_ptr<const models::EphemerisTable> ephemeris) {
   // The span covers the epoch search window on both sides, the flight, and a day of margin for
   // landing, plots and Monte Carlo samples that arrive late.
   const double margin = c::kSecondsPerDay;
+  const double begin = spec.tei_epoch_guess_tdb - spec.epoch_search_window_s - margin;
+  const double end =
+      spec.tei_epoch_guess_tdb + spec.epoch_search_window_s + spec.tei_to_entry_s + margin;
   LunarReturnDynamics d;
-  auto eph = std::make_shared<models::EphemerisTable>(
-      spec.tei_epoch_guess_tdb - spec.epoch_search_window_s - margin,
-      spec.tei_epoch_guess_tdb + spec.epoch_search_window_s + spec.tei_to_entry_s + margin);
+  std::shared_ptr<const models::EphemerisTable> eph = std::move(ephemeris);
+  if (eph == nullptr || eph->begin() > begin || eph->end() < end) {
+    eph = std::make_shared<models::EphemerisTable>(begin, end);
+  }
   std::vector<models::ThirdBody> bodies;
   if (include_moon) bodies.push_back({models::Body::kMoon, c::kGmMoon});
   if (include_sun) bodies.push_back({models::Body::kSun, c::kGmSun});
@@ -352,18 +483,32 @@ LunarReturnDynamics MakeLunarReturnDynamics(const LunarReturnSpec& spec,
   return d;
 }
 
-LunarReturnReference TargetLunarReturn(const LunarReturnSpec& spec,
-                                       const LunarReturnDynamics& dyn) {
+LunarReturnReference TargetLunarReturn(const LunarReturnSpec& spec, const LunarReturnDynamics& dyn,
+                                       const TargetingStart* start) {
   const models::EphemerisTable& eph = *dyn.ephemeris;
   const Shooter shooter(spec, dyn);
 
-  // 1. Patched-conic scan at the guessed epoch for (theta, speed).
   std::array<double, 4> u = {0.0, 0.0, 0.0, spec.phi_guess_rad};
   if (shooter.GeometryGiven()) u[3] = spec.site.east_longitude_rad;
-  PatchedConicGuess(spec, eph, spec.tei_epoch_guess_tdb, &u);
-
-  // 2. Full dynamics, epoch fixed: entry radius and perigee radius by (theta, speed).
-  Solve(shooter, &u, {false, true, true, false}, 2, true);
+  TargetingStart solved_start;
+  if (start != nullptr && start->Fits(spec)) {
+    solved_start = *start;
+    u[1] = start->theta_rad;
+    u[2] = start->speed_mci_kms;
+  } else {
+    // 1. Patched-conic scan at the guessed epoch for (theta, speed).
+    PatchedConicGuess(spec, eph, spec.tei_epoch_guess_tdb, &u);
+    // 2. Full dynamics, epoch fixed: entry radius and perigee radius by (theta, speed).
+    Solve(shooter, &u, {false, true, true, false}, 2, true);
+    solved_start = {u[1],
+                    u[2],
+                    spec.tei_epoch_guess_tdb,
+                    spec.parking_radius_km,
+                    spec.tei_to_entry_s,
+                    spec.entry_radius_km,
+                    spec.perigee_radius_km,
+                    true};
+  }
 
   // 3. Epoch (and phi, or the longitude with the geometry given).
   if (!shooter.GeometryGiven() && spec.epoch_search_window_s <= kRigidPlaneWindowS) {
@@ -379,6 +524,7 @@ LunarReturnReference TargetLunarReturn(const LunarReturnSpec& spec,
   }
 
   LunarReturnReference ref;
+  ref.start = solved_start;
   ref.ceres_iterations = static_cast<int>(summary.iterations.size()) - 1;
   ref.ceres_final_cost = summary.final_cost;
   ref.ceres_report = summary.BriefReport();

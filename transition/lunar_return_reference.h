@@ -20,6 +20,7 @@
 // for the site's plane crossing (the rigid plane of transition/site_crossing for a site given and
 // a window up to kRigidPlaneWindowS; otherwise the Moon-carried return of
 // transition/return_geometry over the whole window, then the guess again at the epoch found).
+#include <array>
 #include <memory>
 #include <optional>
 #include <string>
@@ -53,6 +54,25 @@ struct LunarReturnSpec {
 /// geometry-given mode, scan the Moon-carried return (transition/return_geometry).
 inline constexpr double kRigidPlaneWindowS = 24.0 * 3600.0;
 
+/// Steps 1-2 of the targeting: the patched-conic guess and the 2x2 solve (entry timing and
+/// perigee radius by theta and speed) at the guessed TEI epoch. They depend on the spec's epoch
+/// guess, parking radius, flight time, entry and perigee radii and on the dynamics, not on the
+/// site, phi or the window, so targetings that differ only in those (the geometry study, sweeps
+/// of the geometry keys) can start from one another's (TargetLunarReturn's `start`).
+struct TargetingStart {
+  double theta_rad{0.0};
+  double speed_mci_kms{0.0};
+  // What it was solved for (a start is used only where all of these are the spec's):
+  double tei_epoch_guess_tdb{0.0};
+  double parking_radius_km{0.0};
+  double tei_to_entry_s{0.0};
+  double entry_radius_km{0.0};
+  double perigee_radius_km{0.0};
+  bool valid{false};
+  /// Whether this start was solved for `spec` (every field above equal).
+  bool Fits(const LunarReturnSpec& spec) const;
+};
+
 /// The targeted reference and the seed's arrival parameters derived from it.
 struct LunarReturnReference {
   // TEI
@@ -83,6 +103,8 @@ struct LunarReturnReference {
   double ceres_final_cost{0.0};  ///< 0.5 sum r_i^2, km^2
   std::string ceres_report;
   double final_residual_km[4]{0, 0, 0, 0};
+  /// Steps 1-2 as solved (or as given) for this reference.
+  TargetingStart start;
 };
 
 /// Builds the Earth-Moon-Sun propagator over a span that covers the search window and flight.
@@ -91,16 +113,36 @@ struct LunarReturnDynamics {
   std::unique_ptr<Propagator> propagator;
   std::unique_ptr<models::EarthRotation> earth;
 };
-LunarReturnDynamics MakeLunarReturnDynamics(const LunarReturnSpec& spec,
-                                            const PropagatorOptions& options, bool include_moon,
-                                            bool include_sun);
+/// ephemeris: a table to reuse (e.g. one built for a spec with the same epoch guess, window and
+/// flight time); null, or one not covering the span, builds a new one.
+LunarReturnDynamics MakeLunarReturnDynamics(
+    const LunarReturnSpec& spec, const PropagatorOptions& options, bool include_moon,
+    bool include_sun, std::shared_ptr<const models::EphemerisTable> ephemeris = nullptr);
 
 /// Targets the reference. Throws std::runtime_error with Ceres' report if it does not converge
-/// (final cost above 1e-8 km^2) or the guess search finds no return; throws UnreachableGeometry
+/// (final cost above 1e-6 km^2) or the guess search finds no return; throws UnreachableGeometry
 /// (transition/return_geometry.h, a std::invalid_argument) if no epoch in the window meets the
-/// site (or the latitude and phi).
+/// site (or the latitude and phi). start: steps 1-2 of an earlier targeting with the same
+/// dynamics; used where start->Fits(spec), otherwise (or null) they are solved here.
 LunarReturnReference TargetLunarReturn(const LunarReturnSpec& spec,
-                                       const LunarReturnDynamics& dynamics);
+                                       const LunarReturnDynamics& dynamics,
+                                       const TargetingStart* start = nullptr);
+
+/// The targeting's unknowns: [TEI epoch offset from spec.tei_epoch_guess_tdb (h), position angle
+/// theta (rad), TEI speed relative to the Moon (km/s), phi (rad) or, with the geometry given, the
+/// site's east longitude (rad)].
+using TargetingUnknowns = std::array<double, 4>;
+
+/// The targeting's residuals (km) at u, as its solves evaluate them: [entry timing, perigee
+/// radius, site out of the return plane, range angle], with `approach` residuals 1-2 from the
+/// osculating Earth conic 6 h before entry (the guess stages'). With jacobian non-null, also
+/// d r_i / d u_k (4 x 4, row-major, km per unit of u_k) from the variational equations as the
+/// solves use it. For tests and diagnostics. @throws std::runtime_error where the solves would
+/// find the trial undefined (approach: a trajectory that does not return).
+std::array<double, 4> TargetingResiduals(const LunarReturnSpec& spec,
+                                         const LunarReturnDynamics& dynamics,
+                                         const TargetingUnknowns& u, bool approach,
+                                         std::array<double, 16>* jacobian = nullptr);
 
 /// TEI state (GCRS) for epoch t, position angle theta and speed relative to the Moon.
 Vector6d TeiState(const models::EphemerisTable& ephemeris, double t, double theta, double speed_mci,

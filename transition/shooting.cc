@@ -12,25 +12,37 @@
 namespace lincov::transition {
 namespace {
 
+// Ends the solve successfully once the cost is below stop_cost, or once a step fails after the
+// cost got below floor_cost (the residuals' noise floor: further steps chase noise). A failed
+// step leaves the iterate at the last accepted point, which is the one returned.
 class StopBelowCost : public ceres::IterationCallback {
  public:
-  explicit StopBelowCost(double stop_cost) : stop_cost_(stop_cost) {}
+  StopBelowCost(double stop_cost, double floor_cost)
+      : stop_cost_(stop_cost), floor_cost_(floor_cost) {}
   ceres::CallbackReturnType operator()(const ceres::IterationSummary& summary) override {
-    return summary.cost < stop_cost_ ? ceres::SOLVER_TERMINATE_SUCCESSFULLY
-                                     : ceres::SOLVER_CONTINUE;
+    if (summary.step_is_successful) {
+      below_floor_ = summary.cost < floor_cost_;
+      return summary.cost < stop_cost_ ? ceres::SOLVER_TERMINATE_SUCCESSFULLY
+                                       : ceres::SOLVER_CONTINUE;
+    }
+    return below_floor_ ? ceres::SOLVER_TERMINATE_SUCCESSFULLY : ceres::SOLVER_CONTINUE;
   }
 
  private:
   double stop_cost_;
+  double floor_cost_;
+  bool below_floor_{false};
 };
 
 // The first num_residuals residuals over the free unknowns (one parameter block of their
-// count); Jacobian by central differences with the steps of the options.
+// count); Jacobian from the caller's callback if given (jacobian non-null), else by central
+// differences with the steps of the options.
 class ShootingCost : public ceres::CostFunction {
  public:
-  ShootingCost(const ShootingResiduals& residuals, const ShootingVector& fixed,
-               const ShootingMask& free, int num_residuals, const ShootingVector& steps)
-      : residuals_(residuals), fixed_(fixed), free_(free), steps_(steps) {
+  ShootingCost(const ShootingResiduals& residuals, const ShootingJacobian* jacobian,
+               const ShootingVector& fixed, const ShootingMask& free, int num_residuals,
+               const ShootingVector& steps)
+      : residuals_(residuals), jacobian_(jacobian), fixed_(fixed), free_(free), steps_(steps) {
     int n = 0;
     for (bool f : free_) n += f ? 1 : 0;
     mutable_parameter_block_sizes()->push_back(n);
@@ -41,6 +53,18 @@ class ShootingCost : public ceres::CostFunction {
                 double** jacobians) const override {
     const ShootingVector u = Expand(parameters[0]);
     try {
+      if (jacobians != nullptr && jacobians[0] != nullptr && jacobian_ != nullptr) {
+        const int n = parameter_block_sizes()[0];
+        std::vector<double> full(static_cast<size_t>(num_residuals()) * kShootingUnknowns);
+        (*jacobian_)(u, residuals, full.data());
+        for (int i = 0; i < num_residuals(); ++i) {
+          int col = 0;
+          for (int k = 0; k < kShootingUnknowns; ++k) {
+            if (free_[k]) jacobians[0][i * n + col++] = full[i * kShootingUnknowns + k];
+          }
+        }
+        return true;
+      }
       residuals_(u, residuals);
       if (jacobians != nullptr && jacobians[0] != nullptr) {
         const int n = parameter_block_sizes()[0];
@@ -76,16 +100,15 @@ class ShootingCost : public ceres::CostFunction {
 
  private:
   const ShootingResiduals& residuals_;
+  const ShootingJacobian* jacobian_;  ///< null: central differences
   ShootingVector fixed_;
   ShootingMask free_;
   ShootingVector steps_;
 };
 
-}  // namespace
-
-ceres::Solver::Summary SolveShooting(const ShootingResiduals& residuals, int num_residuals,
-                                     const ShootingMask& free, const ShootingOptions& options,
-                                     ShootingVector* u) {
+ceres::Solver::Summary Solve(const ShootingResiduals& residuals, const ShootingJacobian* jacobian,
+                             int num_residuals, const ShootingMask& free,
+                             const ShootingOptions& options, ShootingVector* u) {
   if (u == nullptr) throw std::invalid_argument("SolveShooting: u is null");
   if (num_residuals < 1) {
     throw std::invalid_argument("SolveShooting: num_residuals = " + std::to_string(num_residuals) +
@@ -94,7 +117,7 @@ ceres::Solver::Summary SolveShooting(const ShootingResiduals& residuals, int num
   std::vector<double> p;
   for (int k = 0; k < kShootingUnknowns; ++k) {
     if (!free[k]) continue;
-    if (!(options.jacobian_steps[k] > 0.0)) {
+    if (jacobian == nullptr && !(options.jacobian_steps[k] > 0.0)) {
       throw std::invalid_argument("SolveShooting: Jacobian step of free unknown " +
                                   std::to_string(k) + " is " +
                                   std::to_string(options.jacobian_steps[k]) + ", expected > 0");
@@ -103,8 +126,8 @@ ceres::Solver::Summary SolveShooting(const ShootingResiduals& residuals, int num
   }
   if (p.empty()) throw std::invalid_argument("SolveShooting: no unknown is free");
 
-  auto cost =
-      std::make_unique<ShootingCost>(residuals, *u, free, num_residuals, options.jacobian_steps);
+  auto cost = std::make_unique<ShootingCost>(residuals, jacobian, *u, free, num_residuals,
+                                             options.jacobian_steps);
   // A start where the residuals are undefined (e.g. no perilune) is an expected outcome, reported
   // as a failed solve, without Ceres logging an error for it.
   {
@@ -127,13 +150,29 @@ ceres::Solver::Summary SolveShooting(const ShootingResiduals& residuals, int num
   ceres_options.function_tolerance = 1e-16;
   ceres_options.gradient_tolerance = 1e-16;
   ceres_options.parameter_tolerance = options.parameter_tolerance;
+  ceres_options.initial_trust_region_radius = options.initial_trust_region_radius;
   ceres_options.logging_type = ceres::SILENT;
-  StopBelowCost stop(options.stop_cost);
+  StopBelowCost stop(options.stop_cost, options.floor_cost);
   ceres_options.callbacks.push_back(&stop);
   ceres::Solver::Summary summary;
   ceres::Solve(ceres_options, &problem, &summary);
   *u = expand.Expand(p.data());
   return summary;
+}
+
+}  // namespace
+
+ceres::Solver::Summary SolveShooting(const ShootingResiduals& residuals, int num_residuals,
+                                     const ShootingMask& free, const ShootingOptions& options,
+                                     ShootingVector* u) {
+  return Solve(residuals, nullptr, num_residuals, free, options, u);
+}
+
+ceres::Solver::Summary SolveShooting(const ShootingResiduals& residuals,
+                                     const ShootingJacobian& jacobian, int num_residuals,
+                                     const ShootingMask& free, const ShootingOptions& options,
+                                     ShootingVector* u) {
+  return Solve(residuals, &jacobian, num_residuals, free, options, u);
 }
 
 }  // namespace lincov::transition

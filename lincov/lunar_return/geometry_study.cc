@@ -69,7 +69,8 @@ double PerigeeLinear(const Matrix46d& J, const Matrix6d& W) {
   return std::sqrt(std::max((J * W * J.transpose())(0, 0), 0.0));
 }
 
-GeometryPoint RunPoint(const ScenarioConfig& base, double phi) {
+GeometryPoint RunPoint(const LunarReturnScenario& like, double phi) {
+  const ScenarioConfig& base = like.config;
   GeometryPoint p;
   p.phi_rad = phi;
   ScenarioConfig cfg = base;
@@ -81,7 +82,7 @@ GeometryPoint RunPoint(const ScenarioConfig& base, double phi) {
   }
   LunarReturnScenario sc;
   try {
-    sc = BuildLunarReturn(cfg);
+    sc = BuildLunarReturn(cfg, nullptr, &like);
   } catch (const std::exception& e) {
     p.error = e.what();
     return p;
@@ -171,7 +172,7 @@ GeometryStudy RunGeometryStudy(const LunarReturnScenario& s, int threads,
   const double step = (study.range.hi - study.range.lo) / n;
   ParallelFor(n, std::max(threads, 1), [&](int k) {
     CheckCancel(cancel);
-    study.points[k] = RunPoint(s.config, study.range.lo + (k + 0.5) * step);
+    study.points[k] = RunPoint(s, study.range.lo + (k + 0.5) * step);
   });
   CheckCancel(cancel);
   return study;

@@ -174,7 +174,8 @@ std::string UnreachableConfigText(const ScenarioConfig& config,
 }
 
 LunarReturnScenario BuildLunarReturn(const ScenarioConfig& config,
-                                     const transition::LunarReturnReference* targeted) {
+                                     const transition::LunarReturnReference* targeted,
+                                     const LunarReturnScenario* like) {
   LunarReturnScenario s;
   s.config = config;
   s.spec = MakeLunarReturnSpec(config);
@@ -190,13 +191,16 @@ LunarReturnScenario BuildLunarReturn(const ScenarioConfig& config,
     s.spec.tei_epoch_guess_tdb = oem->times.front();
     s.spec.tei_to_entry_s = oem->entry_time - oem->times.front();
   }
-  s.dynamics = transition::MakeLunarReturnDynamics(s.spec, options, moon, sun);
+  s.dynamics = transition::MakeLunarReturnDynamics(
+      s.spec, options, moon, sun, like != nullptr ? like->dynamics.ephemeris : nullptr);
   if (oem != nullptr) {
     ImportReference(&s);
   } else {
     try {
-      s.reference =
-          targeted != nullptr ? *targeted : transition::TargetLunarReturn(s.spec, s.dynamics);
+      s.reference = targeted != nullptr ? *targeted
+                                        : transition::TargetLunarReturn(
+                                              s.spec, s.dynamics,
+                                              like != nullptr ? &like->reference.start : nullptr);
     } catch (const transition::UnreachableGeometry& e) {
       throw transition::UnreachableGeometry(UnreachableConfigText(config, e),
                                             e.reachable_latitude_deg(), e.angle_min_rad(),

@@ -55,8 +55,14 @@ struct LunarReturnScenario {
 /// targeted (may be null): the reference TargetLunarReturn gave for a config with the same
 /// reference and dynamics sections (the only ones it reads), e.g. another point of a sweep over
 /// schedule or error keys; it is used as is instead of targeting again (~25 ms, the same bits).
+/// like (may be null): a scenario built from a config whose reference differs at most in the
+/// geometry (site, phi, window) and whose dynamics section is the same, e.g. the report's own
+/// scenario for the geometry study's points: its ephemeris table (if it covers this span) and its
+/// targeting's steps 1-2 (transition::TargetingStart, where it fits) are reused; the results are
+/// those of a build without it, bit for bit, when the spans are equal.
 LunarReturnScenario BuildLunarReturn(const ScenarioConfig& config,
-                                     const transition::LunarReturnReference* targeted = nullptr);
+                                     const transition::LunarReturnReference* targeted = nullptr,
+                                     const LunarReturnScenario* like = nullptr);
 
 /// Re-times the events of `scenario` to `schedule` on its reference (no re-targeting): sets
 /// config.schedule, events, the STM table (rebuilt: nodes TEI, every event, entry, perigee) and the

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -48,8 +50,8 @@ Timed Target(const LunarReturnSpec& spec) {
 }
 
 void ExpectConverged(const LunarReturnReference& ref) {
-  // The convergence criterion: cost < 1e-8 km^2, so each |r_i| < sqrt(2e-8) = 1.5e-4 km.
-  for (double r : ref.final_residual_km) EXPECT_LT(std::abs(r), 1.5e-4);
+  // The convergence criterion: cost < 1e-6 km^2, so each |r_i| < sqrt(2e-6) = 1.42e-3 km.
+  for (double r : ref.final_residual_km) EXPECT_LT(std::abs(r), 1.42e-3);
 }
 
 TEST(LunarReturnReference, SiteGivenRoundTripsThroughPhi) {
@@ -82,6 +84,143 @@ TEST(LunarReturnReference, SiteGivenRoundTripsThroughPhi) {
   EXPECT_LT(d.tail<3>().norm(), a_moon * dt);
   std::printf("round trip: dt %.3e s, |dr| %.3e km, |dv| %.3e km/s\n",
               given.ref.tei_time - site.ref.tei_time, d.head<3>().norm(), d.tail<3>().norm());
+}
+
+// The unknowns of a targeted reference (TargetingUnknowns): epoch offset, theta, speed, and phi
+// (site given) or the longitude (geometry given).
+TargetingUnknowns UnknownsOf(const LunarReturnSpec& spec, const LunarReturnReference& ref) {
+  return {(ref.tei_time - spec.tei_epoch_guess_tdb) / c::kSecondsPerHour, ref.tei_position_angle,
+          ref.tei_speed_mci,
+          spec.entry_range_angle_rad ? ref.landing_longitude_rad : ref.entry_range_angle};
+}
+
+// Largest column-wise relative difference between the variational Jacobian and central
+// differences of the full residuals (each a 57.6 h propagation) at u.
+double JacobianMismatch(const LunarReturnSpec& spec, const LunarReturnDynamics& dyn,
+                        const TargetingUnknowns& u, bool approach) {
+  std::array<double, 16> jv{};
+  TargetingResiduals(spec, dyn, u, approach, &jv);
+  // Steps large against the residuals' integration noise (~1e-4 km: each column then moves the
+  // residuals by >= ~1 km, noise ~1e-4 relative) and small against their curvature: 1e-3 h
+  // (3.6 s) of epoch, 1e-6 rad of theta (~2 mm at TEI, ~1 km at entry), 1e-6 km/s, 1e-4 rad of
+  // phi / longitude (0.64 km at the Earth's surface).
+  const std::array<double, 4> h = {1e-3, 1e-6, 1e-6, 1e-4};
+  double worst = 0.0;
+  for (int k = 0; k < 4; ++k) {
+    TargetingUnknowns up = u, um = u;
+    up[k] += h[k];
+    um[k] -= h[k];
+    const std::array<double, 4> rp = TargetingResiduals(spec, dyn, up, approach);
+    const std::array<double, 4> rm = TargetingResiduals(spec, dyn, um, approach);
+    double diff = 0.0, norm = 0.0;
+    for (int i = 0; i < 4; ++i) {
+      const double cd = (rp[i] - rm[i]) / (2.0 * h[k]);
+      diff += std::pow(cd - jv[i * 4 + k], 2);
+      norm += cd * cd;
+    }
+    std::printf("column %d (approach %d): |J| %.6e, relative difference %.3e\n", k, approach,
+                std::sqrt(norm), std::sqrt(diff / norm));
+    worst = std::max(worst, std::sqrt(diff / norm));
+  }
+  return worst;
+}
+
+TEST(LunarReturnReference, VariationalJacobianMatchesCentralDifferences) {
+  // The solves' Jacobian (Phi from the state + STM propagation, the chain rule through the end
+  // state, the TEI state's epoch derivative) against central differences of the full residuals,
+  // site given (phi the fourth unknown) and geometry given (the longitude), final and approach
+  // residuals. Tolerance 1e-3: the central differences' own error (integration noise ~1e-4 km
+  // over residual changes of >= ~1 km: ~1e-4; truncation h^2 terms below that) with a margin of
+  // 10 (measured: 1.2e-4 at most). A missing term is far larger: without the f(t_e) - Phi f(t0)
+  // of the epoch column the targeting itself no longer converges (checked).
+  constexpr double kTol = 1e-3;
+  const LunarReturnSpec site = McLeanSpec();
+  const LunarReturnDynamics dyn = MakeLunarReturnDynamics(site, PropagatorOptions{}, true, true);
+  const LunarReturnReference ref = TargetLunarReturn(site, dyn);
+  EXPECT_LT(JacobianMismatch(site, dyn, UnknownsOf(site, ref), false), kTol);
+  EXPECT_LT(JacobianMismatch(site, dyn, UnknownsOf(site, ref), true), kTol);
+  LunarReturnSpec given = site;
+  given.entry_range_angle_rad = ref.entry_range_angle;
+  EXPECT_LT(JacobianMismatch(given, dyn, UnknownsOf(given, ref), false), kTol);
+}
+
+TEST(LunarReturnReference, ResidualNoiseIsBelowTheConvergenceCriterion) {
+  // The targeting's criterion (cost < 1e-6 km^2, lunar_return_reference.cc) rests on the
+  // residuals' integration noise being far below it: at three geometries the residuals along a
+  // line of 41 points 1e-11 rad / 3e-12 km/s apart (far inside the linear range: the linear part
+  // moves them by ~2e-4 km in all) minus their linear part (the variational Jacobian) are the
+  // noise. Bound 5e-4 km rms per residual: with the two noisy ones at it, the cost floor
+  // 0.5 x 2 x (5e-4)^2 = 2.5e-7 km^2 is still 4 times below the criterion (measured 1e-4 to
+  // 2.1e-4 km on residuals 1 and 4, ~2e-6 km on the perigee radius, ~3e-10 km out of plane).
+  constexpr double kNoiseBoundKm = 5e-4;
+  constexpr int kHalf = 20;
+  for (double phi : {0.9, 1.0, 1.1}) {
+    LunarReturnSpec spec = McLeanSpec(25.0, 0.0);
+    spec.entry_range_angle_rad = phi;
+    const LunarReturnDynamics dyn = MakeLunarReturnDynamics(spec, PropagatorOptions{}, true, true);
+    const LunarReturnReference ref = TargetLunarReturn(spec, dyn);
+    const TargetingUnknowns u = UnknownsOf(spec, ref);
+    std::array<double, 16> J{};
+    const std::array<double, 4> r0 = TargetingResiduals(spec, dyn, u, false, &J);
+    std::array<double, 4> sum2{};
+    for (int k = -kHalf; k <= kHalf; ++k) {
+      TargetingUnknowns v = u;
+      v[1] += k * 1e-11;
+      v[2] += k * 3e-12;
+      const std::array<double, 4> r = TargetingResiduals(spec, dyn, v, false);
+      for (int i = 0; i < 4; ++i) {
+        const double linear = r0[i] + J[i * 4 + 1] * k * 1e-11 + J[i * 4 + 2] * k * 3e-12;
+        sum2[i] += std::pow(r[i] - linear, 2);
+      }
+    }
+    for (int i = 0; i < 4; ++i) {
+      const double rms = std::sqrt(sum2[i] / (2 * kHalf + 1));
+      std::printf("phi %.2f residual %d: noise %.2e km rms\n", phi, i, rms);
+      EXPECT_LT(rms, kNoiseBoundKm) << "phi " << phi << " residual " << i;
+    }
+  }
+}
+
+TEST(LunarReturnReference, StartFromAnotherGeometryGivesTheSameBits) {
+  // Steps 1-2 (patched-conic guess, 2x2 solve at the guessed epoch) do not depend on the site or
+  // phi: a targeting at phi = 0.9 started from a phi = 1.0 targeting's TargetingStart is the
+  // targeting without it, bit for bit; a start solved for another perigee radius does not fit
+  // and is not used (again the same bits as without).
+  LunarReturnSpec a = McLeanSpec(25.0, 0.0);
+  a.entry_range_angle_rad = 1.0;
+  LunarReturnSpec b = a;
+  b.entry_range_angle_rad = 0.9;
+  const LunarReturnDynamics dyn = MakeLunarReturnDynamics(a, PropagatorOptions{}, true, true);
+  const LunarReturnReference ref_a = TargetLunarReturn(a, dyn);
+  ASSERT_TRUE(ref_a.start.Fits(b));
+  const LunarReturnReference fresh = TargetLunarReturn(b, dyn);
+  const LunarReturnReference started = TargetLunarReturn(b, dyn, &ref_a.start);
+  EXPECT_EQ(started.tei_time, fresh.tei_time);
+  EXPECT_EQ(started.tei_state, fresh.tei_state);
+  EXPECT_EQ(started.landing_longitude_rad, fresh.landing_longitude_rad);
+  EXPECT_EQ(started.ceres_report, fresh.ceres_report);
+  TargetingStart other = ref_a.start;
+  other.perigee_radius_km += 1.0;
+  EXPECT_FALSE(other.Fits(b));
+  other.theta_rad += 0.5;  // would lead elsewhere if it were used
+  const LunarReturnReference refused = TargetLunarReturn(b, dyn, &other);
+  EXPECT_EQ(refused.tei_state, fresh.tei_state);
+}
+
+TEST(LunarReturnReference, SharedEphemerisIsUsedWhereItCoversTheSpan) {
+  // MakeLunarReturnDynamics reuses a table that covers its span (the geometry study's points
+  // and sweeps share one) and builds its own where it does not.
+  const LunarReturnSpec spec = McLeanSpec();
+  const LunarReturnDynamics first = MakeLunarReturnDynamics(spec, PropagatorOptions{}, true, true);
+  const LunarReturnDynamics shared =
+      MakeLunarReturnDynamics(spec, PropagatorOptions{}, true, true, first.ephemeris);
+  EXPECT_EQ(shared.ephemeris.get(), first.ephemeris.get());
+  LunarReturnSpec later = spec;
+  later.tei_epoch_guess_tdb += 10.0 * c::kSecondsPerDay;
+  const LunarReturnDynamics own =
+      MakeLunarReturnDynamics(later, PropagatorOptions{}, true, true, first.ephemeris);
+  EXPECT_NE(own.ephemeris.get(), first.ephemeris.get());
+  EXPECT_LE(own.ephemeris->begin(), later.tei_epoch_guess_tdb - later.epoch_search_window_s);
 }
 
 TEST(LunarReturnReference, EquatorialSiteResolvesWithinALunarMonth) {

@@ -36,7 +36,7 @@ TEST(LunarReturn, ReferenceMeetsItsConstraints) {
   EXPECT_NEAR(lc.landing_time, r.landing_time, 1e-3);
   // Entry to perigee from the conic: ~13 deg and ~133 s on a 38 km return (DESIGN.md).
   EXPECT_NEAR(r.perigee_time - r.entry_time, 133.0, 5.0);
-  EXPECT_LT(r.ceres_final_cost, 1e-8);
+  EXPECT_LT(r.ceres_final_cost, 1e-6);  // the targeting's convergence criterion
 }
 
 // The arrival map reproduces the integrated reference perigee (the linearisation point), to
@@ -126,7 +126,7 @@ TEST(LunarReturnGeometry, LatitudeZeroResolves) {
   EXPECT_NEAR(s.reference.entry_range_angle, 0.189, 1e-8);
   EXPECT_NEAR(s.spec.site.geodetic_latitude_rad, 0.0, 1e-12);
   EXPECT_NEAR(s.reference.landing_declination, 0.0, 1e-6);
-  EXPECT_LT(s.reference.ceres_final_cost, 1e-8);
+  EXPECT_LT(s.reference.ceres_final_cost, 1e-6);  // the targeting's convergence criterion
 }
 
 // Latitude -30 is outside the band the return plane reaches (issue 14: +-28.7 deg): refused as

@@ -161,9 +161,14 @@ TEST(OemReference, ExportedReferenceImportsToTheSameTables) {
   // Drift ~ 0: measured ~1e-6 km (rounding of 16 digits and microsecond epochs through the
   // flight); 1e-3 km (1 m) is 1000 times that and 1e4 times below the default 10 km bound.
   EXPECT_LT(imported.oem_drift->at_entry_km, 1e-3);
-  // Entry time: the epochs are microsecond text (<= 0.5 us each) of TDB seconds whose ulp is
-  // 1.2e-7 s, read through a calendar conversion: 2 us.
-  EXPECT_NEAR(imported.reference.entry_time, targeted.reference.entry_time, 2e-6);
+  // Entry time: the import finds the 6500 km crossing on the Lagrange interpolant of the 60 s
+  // states (microsecond epoch text, <= 0.5 us each); the targeted entry epoch is off the true
+  // crossing by the targeting's entry-timing residual (|r0| / |v|, within its convergence
+  // criterion up to 1.3e-4 s; 1.5 us here). Measured difference 5.4 us (2 us with the previous
+  // targeting's residual); 1e-5 s (0.1 km of flight path, 1e5 times below the 1 s of issue 19's
+  // acceptance) bounds it: a wrong crossing (another root, a linear interpolation over 60 s) is
+  // off by 1e-3 s or more.
+  EXPECT_NEAR(imported.reference.entry_time, targeted.reference.entry_time, 1e-5);
   EXPECT_NEAR(imported.reference.perigee_time, targeted.reference.perigee_time, 1e-3);
   EXPECT_NEAR(imported.reference.entry_range_angle, targeted.reference.entry_range_angle, 1e-7);
   EXPECT_NEAR(imported.reference.azimuth, targeted.reference.azimuth, 1e-7);

@@ -286,34 +286,53 @@ ceres::Solver::Summary Solve(const Shooter& shooter, ShootingVector* u, const Sh
       residuals, free, options, u);
 }
 
-// Patched-conic residuals (flight time, perigee radius) for epoch t0, theta, speed.
-std::optional<std::array<double, 2>> PatchedConic(const LunarReturnSpec& spec,
-                                                  const models::EphemerisTable& eph, double t0,
-                                                  double theta, double speed,
-                                                  const models::BodyState& moon0) {
-  // Selenocentric state right after the burn (same construction as TeiState).
+// The selenocentric leg of the patched conic for TEI speed `speed` at epoch t0: the burn is
+// tangential on the circular parking orbit, so the burn point is the hyperbola's periapsis and
+// the leg depends on theta only by a rotation about the Moon's orbit normal h. It is solved once
+// per speed at theta = 0 in the Moon frame (e1 = Moon direction, e2 = h x e1, h) and rotated for
+// each theta of the scan (the Kepler propagation to the sphere of influence and the Moon's state
+// there are what a scan point costs otherwise).
+struct SelenocentricLeg {
+  double t_soi{0.0};        ///< burn to the sphere of influence, s
+  Vector6d s1_frame;        ///< selenocentric state there, Moon-frame coordinates, theta = 0
+  models::BodyState moon1;  ///< the Moon at t0 + t_soi (GCRS)
+};
+
+std::optional<SelenocentricLeg> MoonLeg(const LunarReturnSpec& spec,
+                                        const models::EphemerisTable& eph, double t0,
+                                        double speed) {
+  Vector6d s0;
+  s0 << spec.parking_radius_km, 0.0, 0.0, 0.0, speed, 0.0;
+  const auto t_soi = models::TimeToRadius(s0, MoonSphereOfInfluenceKm(), c::kGmMoon);
+  if (!t_soi || t0 + *t_soi > eph.end()) return std::nullopt;
+  return SelenocentricLeg{*t_soi, models::PropagateKepler(s0, *t_soi, c::kGmMoon),
+                          eph.State(models::Body::kMoon, t0 + *t_soi)};
+}
+
+// The Moon frame at TEI (TeiState's construction): columns e1, e2, h.
+Matrix3d MoonFrame(const models::BodyState& moon0) {
   const Vector3d h = moon0.r.cross(moon0.v).normalized();
   const Vector3d e1 = moon0.r.normalized();
-  const Vector3d e2 = h.cross(e1);
-  Vector6d s0;
-  s0.head<3>() = spec.parking_radius_km * (std::cos(theta) * e1 + std::sin(theta) * e2);
-  s0.tail<3>() = speed * (-std::sin(theta) * e1 + std::cos(theta) * e2);
-  const auto t_soi = models::TimeToRadius(s0, MoonSphereOfInfluenceKm(), c::kGmMoon);
-  if (!t_soi) return std::nullopt;
-  const Vector6d s1 = models::PropagateKepler(s0, *t_soi, c::kGmMoon);
-  const double t1 = t0 + *t_soi;
-  if (t1 > eph.end()) return std::nullopt;
-  const models::BodyState moon1 = eph.State(models::Body::kMoon, t1);
+  Matrix3d m;
+  m << e1, h.cross(e1), h;
+  return m;
+}
+
+// Patched-conic residuals (flight time, perigee radius) for the leg of a speed at theta.
+std::optional<std::array<double, 2>> PatchedConic(const LunarReturnSpec& spec,
+                                                  const SelenocentricLeg& leg, double theta,
+                                                  const Matrix3d& frame) {
+  const Matrix3d rotation = frame * Eigen::AngleAxisd(theta, Vector3d::UnitZ()).toRotationMatrix();
   Vector6d x1;
-  x1.head<3>() = moon1.r + s1.head<3>();
-  x1.tail<3>() = moon1.v + s1.tail<3>();
+  x1.head<3>() = leg.moon1.r + rotation * leg.s1_frame.head<3>();
+  x1.tail<3>() = leg.moon1.v + rotation * leg.s1_frame.tail<3>();
   const auto t_entry = models::TimeToRadius(x1, spec.entry_radius_km, c::kGmEarth);
   if (!t_entry || x1.head<3>().dot(x1.tail<3>()) > 0.0) return std::nullopt;
   // Prograde return (geocentric motion in the Moon's sense, eastward at entry like Apollo's):
   // perigee radius R_p is also met by the mirror-image retrograde family, which we exclude so
   // the solver stays on one branch.
-  if (x1.head<3>().cross(x1.tail<3>()).dot(h) <= 0.0) return std::nullopt;
-  return std::array<double, 2>{*t_soi + *t_entry - spec.tei_to_entry_s,
+  if (x1.head<3>().cross(x1.tail<3>()).dot(frame.col(2)) <= 0.0) return std::nullopt;
+  return std::array<double, 2>{leg.t_soi + *t_entry - spec.tei_to_entry_s,
                                models::PerigeeRadius(x1, c::kGmEarth) - spec.perigee_radius_km};
 }
 
@@ -334,15 +353,20 @@ CarriedReturn Carry(const Shooter& shooter, const models::EphemerisTable& eph,
 void PatchedConicGuess(const LunarReturnSpec& spec, const models::EphemerisTable& eph, double t0,
                        std::array<double, 4>* u_out) {
   std::array<double, 4>& u = *u_out;
-  const models::BodyState moon0 = eph.State(models::Body::kMoon, t0);
+  const Matrix3d frame = MoonFrame(eph.State(models::Body::kMoon, t0));
   double best = std::numeric_limits<double>::infinity();
   auto scan = [&](double theta_lo, double theta_hi, int theta_steps, double v_lo, double v_hi,
                   int v_steps) {
+    std::vector<std::optional<SelenocentricLeg>> legs;
+    for (int k = 0; k <= v_steps; ++k) {
+      legs.push_back(MoonLeg(spec, eph, t0, v_lo + (v_hi - v_lo) * k / v_steps));
+    }
     for (int i = 0; i <= theta_steps; ++i) {
       const double theta = theta_lo + (theta_hi - theta_lo) * i / theta_steps;
       for (int k = 0; k <= v_steps; ++k) {
         const double v = v_lo + (v_hi - v_lo) * k / v_steps;
-        const auto res = PatchedConic(spec, eph, t0, theta, v, moon0);
+        if (!legs[k]) continue;
+        const auto res = PatchedConic(spec, *legs[k], theta, frame);
         if (!res) continue;
         const double cost = std::pow((*res)[0] / kGuessTimeScaleS, 2) +
                             std::pow((*res)[1] / kGuessRadiusScaleKm, 2);

@@ -145,9 +145,9 @@ Vector3d PeriluneGuidance(double t, const Vector6d& x_hat, double r_p, const Vec
     const Vector6d s = Relative(dyn, CentralBody::kMoon, tt, x);
     return s.head<3>().dot(s.tail<3>());
   };
-  const auto t_p = dyn.find_event(t, x_hat, t + kPeriluneSearchS, rel_rv);
-  if (!t_p) throw std::runtime_error("perilune guidance: no perilune within 4 days");
-  const Vector6d s_p = Relative(dyn, CentralBody::kMoon, *t_p, dyn.propagate(t, x_hat, *t_p));
+  const auto p = dyn.find_event(t, x_hat, t + kPeriluneSearchS, rel_rv);
+  if (!p) throw std::runtime_error("perilune guidance: no perilune within 4 days");
+  const Vector6d s_p = Relative(dyn, CentralBody::kMoon, p->t, p->x);
   const Vector3d r0 = Relative(dyn, CentralBody::kMoon, t, x_hat).head<3>();
   const Vector3d rp_obt = PericentreVector(s_p, c::kGmMoon);
   const Vector3d n_obt = s_p.head<3>().cross(s_p.tail<3>()).normalized();
@@ -163,9 +163,10 @@ Vector3d PerigeeGuidance(double t, const Vector6d& x_hat, const PerigeeTarget& t
                          PerigeeGuidanceDetail* detail) {
   // 1a. Integrate to perigee (geocentric r.v sign change), the conic there.
   const auto rv = [](double, const Vector6d& x) { return x.head<3>().dot(x.tail<3>()); };
-  const auto t_event = dyn.find_event(t, x_hat, t + kPerigeeSearchS, rv);
-  if (!t_event) throw std::runtime_error("perigee guidance: no perigee within 5 days");
-  const Vector6d x_near = dyn.propagate(t, x_hat, *t_event);
+  const auto event = dyn.find_event(t, x_hat, t + kPerigeeSearchS, rv);
+  if (!event) throw std::runtime_error("perigee guidance: no perigee within 5 days");
+  const double t_event = event->t;
+  const Vector6d& x_near = event->x;
   const Vector3d r0 = x_hat.head<3>();
   const double r0n = r0.norm();
   const Vector3d rp_obt = PericentreVector(x_near, c::kGmEarth);
@@ -183,7 +184,7 @@ Vector3d PerigeeGuidance(double t, const Vector6d& x_hat, const PerigeeTarget& t
   const double big_e =
       std::atan2(x_near.head<3>().dot(x_near.tail<3>()) / std::sqrt(c::kGmEarth * conic.a),
                  1.0 - rn / conic.a);
-  double t_p = *t_event -
+  double t_p = t_event -
                std::sqrt(std::pow(conic.a, 3) / c::kGmEarth) * (big_e - conic.e * std::sin(big_e));
   if (variant != PerigeeVariant::kOriginal) {
     t_p += target.time_coefficient * r0n * (target.r_p - rp_obt_n);  // sec. 7

@@ -32,13 +32,20 @@
 
 namespace lincov::models {
 
+/// A state (6x1, km, km/s, GCRS) at a time (TDB s).
+struct TimedState {
+  double t{0.0};
+  Vector6d x{Vector6d::Zero()};
+};
+
 /// What the laws need from the outside world (models/ does not depend on transition/).
 struct GuidanceDynamics {
   /// Full-dynamics propagation of a geocentric state (km, km/s, GCRS) from t0 to t1 (TDB s).
   std::function<Vector6d(double t0, const Vector6d& x0, double t1)> propagate;
-  /// First sign change of g(t, x) along the full dynamics from (t0, x0) before t_max.
-  std::function<std::optional<double>(double t0, const Vector6d& x0, double t_max,
-                                      const std::function<double(double, const Vector6d&)>& g)>
+  /// First sign change of g(t, x) along the full dynamics from (t0, x0) before t_max: its time
+  /// and the state there (the laws' step 1 needs both; one integration gives them).
+  std::function<std::optional<TimedState>(double t0, const Vector6d& x0, double t_max,
+                                          const std::function<double(double, const Vector6d&)>& g)>
       find_event;
   /// Geocentric Moon state (GCRS) at t.
   std::function<BodyState(double t)> moon;

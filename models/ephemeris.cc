@@ -25,6 +25,24 @@ BodyState FromErfaPv(const double pv[2][3], double sign) {
   return s;
 }
 
+// Clenshaw recurrences of kBodies bodies' three axes side by side (independent dependency
+// chains) on the pieces c[b] (axis-interleaved, see coeffs_) at tau; out[b] = the positions. Per
+// axis the operations are those of a lone recurrence, in the same order: the same bits.
+template <int kBodies>
+void ClenshawSideBySide(const std::array<const double*, kBodies>& c, int degree, double tau,
+                        const std::array<Vector3d*, kBodies>& out) {
+  constexpr int kChains = 3 * kBodies;
+  double b1[kChains] = {}, b2[kChains] = {};
+  for (int k = degree; k >= 1; --k) {
+    for (int j = 0; j < kChains; ++j) {
+      const double b0 = 2.0 * tau * b1[j] - b2[j] + c[j / 3][3 * k + j % 3];
+      b2[j] = b1[j];
+      b1[j] = b0;
+    }
+  }
+  for (int j = 0; j < kChains; ++j) (*out[j / 3])(j % 3) = tau * b1[j] - b2[j] + c[j / 3][j % 3];
+}
+
 }  // namespace
 
 BodyState MoonStateErfa(double t_tdb) {
@@ -113,17 +131,8 @@ const double* ChebyshevEphemeris::Segment(std::size_t s) const {
 Vector3d ChebyshevEphemeris::Position(double t_tdb) const {
   double tau = 0.0;
   const double* c = Segment(SegmentIndex(t_tdb, &tau));
-  // Clenshaw recurrence, the three axes side by side.
-  double b1[3] = {0.0, 0.0, 0.0}, b2[3] = {0.0, 0.0, 0.0};
-  for (int k = degree_; k >= 1; --k) {
-    for (int axis = 0; axis < 3; ++axis) {
-      const double b0 = 2.0 * tau * b1[axis] - b2[axis] + c[3 * k + axis];
-      b2[axis] = b1[axis];
-      b1[axis] = b0;
-    }
-  }
   Vector3d r;
-  for (int axis = 0; axis < 3; ++axis) r(axis) = tau * b1[axis] - b2[axis] + c[axis];
+  ClenshawSideBySide<1>({c}, degree_, tau, {&r});
   return r;
 }
 
@@ -157,6 +166,14 @@ EphemerisTable::EphemerisTable(double t_begin, double t_end)
             kDefaultDegree),
       sun_(Body::kSun, t_begin, t_end, kDefaultSegmentDays * constants::kSecondsPerDay,
            kDefaultDegree) {}
+
+void EphemerisTable::Positions(double t_tdb, Vector3d* moon, Vector3d* sun) const {
+  // Both fits were built with the same span, piece length and degree (the constructor above):
+  // one segment index and tau serve both.
+  double tau = 0.0;
+  const std::size_t s = moon_.SegmentIndex(t_tdb, &tau);
+  ClenshawSideBySide<2>({moon_.Segment(s), sun_.Segment(s)}, moon_.degree_, tau, {moon, sun});
+}
 
 Vector3d EphemerisTable::Position(Body body, double t_tdb) const {
   return body == Body::kMoon ? moon_.Position(t_tdb) : sun_.Position(t_tdb);

@@ -47,6 +47,7 @@ class ChebyshevEphemeris {
   double end() const { return t_end_; }
 
  private:
+  friend class EphemerisTable;  // Positions: two bodies on one segment grid in one pass
   std::size_t SegmentIndex(double t, double* tau) const;
   const double* Segment(std::size_t s) const;  ///< the (degree + 1) x 3 coefficients of piece s
   Body body_;
@@ -68,6 +69,12 @@ class EphemerisTable {
   EphemerisTable(double t_begin, double t_end);
   Vector3d Position(Body body, double t_tdb) const;
   BodyState State(Body body, double t_tdb) const;
+  /// The Moon's and the Sun's positions at t (km, GCRS) in one pass: one segment look-up (both
+  /// fits share the piece grid) and the six Clenshaw recurrences side by side. The same
+  /// operations per axis as Position, so the same bits (tested). The integrators' right-hand
+  /// sides call this once per stage (issue 15: the two separate look-ups were ~45 % of a
+  /// circumlunar Monte Carlo sample).
+  void Positions(double t_tdb, Vector3d* moon, Vector3d* sun) const;
   double begin() const { return moon_.begin(); }
   double end() const { return moon_.end(); }
 

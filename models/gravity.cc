@@ -1,5 +1,6 @@
 #include "models/gravity.h"
 
+#include <cmath>
 #include <stdexcept>
 
 #include "models/constants.h"
@@ -14,6 +15,11 @@ PointMassGravity::PointMassGravity(double gm_central, std::vector<ThirdBody> thi
   if (!third_bodies_.empty() && !ephemeris_) {
     throw std::invalid_argument("PointMassGravity: third bodies need an ephemeris");
   }
+  if (third_bodies_.size() > static_cast<std::size_t>(ThirdBodyPositions::kMax)) {
+    throw std::invalid_argument("PointMassGravity: at most the Moon and the Sun as third bodies");
+  }
+  moon_then_sun_ = third_bodies_.size() == 2 && third_bodies_[0].body == Body::kMoon &&
+                   third_bodies_[1].body == Body::kSun;
 }
 
 PointMassGravity PointMassGravity::EarthMoonSun(std::shared_ptr<const EphemerisTable> ephemeris) {
@@ -26,33 +32,56 @@ PointMassGravity PointMassGravity::EarthOnly() {
   return PointMassGravity(constants::kGmEarth, {}, nullptr);
 }
 
+ThirdBodyPositions PointMassGravity::BodiesAt(double t) const {
+  ThirdBodyPositions b;
+  b.count = static_cast<int>(third_bodies_.size());
+  if (moon_then_sun_) {
+    ephemeris_->Positions(t, &b.r[0], &b.r[1]);
+  } else {
+    for (int i = 0; i < b.count; ++i) b.r[i] = ephemeris_->Position(third_bodies_[i].body, t);
+  }
+  for (int i = 0; i < b.count; ++i) {
+    const double rb2 = b.r[i].squaredNorm();
+    b.indirect[i] = b.r[i] / (rb2 * std::sqrt(rb2));
+  }
+  return b;
+}
+
 Vector3d PointMassGravity::Acceleration(double t, const Vector3d& r) const {
+  return Acceleration(BodiesAt(t), r);
+}
+
+void PointMassGravity::AccelerationAndGradient(double t, const Vector3d& r, Vector3d* a,
+                                               Matrix3d* gradient) const {
+  AccelerationAndGradient(BodiesAt(t), r, a, gradient);
+}
+
+Vector3d PointMassGravity::Acceleration(const ThirdBodyPositions& bodies,
+                                        const Vector3d& r) const {
   const double r2 = r.squaredNorm();
   Vector3d a = -gm_central_ / (r2 * std::sqrt(r2)) * r;
-  for (const ThirdBody& b : third_bodies_) {
-    const Vector3d rb = ephemeris_->Position(b.body, t);
-    const Vector3d d = rb - r;
+  for (int i = 0; i < bodies.count; ++i) {
+    const Vector3d d = bodies.r[i] - r;
     const double d2 = d.squaredNorm();
-    const double rb2 = rb.squaredNorm();
-    a += b.gm * (d / (d2 * std::sqrt(d2)) - rb / (rb2 * std::sqrt(rb2)));
+    a += third_bodies_[i].gm * (d / (d2 * std::sqrt(d2)) - bodies.indirect[i]);
   }
   return a;
 }
 
-void PointMassGravity::AccelerationAndGradient(double t, const Vector3d& r, Vector3d* a,
+void PointMassGravity::AccelerationAndGradient(const ThirdBodyPositions& bodies,
+                                               const Vector3d& r, Vector3d* a,
                                                Matrix3d* gradient) const {
   const double r2 = r.squaredNorm();
   const double r3 = r2 * std::sqrt(r2);
   *a = -gm_central_ / r3 * r;
   *gradient = -gm_central_ / r3 * (Matrix3d::Identity() - 3.0 / r2 * r * r.transpose());
-  for (const ThirdBody& b : third_bodies_) {
-    const Vector3d rb = ephemeris_->Position(b.body, t);
-    const Vector3d d = rb - r;
+  for (int i = 0; i < bodies.count; ++i) {
+    const Vector3d d = bodies.r[i] - r;
     const double d2 = d.squaredNorm();
     const double d3 = d2 * std::sqrt(d2);
-    const double rb2 = rb.squaredNorm();
-    *a += b.gm * (d / d3 - rb / (rb2 * std::sqrt(rb2)));
-    *gradient += b.gm / d3 * (-Matrix3d::Identity() + 3.0 / d2 * d * d.transpose());
+    const double gm = third_bodies_[i].gm;
+    *a += gm * (d / d3 - bodies.indirect[i]);
+    *gradient += gm / d3 * (-Matrix3d::Identity() + 3.0 / d2 * d * d.transpose());
   }
 }
 

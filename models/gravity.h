@@ -5,6 +5,7 @@
 //   a = -mu_c r/|r|^3 + sum_B mu_B [ (r_B - r)/|r_B - r|^3 - r_B/|r_B|^3 ]
 // and its gradient (3x3, 1/s^2), symmetric:
 //   da/dr = -mu_c (I/|r|^3 - 3 r r^T/|r|^5) + sum_B mu_B (-I/d^3 + 3 d d^T/d^5),  d = r_B - r.
+#include <array>
 #include <memory>
 #include <vector>
 
@@ -16,6 +17,17 @@ namespace lincov::models {
 struct ThirdBody {
   Body body;
   double gm;  ///< km^3/s^2
+};
+
+/// The third bodies' positions at one time, in PointMassGravity::third_bodies() order: r (km,
+/// from the central body) and r / |r|^3 (1/km^2, the indirect term's direction over distance).
+/// Computed once per time (one ephemeris pass for the Moon and the Sun together) and shared by
+/// every vehicle state evaluated at that time (PropagatePair: truth and estimate).
+struct ThirdBodyPositions {
+  static constexpr int kMax = 2;  ///< the Moon and the Sun (models::Body)
+  std::array<Vector3d, kMax> r;
+  std::array<Vector3d, kMax> indirect;
+  int count{0};
 };
 
 class PointMassGravity {
@@ -34,6 +46,13 @@ class PointMassGravity {
   /// Acceleration and its gradient da/dr (1/s^2) together (one ephemeris evaluation).
   void AccelerationAndGradient(double t, const Vector3d& r, Vector3d* a, Matrix3d* gradient) const;
 
+  /// The third bodies at t (see ThirdBodyPositions).
+  ThirdBodyPositions BodiesAt(double t) const;
+  /// As above with the bodies at the state's time given: the same bits as the (t, r) forms.
+  Vector3d Acceleration(const ThirdBodyPositions& bodies, const Vector3d& r) const;
+  void AccelerationAndGradient(const ThirdBodyPositions& bodies, const Vector3d& r, Vector3d* a,
+                               Matrix3d* gradient) const;
+
   double gm_central() const { return gm_central_; }
   const std::vector<ThirdBody>& third_bodies() const { return third_bodies_; }
   const EphemerisTable* ephemeris() const { return ephemeris_.get(); }
@@ -42,6 +61,7 @@ class PointMassGravity {
   double gm_central_;
   std::vector<ThirdBody> third_bodies_;
   std::shared_ptr<const EphemerisTable> ephemeris_;
+  bool moon_then_sun_{false};  ///< third_bodies_ is {Moon, Sun}: one EphemerisTable::Positions
 };
 
 }  // namespace lincov::models

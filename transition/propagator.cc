@@ -13,6 +13,7 @@ namespace {
 
 using State6 = std::array<double, 6>;
 using State42 = std::array<double, 42>;  // r, v, then Phi column-major
+using State48 = std::array<double, 48>;  // truth r, v; estimate r, v; the estimate's Phi
 
 constexpr double kEventTimeTolerance = 1e-9;  // s
 constexpr int kEventMaxIterations = 100;
@@ -112,7 +113,44 @@ StateAndStm Propagator::PropagateWithStm(double t0, const Vector6d& x0, double t
   return {Eigen::Map<Vector6d>(x.data()), Eigen::Map<Matrix6d>(x.data() + 6)};
 }
 
+PairState Propagator::PropagatePair(double t0, const Vector6d& x0, const Vector6d& xh0,
+                                      double t1, double* step) const {
+  State48 x{};
+  Eigen::Map<Vector6d>(x.data()) = x0;
+  Eigen::Map<Vector6d>(x.data() + 6) = xh0;
+  Eigen::Map<Matrix6d>(x.data() + 12) = Matrix6d::Identity();
+  auto system = [this](const State48& s, State48& ds, double t) {
+    const models::ThirdBodyPositions bodies = gravity_.BodiesAt(t);
+    const Vector3d a = gravity_.Acceleration(bodies, Eigen::Map<const Vector3d>(s.data()));
+    Vector3d ah;
+    Matrix3d grad;
+    gravity_.AccelerationAndGradient(bodies, Eigen::Map<const Vector3d>(s.data() + 6), &ah, &grad);
+    for (int i = 0; i < 3; ++i) {
+      ds[i] = s[3 + i];
+      ds[3 + i] = a(i);
+      ds[6 + i] = s[9 + i];
+      ds[9 + i] = ah(i);
+    }
+    const Eigen::Map<const Matrix6d> phi(s.data() + 12);
+    Eigen::Map<Matrix6d> dphi(ds.data() + 12);
+    dphi.topRows<3>() = phi.bottomRows<3>();
+    dphi.bottomRows<3>().noalias() = grad * phi.topRows<3>();
+  };
+  Integrate(
+      options_, system, x, t0, t1, [](double, const State48&) {}, step);
+  return {Eigen::Map<Vector6d>(x.data()),
+          {Eigen::Map<Vector6d>(x.data() + 6), Eigen::Map<Matrix6d>(x.data() + 12)}};
+}
+
 std::optional<double> Propagator::FindEvent(
+    double t0, const Vector6d& x0, double t_max,
+    const std::function<double(double, const Vector6d&)>& g) const {
+  const std::optional<EventState> e = FindEventState(t0, x0, t_max, g);
+  if (!e) return std::nullopt;
+  return e->t;
+}
+
+std::optional<EventState> Propagator::FindEventState(
     double t0, const Vector6d& x0, double t_max,
     const std::function<double(double, const Vector6d&)>& g) const {
   State6 x;
@@ -148,12 +186,21 @@ std::optional<double> Propagator::FindEvent(
   }
   if (!bracket) return std::nullopt;
   const double ta = bracket->first;
-  auto f = [&](double t) { return g(t, Propagate(ta, x_bracket, t)); };
+  const double width = std::abs(bracket->second - ta);
+  // From the bracket's start in one step (see the header): the first trial step is the bracket.
+  const auto from_bracket = [&](double t) {
+    double step = width;
+    return Propagate(ta, x_bracket, t, &step);
+  };
+  auto f = [&](double t) { return g(t, from_bracket(t)); };
   boost::uintmax_t iterations = kEventMaxIterations;
   const auto tol = [](double a, double b) { return std::abs(a - b) < kEventTimeTolerance; };
   const auto root =
       boost::math::tools::toms748_solve(f, bracket->first, bracket->second, tol, iterations);
-  return 0.5 * (root.first + root.second);
+  EventState out;
+  out.t = 0.5 * (root.first + root.second);
+  out.x = from_bracket(out.t);
+  return out;
 }
 
 }  // namespace lincov::transition

@@ -24,6 +24,18 @@ struct StateAndStm {
   Matrix6d phi;
 };
 
+/// An event found by Propagator::FindEventState: its time and the state there.
+struct EventState {
+  double t{0.0};
+  Vector6d x{Vector6d::Zero()};
+};
+
+/// A truth state and an estimate with its STM carried together (PropagatePair).
+struct PairState {
+  Vector6d truth;
+  StateAndStm estimate;
+};
+
 class Propagator {
  public:
   Propagator(models::PointMassGravity gravity, PropagatorOptions options);
@@ -39,11 +51,29 @@ class Propagator {
   StateAndStm PropagateWithStm(double t0, const Vector6d& x0, double t1,
                                double* step = nullptr) const;
 
+  /// A truth state x0 and an estimate xh0 with Phi(t0, t0) = I, propagated together from t0 to
+  /// t1 as one 48-component system (both states, then Phi): one ephemeris evaluation per
+  /// Runge-Kutta stage serves both (PointMassGravity::BodiesAt). The step control covers all 48
+  /// components, so each state is integrated at least as finely as alone (the steps are the
+  /// smaller of the two's; the bits differ from two separate calls). step: as Propagate.
+  PairState PropagatePair(double t0, const Vector6d& x0, const Vector6d& xh0, double t1,
+                          double* step = nullptr) const;
+
   /// Integrates from (t0, x0) towards t_max and returns the first time where g(t, x) changes sign
   /// (found on the step points, refined by Brent's method on short propagations to 1e-9 s), or
   /// nullopt if it does not before t_max. g must be smooth near its root.
+  /// Each Brent trial is one propagation from the bracket's start whose first trial step is the
+  /// bracket (the step the controller just accepted there): one Runge-Kutta step, where a trial
+  /// from options().initial_step_s grew over many (issue 15: the refinement was ~30 % of a
+  /// circumlunar run).
   std::optional<double> FindEvent(double t0, const Vector6d& x0, double t_max,
                                   const std::function<double(double, const Vector6d&)>& g) const;
+
+  /// FindEvent and the state at the event (the refinement's own propagation to the root), so a
+  /// caller needs no second integration over the whole arc.
+  std::optional<EventState> FindEventState(
+      double t0, const Vector6d& x0, double t_max,
+      const std::function<double(double, const Vector6d&)>& g) const;
 
   const models::PointMassGravity& gravity() const { return gravity_; }
   const PropagatorOptions& options() const { return options_; }

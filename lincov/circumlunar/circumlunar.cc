@@ -132,7 +132,8 @@ CircumlunarScenario BuildCircumlunarScenario(const CircumlunarConfig& config) {
   };
   s.guidance_dynamics.find_event = [prop](double t0, const Vector6d& x0, double t_max,
                                           const std::function<double(double, const Vector6d&)>& g) {
-    return prop->FindEvent(t0, x0, t_max, g);
+    const std::optional<transition::EventState> e = prop->FindEventState(t0, x0, t_max, g);
+    return e ? std::optional<models::TimedState>(models::TimedState{e->t, e->x}) : std::nullopt;
   };
   s.guidance_dynamics.moon = [eph](double t) { return eph->State(models::Body::kMoon, t); };
   s.guidance_dynamics.lambert_v1 = [](const Vector3d& r1, const Vector3d& r2, double tof, double mu,

@@ -127,15 +127,18 @@ CircumlunarSample FlyCircumlunarSample(const CircumlunarScenario& s, const std::
   double t = s.reference.tli_time;
   try {
     const std::vector<FlightEvent> events = CircumlunarEvents(s, plan);
-    // Step sizes carried from leg to leg (Propagator::Propagate): the legs between sightings are
-    // shorter than the steps the integrator takes there, so restarting each from 60 s cost
-    // more steps than the flight itself (issue 15). A correction changes v, not the step scale.
-    double step_x = 0.0, step_xh = 0.0;
+    // The truth and the estimate (with its STM) share every leg boundary (the sightings and
+    // the corrections), so they are integrated as one system (Propagator::PropagatePair): one
+    // ephemeris evaluation per stage for both, under the step control of both (issue 15).
+    // The step size is carried from leg to leg: the legs between sightings are shorter than the
+    // steps the integrator takes there, so restarting each from 60 s cost more steps than the
+    // flight itself. A correction changes v, not the step scale.
+    double step = 0.0;
     for (const FlightEvent& e : events) {
-      x = prop.Propagate(t, x, e.t, &step_x);
-      const transition::StateAndStm est = prop.PropagateWithStm(t, xh, e.t, &step_xh);
-      xh = est.x;
-      P = Symmetrize(est.phi * P * est.phi.transpose());
+      const transition::PairState leg = prop.PropagatePair(t, x, xh, e.t, &step);
+      x = leg.truth;
+      xh = leg.estimate.x;
+      P = Symmetrize(leg.estimate.phi * P * leg.estimate.phi.transpose());
       t = e.t;
       if (e.sighting >= 0) {
         const Sighting& g = plan[e.sighting];

@@ -442,6 +442,14 @@ TEST(CircumlunarGuidance, ImprovedPerigeeGuidanceUsesTheObtainedSitePlane) {
   dyn.propagate = [drift](double t0, const Vector6d& x0, double t1) {
     return drift(t1 - t0, PropagateKepler(x0, t1 - t0, c::kGmEarth));
   };
+  // The event finder's state at the event drifts as well (the law takes step 1's state from it).
+  dyn.find_event = [drift, two_body = dyn.find_event](
+                       double t0, const Vector6d& x0, double t_max,
+                       const std::function<double(double, const Vector6d&)>& g) {
+    std::optional<TimedState> e = two_body(t0, x0, t_max, g);
+    if (e) e->x = drift(e->t - t0, e->x);
+    return e;
+  };
   const PerigeeCase pc = OffTargetPerigeeCase();
   // r.v is rotation invariant: the event time is two-body's.
   const double t_event = truth::NextPerigeeTime(0.0, pc.x, c::kGmEarth);

@@ -19,7 +19,7 @@ inline GuidanceDynamics TwoBody(double mu) {
   };
   d.find_event =
       [mu](double t0, const Vector6d& x0, double t_max,
-           const std::function<double(double, const Vector6d&)>& g) -> std::optional<double> {
+           const std::function<double(double, const Vector6d&)>& g) -> std::optional<TimedState> {
     constexpr double kSampleS = 600.0;
     double a = t0, ga = g(t0, x0);
     for (double b = t0 + kSampleS; b <= t_max; b += kSampleS) {
@@ -34,7 +34,8 @@ inline GuidanceDynamics TwoBody(double mu) {
           else
             lo = m;
         }
-        return 0.5 * (lo + hi);
+        const double t = 0.5 * (lo + hi);
+        return TimedState{t, PropagateKepler(x0, t - t0, mu)};
       }
       a = b;
       ga = gb;

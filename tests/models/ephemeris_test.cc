@@ -159,6 +159,24 @@ TEST(Ephemeris, ChebyshevTableReproducesErfa) {
   EXPECT_LT(worst_sun, 1e-3);
 }
 
+// Oracle: Position itself. Positions evaluates both bodies in one pass with the same operations
+// per axis, so the results are bit for bit Position's (EXPECT_EQ, no tolerance): a pass that
+// used the Sun's coefficients for the Moon's axis, the wrong segment, or the wrong axis stride
+// fails by kilometres.
+TEST(Ephemeris, PositionsInOnePassAreBitIdenticalToEachBody) {
+  const double t0 = UtcIsoToTdbSeconds("1969-07-22T05:00:00");
+  const EphemerisTable table(t0 - constants::kSecondsPerDay, t0 + 4 * constants::kSecondsPerDay);
+  for (double t = t0 - 86000.0; t < t0 + 4 * 86400.0; t += 977.0) {
+    Vector3d moon, sun;
+    table.Positions(t, &moon, &sun);
+    EXPECT_EQ(moon, table.Position(Body::kMoon, t)) << t;
+    EXPECT_EQ(sun, table.Position(Body::kSun, t)) << t;
+  }
+  Vector3d moon, sun;
+  EXPECT_THROW(table.Positions(t0 + 5 * constants::kSecondsPerDay, &moon, &sun),
+               std::out_of_range);
+}
+
 TEST(Ephemeris, OutsideSpanThrows) {
   const EphemerisTable table(0.0, constants::kSecondsPerDay);
   EXPECT_THROW(table.Position(Body::kMoon, -1.0), std::out_of_range);

@@ -3,7 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <memory>
+#include <vector>
 
 #include "models/constants.h"
 #include "models/time_scales.h"
@@ -66,6 +68,43 @@ TEST_F(GravityTest, LimitsAreNewtonian) {
   const PointMassGravity earth = PointMassGravity::EarthOnly();
   EXPECT_TRUE(CompareMatrices(earth.Acceleration(0.0, r),
                               Vector3d(-constants::kGmEarth / 49e6, 0, 0), 1e-15,
+                              Tolerance::kRelative));
+}
+
+// Oracle: the (t, r) forms. The forms with the bodies given (computed once per time and shared
+// by the truth and the estimate in Propagator::PropagatePair) do the same operations, so the
+// same bits (EXPECT_EQ); bodies taken at another time, or the Moon's indirect term paired with
+// the Sun's mass, fail by far more than rounding. Also checks the Moon-and-Sun list in either
+// order and a single body.
+TEST_F(GravityTest, BodiesGivenOnceGiveTheSameBits) {
+  const Vector3d r(150000.0, 230000.0, 90000.0);
+  const std::vector<std::vector<ThirdBody>> lists = {
+      {{Body::kMoon, constants::kGmMoon}, {Body::kSun, constants::kGmSun}},
+      {{Body::kSun, constants::kGmSun}, {Body::kMoon, constants::kGmMoon}},
+      {{Body::kMoon, constants::kGmMoon}}};
+  for (const auto& list : lists) {
+    const PointMassGravity g(constants::kGmEarth, list, ephemeris_);
+    for (double t = t0_; t < t0_ + 3 * 86400.0; t += 7777.0) {
+      const ThirdBodyPositions bodies = g.BodiesAt(t);
+      EXPECT_EQ(g.Acceleration(bodies, r), g.Acceleration(t, r));
+      Vector3d a1, a2;
+      Matrix3d g1, g2;
+      g.AccelerationAndGradient(bodies, r, &a1, &g1);
+      g.AccelerationAndGradient(t, r, &a2, &g2);
+      EXPECT_EQ(a1, a2);
+      EXPECT_EQ(g1, g2);
+      EXPECT_EQ(a1, g.Acceleration(t, r));
+    }
+  }
+  // The indirect term is the body's r / |r|^3 (a one-body sum, by hand).
+  const PointMassGravity moon_only(constants::kGmEarth, {{Body::kMoon, constants::kGmMoon}},
+                                   ephemeris_);
+  const Vector3d rm = ephemeris_->Position(Body::kMoon, t0_);
+  const Vector3d d = rm - r;
+  const Vector3d expected = -constants::kGmEarth / std::pow(r.norm(), 3) * r +
+                            constants::kGmMoon * (d / std::pow(d.norm(), 3) -
+                                                  rm / std::pow(rm.norm(), 3));
+  EXPECT_TRUE(CompareMatrices(moon_only.Acceleration(t0_, r), expected, 1e-14,
                               Tolerance::kRelative));
 }
 

@@ -206,5 +206,50 @@ TEST(Propagator, FindEventLocatesPerigee) {
           .has_value());
 }
 
+// Oracle: the separate propagations. PropagatePair integrates the truth and the estimate with its
+// STM as one system under one step control; each part must agree with its own Propagate /
+// PropagateWithStm to the integrators' global error over 24 h of the full model (~1e-10
+// relative; bound 1e-9 relative, per part). A pair that swapped the truth's and the estimate's
+// accelerations, or took the STM's gradient at the truth, fails by the 10 km between them.
+TEST_F(FullModel, PropagatePairMatchesTheSeparatePropagations) {
+  const double dt = 24.0 * c::kSecondsPerHour;
+  Vector6d xh0 = x0_;
+  xh0.head<3>() += Vector3d(10.0, -7.0, 3.0);  // km
+  xh0.tail<3>() += Vector3d(1e-3, 2e-3, -1e-3);
+  double step = 0.0;
+  const PairState pair = prop_->PropagatePair(t0_, x0_, xh0, t0_ + dt, &step);
+  EXPECT_GT(step, 0.0);
+  const Vector6d truth = prop_->Propagate(t0_, x0_, t0_ + dt);
+  const StateAndStm est = prop_->PropagateWithStm(t0_, xh0, t0_ + dt);
+  EXPECT_TRUE(CompareMatrices(pair.truth, truth, 1e-9, Tolerance::kRelative));
+  EXPECT_TRUE(CompareMatrices(pair.estimate.x, est.x, 1e-9, Tolerance::kRelative));
+  EXPECT_TRUE(CompareMatrices(pair.estimate.phi, est.phi, 1e-9, Tolerance::kRelative));
+  // Backward as well.
+  const PairState back = prop_->PropagatePair(t0_ + dt, pair.truth, pair.estimate.x, t0_);
+  EXPECT_TRUE(CompareMatrices(back.truth, x0_, 1e-9, Tolerance::kRelative));
+  EXPECT_TRUE(CompareMatrices(back.estimate.x, xh0, 1e-9, Tolerance::kRelative));
+}
+
+// Oracle: the two-body perigee (Kepler) and Propagate to the event's time. The state the event
+// finder returns is its own one-step propagation from the bracket: it must be the state at the
+// returned time to the integrator's accuracy (1e-9 relative; a state from the bracket's start or
+// end instead is off by a step's motion, ~100 km here), and r.v vanishes there.
+TEST(Propagator, FindEventStateGivesTheStateAtTheEvent) {
+  const Propagator prop(models::PointMassGravity::EarthOnly(), PropagatorOptions{});
+  const Vector6d x0 = ReturnLikeState();
+  const double expected = models::TimeToPeriapsis(x0, c::kGmEarth);
+  const auto rv = [](double, const Vector6d& x) { return x.head<3>().dot(x.tail<3>()); };
+  const std::optional<EventState> e = prop.FindEventState(0.0, x0, 2.0 * expected, rv);
+  ASSERT_TRUE(e.has_value());
+  EXPECT_NEAR(e->t, expected, 1e-6);
+  EXPECT_EQ(e->t, *prop.FindEvent(0.0, x0, 2.0 * expected, rv));
+  EXPECT_TRUE(CompareMatrices(e->x, prop.Propagate(0.0, x0, e->t), 1e-9, Tolerance::kRelative));
+  EXPECT_TRUE(CompareMatrices(e->x, models::PropagateKepler(x0, e->t, c::kGmEarth), 1e-9,
+                              Tolerance::kRelative));
+  // |r.v| at the event: r ~ 6416 km, v ~ 11 km/s, 1e-9 s of time error ~ (v^2 - mu/r) * 1e-9.
+  EXPECT_LT(std::abs(rv(e->t, e->x)), 1e-6);
+  EXPECT_FALSE(prop.FindEventState(0.0, x0, 0.5 * expected, rv).has_value());
+}
+
 }  // namespace
 }  // namespace lincov::transition

@@ -184,8 +184,8 @@ Vector3d PerigeeGuidance(double t, const Vector6d& x_hat, const PerigeeTarget& t
   const double big_e =
       std::atan2(x_near.head<3>().dot(x_near.tail<3>()) / std::sqrt(c::kGmEarth * conic.a),
                  1.0 - rn / conic.a);
-  double t_p = t_event -
-               std::sqrt(std::pow(conic.a, 3) / c::kGmEarth) * (big_e - conic.e * std::sin(big_e));
+  double t_p =
+      t_event - std::sqrt(std::pow(conic.a, 3) / c::kGmEarth) * (big_e - conic.e * std::sin(big_e));
   if (variant != PerigeeVariant::kOriginal) {
     t_p += target.time_coefficient * r0n * (target.r_p - rp_obt_n);  // sec. 7
   }

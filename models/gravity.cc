@@ -56,8 +56,7 @@ void PointMassGravity::AccelerationAndGradient(double t, const Vector3d& r, Vect
   AccelerationAndGradient(BodiesAt(t), r, a, gradient);
 }
 
-Vector3d PointMassGravity::Acceleration(const ThirdBodyPositions& bodies,
-                                        const Vector3d& r) const {
+Vector3d PointMassGravity::Acceleration(const ThirdBodyPositions& bodies, const Vector3d& r) const {
   const double r2 = r.squaredNorm();
   Vector3d a = -gm_central_ / (r2 * std::sqrt(r2)) * r;
   for (int i = 0; i < bodies.count; ++i) {
@@ -68,9 +67,8 @@ Vector3d PointMassGravity::Acceleration(const ThirdBodyPositions& bodies,
   return a;
 }
 
-void PointMassGravity::AccelerationAndGradient(const ThirdBodyPositions& bodies,
-                                               const Vector3d& r, Vector3d* a,
-                                               Matrix3d* gradient) const {
+void PointMassGravity::AccelerationAndGradient(const ThirdBodyPositions& bodies, const Vector3d& r,
+                                               Vector3d* a, Matrix3d* gradient) const {
   const double r2 = r.squaredNorm();
   const double r3 = r2 * std::sqrt(r2);
   *a = -gm_central_ / r3 * r;

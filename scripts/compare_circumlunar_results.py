@@ -20,6 +20,7 @@ Prints every Monte Carlo figure's relative change and exits 1 if any check fails
 """
 import json
 import math
+import re
 import sys
 from pathlib import Path
 
@@ -42,7 +43,9 @@ def tables(path):
         if line.startswith("|"):
             block = []
             while i < len(lines) and lines[i].startswith("|"):
-                block.append([c.strip() for c in lines[i].strip().strip("|").split(" | ")])
+                # Cells between unescaped pipes (a cell may hold "\|").
+                cells = re.split(r"(?<!\\)\|", lines[i].strip())[1:-1]
+                block.append([c.strip() for c in cells])
                 i += 1
             header = block[0]
             rows = [r for r in block[1:] if not all(set(c) <= set(":- ") for c in r)]
@@ -151,7 +154,8 @@ def main():
     n = next(x["mc_samples"] for x in b["procedures"] if x["id"] == "rule")
     half = Z95 * math.sqrt(p * (1.0 - p) / n)
     ck.check("rule P(position) at point 3", p, a["rule"]["p_position_mc"], p - half, p + half)
-    for gb, ga in zip(b["geometry_study"]["points"], a["geometry_study"]["points"]):
+    for gb, ga in zip(b.get("geometry_study", {}).get("points", []),
+                      a.get("geometry_study", {}).get("points", [])):
         if not gb["ok"]:
             continue
         name = f"geometry alpha0 {gb['alpha0_deg']:.1f} deg"

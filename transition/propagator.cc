@@ -1,9 +1,11 @@
 #include "transition/propagator.h"
 
+#include <algorithm>
 #include <array>
 #include <boost/math/tools/roots.hpp>
 #include <boost/numeric/odeint.hpp>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -113,8 +115,8 @@ StateAndStm Propagator::PropagateWithStm(double t0, const Vector6d& x0, double t
   return {Eigen::Map<Vector6d>(x.data()), Eigen::Map<Matrix6d>(x.data() + 6)};
 }
 
-PairState Propagator::PropagatePair(double t0, const Vector6d& x0, const Vector6d& xh0,
-                                      double t1, double* step) const {
+PairState Propagator::PropagatePair(double t0, const Vector6d& x0, const Vector6d& xh0, double t1,
+                                    double* step) const {
   State48 x{};
   Eigen::Map<Vector6d>(x.data()) = x0;
   Eigen::Map<Vector6d>(x.data() + 6) = xh0;
@@ -145,14 +147,14 @@ PairState Propagator::PropagatePair(double t0, const Vector6d& x0, const Vector6
 std::optional<double> Propagator::FindEvent(
     double t0, const Vector6d& x0, double t_max,
     const std::function<double(double, const Vector6d&)>& g) const {
-  const std::optional<EventState> e = FindEventState(t0, x0, t_max, g);
+  const std::optional<EventState> e = FindEventState(t0, x0, t_max, g, 0.0);
   if (!e) return std::nullopt;
   return e->t;
 }
 
 std::optional<EventState> Propagator::FindEventState(
     double t0, const Vector6d& x0, double t_max,
-    const std::function<double(double, const Vector6d&)>& g) const {
+    const std::function<double(double, const Vector6d&)>& g, double ulps) const {
   State6 x;
   Eigen::Map<Vector6d>(x.data()) = x0;
   auto system = [this](const State6& s, State6& ds, double t) {
@@ -194,7 +196,12 @@ std::optional<EventState> Propagator::FindEventState(
   };
   auto f = [&](double t) { return g(t, from_bracket(t)); };
   boost::uintmax_t iterations = kEventMaxIterations;
-  const auto tol = [](double a, double b) { return std::abs(a - b) < kEventTimeTolerance; };
+  // 1e-9 s, or `ulps` units in the last place of t where those are coarser (see the header).
+  const auto tol = [ulps](double a, double b) {
+    const double resolution =
+        ulps * std::numeric_limits<double>::epsilon() * std::max(std::abs(a), std::abs(b));
+    return std::abs(a - b) < std::max(kEventTimeTolerance, resolution);
+  };
   const auto root =
       boost::math::tools::toms748_solve(f, bracket->first, bracket->second, tol, iterations);
   EventState out;

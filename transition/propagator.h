@@ -19,6 +19,9 @@ struct PropagatorOptions {
   long max_steps{2'000'000};    ///< a propagation taking more steps throws
 };
 
+/// FindEventState's default refinement floor, in units of the last place of t (see there).
+inline constexpr double kEventTimeUlps = 4.0;
+
 struct StateAndStm {
   Vector6d x;
   Matrix6d phi;
@@ -62,6 +65,11 @@ class Propagator {
   /// Integrates from (t0, x0) towards t_max and returns the first time where g(t, x) changes sign
   /// (found on the step points, refined by Brent's method on short propagations to 1e-9 s), or
   /// nullopt if it does not before t_max. g must be smooth near its root.
+  /// NOTE: TDB seconds past J2000 of the 1960s are ~1e9 s, whose spacing is 1.2e-7 s: there the
+  /// absolute 1e-9 s is never met and the refinement runs its 100 trials, ending within an ulp or
+  /// two of the root. FindEventState stops at the time's resolution instead; FindEvent keeps this
+  /// behaviour because the lunar-return reports' bits depend on it (issue 15, session 5: moving
+  /// it changed them by ~1e-9 relative).
   /// Each Brent trial is one propagation from the bracket's start whose first trial step is the
   /// bracket (the step the controller just accepted there): one Runge-Kutta step, where a trial
   /// from options().initial_step_s grew over many (issue 15: the refinement was ~30 % of a
@@ -70,10 +78,15 @@ class Propagator {
                                   const std::function<double(double, const Vector6d&)>& g) const;
 
   /// FindEvent and the state at the event (the refinement's own propagation to the root), so a
-  /// caller needs no second integration over the whole arc.
-  std::optional<EventState> FindEventState(
-      double t0, const Vector6d& x0, double t_max,
-      const std::function<double(double, const Vector6d&)>& g) const;
+  /// caller needs no second integration over the whole arc. The refinement stops when the bracket
+  /// is below 1e-9 s or 4 units in the last place of t, whichever is coarser (4.8e-7 s at 1960s
+  /// epochs: ~10 trials instead of 100; the event's time is then as exact as its representation
+  /// and the state is the propagation to that time).
+  /// time_ulps: the refinement's floor in units of t's last place (0: the absolute 1e-9 s alone,
+  /// i.e. FindEvent's root to its last bits).
+  std::optional<EventState> FindEventState(double t0, const Vector6d& x0, double t_max,
+                                           const std::function<double(double, const Vector6d&)>& g,
+                                           double time_ulps = kEventTimeUlps) const;
 
   const models::PointMassGravity& gravity() const { return gravity_; }
   const PropagatorOptions& options() const { return options_; }

@@ -130,16 +130,22 @@ CircumlunarScenario BuildCircumlunarScenario(const CircumlunarConfig& config) {
   s.guidance_dynamics.propagate = [prop](double t0, const Vector6d& x0, double t1) {
     return prop->Propagate(t0, x0, t1);
   };
-  s.guidance_dynamics.find_event = [prop](double t0, const Vector6d& x0, double t_max,
-                                          const std::function<double(double, const Vector6d&)>& g) {
-    const std::optional<transition::EventState> e = prop->FindEventState(t0, x0, t_max, g);
-    return e ? std::optional<models::TimedState>(models::TimedState{e->t, e->x}) : std::nullopt;
+  const auto find_event = [prop](double time_ulps) {
+    return [prop, time_ulps](double t0, const Vector6d& x0, double t_max,
+                             const std::function<double(double, const Vector6d&)>& g) {
+      const std::optional<transition::EventState> e =
+          prop->FindEventState(t0, x0, t_max, g, time_ulps);
+      return e ? std::optional<models::TimedState>(models::TimedState{e->t, e->x}) : std::nullopt;
+    };
   };
+  s.guidance_dynamics.find_event = find_event(transition::kEventTimeUlps);
   s.guidance_dynamics.moon = [eph](double t) { return eph->State(models::Body::kMoon, t); };
   s.guidance_dynamics.lambert_v1 = [](const Vector3d& r1, const Vector3d& r2, double tof, double mu,
                                       const Vector3d& n) {
     return transition::SolveLambert(r1, r2, tof, mu, n).v1;
   };
+  s.guidance_dynamics_exact = s.guidance_dynamics;
+  s.guidance_dynamics_exact.find_event = find_event(0.0);
 
   const Vector6d s_p = transition::Selenocentric(*eph, ref.perilune_time, ref.perilune_state);
   s.perilune_radius_km = s_p.head<3>().norm();
@@ -165,8 +171,8 @@ CircumlunarScenario BuildCircumlunarScenario(const CircumlunarConfig& config) {
 namespace {
 
 Vector3d CorrectionOfLaw(const CircumlunarScenario& s, const std::string& id, int k, double t,
-                         const Vector6d& x_hat, std::string* law) {
-  const auto& g = s.guidance_dynamics;
+                         const Vector6d& x_hat, std::string* law, bool exact) {
+  const auto& g = exact ? s.guidance_dynamics_exact : s.guidance_dynamics;
   auto set = [law](const char* name) {
     if (law != nullptr) *law = name;
   };
@@ -205,9 +211,9 @@ Vector3d CorrectionOfLaw(const CircumlunarScenario& s, const std::string& id, in
 }  // namespace
 
 Vector3d CircumlunarCorrection(const CircumlunarScenario& s, const std::string& id, int k, double t,
-                               const Vector6d& x_hat, std::string* law) {
+                               const Vector6d& x_hat, std::string* law, bool exact) {
   std::string name;
-  const Vector3d dv = CorrectionOfLaw(s, id, k, t, x_hat, &name);
+  const Vector3d dv = CorrectionOfLaw(s, id, k, t, x_hat, &name, exact);
   if (law != nullptr) *law = name;
   if (!dv.allFinite()) {
     throw std::runtime_error(fmt::format(
@@ -226,7 +232,7 @@ PerfectRun RunPerfect(const CircumlunarScenario& s, const std::string& id) {
   for (int k = 0; k < kCircumlunarPoints; ++k) {
     x = s.dynamics.propagator->Propagate(t, x, s.point_times[k]);
     t = s.point_times[k];
-    run.dv[k] = CircumlunarCorrection(s, id, k, t, x, &run.law[k]);
+    run.dv[k] = CircumlunarCorrection(s, id, k, t, x, &run.law[k], /*exact=*/true);
     x.tail<3>() += run.dv[k];
     run.state_after[k] = x;
   }
@@ -262,7 +268,7 @@ TimeCoefficientStudy StudyTimeCoefficient(const CircumlunarScenario& s) {
       target.r_p += dr;
       Vector6d y = x;
       y.tail<3>() += models::PerigeeGuidance(t, x, target, models::PerigeeVariant::kOriginal,
-                                             s.guidance_dynamics);
+                                             s.guidance_dynamics_exact);
       const auto rv = [](double, const Vector6d& z) { return z.head<3>().dot(z.tail<3>()); };
       const auto tp = s.dynamics.propagator->FindEvent(t, y, ref.perigee_time + 86400.0, rv);
       if (!tp) throw std::runtime_error("time-coefficient study: no perigee");

@@ -32,7 +32,13 @@ struct CircumlunarScenario {
   transition::CircumlunarDynamics dynamics;
   transition::CircumlunarReference reference;
   std::array<double, kCircumlunarPoints> point_times{};  ///< TDB s
+  /// The laws' dynamics in a flight (Monte Carlo samples): events refined to the time's
+  /// resolution (Propagator::FindEventState's 4 ulps of t).
   models::GuidanceDynamics guidance_dynamics;
+  /// The same with events refined to their last bits (FindEvent's precision), for the linear
+  /// analysis: its guidance matrices are central differences of the laws, which divide the
+  /// laws' numerical noise by the 2 km step, and its figures are printed to 4-5 digits.
+  models::GuidanceDynamics guidance_dynamics_exact;
   models::PerigeeTarget perigee_target;
   double perilune_radius_km{0.0};
   Vector3d point2_target_gcrs{Vector3d::Zero()};  ///< reference position at point 2, km
@@ -46,8 +52,10 @@ CircumlunarScenario BuildCircumlunarScenario(const CircumlunarConfig& config);
 /// *law names the law used ("position", "perilune", "perigee", ...).
 /// @throws std::runtime_error if the law's conic is undefined for x_hat (a non-finite dv), or
 /// its integration finds no perilune / perigee.
+/// exact: with guidance_dynamics_exact (the linear analysis), else guidance_dynamics.
 Vector3d CircumlunarCorrection(const CircumlunarScenario& s, const std::string& id, int k, double t,
-                               const Vector6d& x_hat, std::string* law = nullptr);
+                               const Vector6d& x_hat, std::string* law = nullptr,
+                               bool exact = false);
 
 struct PerfectRun {
   std::string id;

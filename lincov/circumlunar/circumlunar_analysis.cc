@@ -239,7 +239,9 @@ Matrix3d CorrectionErrorCovariance(const Matrix3d& M, double magnitude_sigma, do
 Matrix36d CircumlunarGuidanceMatrix(const CircumlunarScenario& s, const std::string& id, int k,
                                     double t, const Vector6d& x, double pos_step_km,
                                     double vel_step_kms) {
-  const auto g = [&](const Vector6d& y) { return CircumlunarCorrection(s, id, k, t, y); };
+  const auto g = [&](const Vector6d& y) {
+    return CircumlunarCorrection(s, id, k, t, y, nullptr, /*exact=*/true);
+  };
   const Matrix36d G = CentralDifference<3, 6>(g, x, StateSteps<6>(pos_step_km, vel_step_kms));
   return G;
 }

@@ -165,9 +165,9 @@ CircumlunarSample FlyCircumlunarSample(const CircumlunarScenario& s, const std::
       }
     }
     out.z_last << x - nominal.last_event_state, xh - x;
-    const auto t_ip = prop.FindEvent(t, xh, t + kIndicatedPerigeeWindowS, RadialRate);
-    if (!t_ip) throw std::runtime_error("no indicated perigee within 12 h of the last sighting");
-    out.terminal = TerminalConditions(s, *t_ip, prop.Propagate(t, x, *t_ip));
+    const auto ip = prop.FindEventState(t, xh, t + kIndicatedPerigeeWindowS, RadialRate);
+    if (!ip) throw std::runtime_error("no indicated perigee within 12 h of the last sighting");
+    out.terminal = TerminalConditions(s, ip->t, prop.Propagate(t, x, ip->t));
   } catch (const std::exception& ex) {
     out.ok = false;
     out.impact = FindImpact(s, t, x);

@@ -173,8 +173,7 @@ TEST(Ephemeris, PositionsInOnePassAreBitIdenticalToEachBody) {
     EXPECT_EQ(sun, table.Position(Body::kSun, t)) << t;
   }
   Vector3d moon, sun;
-  EXPECT_THROW(table.Positions(t0 + 5 * constants::kSecondsPerDay, &moon, &sun),
-               std::out_of_range);
+  EXPECT_THROW(table.Positions(t0 + 5 * constants::kSecondsPerDay, &moon, &sun), std::out_of_range);
 }
 
 TEST(Ephemeris, OutsideSpanThrows) {

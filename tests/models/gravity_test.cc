@@ -101,11 +101,11 @@ TEST_F(GravityTest, BodiesGivenOnceGiveTheSameBits) {
                                    ephemeris_);
   const Vector3d rm = ephemeris_->Position(Body::kMoon, t0_);
   const Vector3d d = rm - r;
-  const Vector3d expected = -constants::kGmEarth / std::pow(r.norm(), 3) * r +
-                            constants::kGmMoon * (d / std::pow(d.norm(), 3) -
-                                                  rm / std::pow(rm.norm(), 3));
-  EXPECT_TRUE(CompareMatrices(moon_only.Acceleration(t0_, r), expected, 1e-14,
-                              Tolerance::kRelative));
+  const Vector3d expected =
+      -constants::kGmEarth / std::pow(r.norm(), 3) * r +
+      constants::kGmMoon * (d / std::pow(d.norm(), 3) - rm / std::pow(rm.norm(), 3));
+  EXPECT_TRUE(
+      CompareMatrices(moon_only.Acceleration(t0_, r), expected, 1e-14, Tolerance::kRelative));
 }
 
 }  // namespace

@@ -203,6 +203,53 @@ void BM_CircumlunarSample(benchmark::State& state) {
 }
 BENCHMARK(BM_CircumlunarSample)->Unit(benchmark::kMillisecond);
 
+constexpr long kSecondsInADay = 86400;
+
+// The Moon and the Sun for one right-hand side: two Position calls (before issue 15, session 5)
+// against one Positions pass (the same bits).
+void BM_EphemerisMoonThenSun(benchmark::State& state) {
+  const CircumlunarBench& b = Circumlunar();
+  const models::EphemerisTable& eph = *b.s.dynamics.ephemeris;
+  const double t0 = b.s.reference.tli_time;
+  long i = 0;
+  for (auto _ : state) {
+    const double t = t0 + static_cast<double>(i++ % kSecondsInADay);  // within the flight
+    benchmark::DoNotOptimize(eph.Position(models::Body::kMoon, t));
+    benchmark::DoNotOptimize(eph.Position(models::Body::kSun, t));
+  }
+}
+BENCHMARK(BM_EphemerisMoonThenSun);
+
+void BM_EphemerisPositions(benchmark::State& state) {
+  const CircumlunarBench& b = Circumlunar();
+  const models::EphemerisTable& eph = *b.s.dynamics.ephemeris;
+  const double t0 = b.s.reference.tli_time;
+  long i = 0;
+  Vector3d moon, sun;
+  for (auto _ : state) {
+    const double t = t0 + static_cast<double>(i++ % kSecondsInADay);
+    eph.Positions(t, &moon, &sun);
+    benchmark::DoNotOptimize(moon);
+    benchmark::DoNotOptimize(sun);
+  }
+}
+BENCHMARK(BM_EphemerisPositions);
+
+// One improved-perigee law evaluation at point 4 (integration to perigee, ~2.3 days, and the
+// event's refinement): in a flight (4-ulp events) and as the linear analysis evaluates it (events
+// to their last bits: 100 refinement trials at 1960s epochs).
+void BM_CircumlunarPerigeeLaw(benchmark::State& state) {
+  const CircumlunarBench& b = Circumlunar();
+  const bool exact = state.range(0) != 0;
+  const double t = b.s.point_times[3];
+  const Vector6d x = b.linear.nominal.state_after[2];
+  const Vector6d x4 = b.s.dynamics.propagator->Propagate(b.s.point_times[2], x, t);
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(CircumlunarCorrection(b.s, "3", 3, t, x4, nullptr, exact));
+  }
+}
+BENCHMARK(BM_CircumlunarPerigeeLaw)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+
 void BM_CircumlunarMonteCarlo1000(benchmark::State& state) {
   const CircumlunarBench& b = Circumlunar();
   RunContext context;

@@ -6,8 +6,9 @@
 //   (d) one validation sample (both laws) and RunValidation of 1000 samples (case 1b)
 // and the growth of (a), (b) and (d) with the number of observations (40, 400, 4000);
 //   (e) the circumlunar linear analysis, one Monte Carlo sample, 1000 samples (1 and 2 threads);
-//   (f) one App. D landing evaluation (analytic two-body step and landing model) and the seeding
-//       of one sample's random stream.
+//   (f) one App. D landing evaluation (analytic two-body step and landing model), its parts (the
+//       Kepler step, the landing model, the site direction) and the seeding of one sample's
+//       random stream.
 //
 // Run (Release):
 //   build/bench/lincov_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
@@ -17,6 +18,7 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "lincov/circumlunar/circumlunar_monte_carlo.h"
 #include "lincov/engine/engine.h"
@@ -26,6 +28,8 @@
 #include "lincov/lunar_return/lunar_return.h"
 #include "lincov/lunar_return/lunar_return_run.h"
 #include "lincov/lunar_return/validation.h"
+#include "models/kepler.h"
+#include "models/landing.h"
 
 namespace lincov {
 namespace {
@@ -134,22 +138,79 @@ BENCHMARK(BM_Validation1000)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->Use
 
 // (f) One App. D landing evaluation (issue 15): the analytic two-body step to r = 6500 km
 // (models::TimeToRadius + PropagateKepler) and the landing model, from a dispersed state just
-// after the final correction of case 1b (x_ref + F z, the entry Monte Carlo's sample), and the
-// cost of seeding one sample's stream, which StandardDraws now pays once per (seed, samples).
+// after the final correction of case 1b (x_ref + F z, the entry Monte Carlo's sample; the 1000
+// z are drawn before timing, as RunEntryMonteCarlo does through StandardDraws), its two parts
+// (the Kepler step alone, the landing model alone from the entry states), the site direction,
+// and the cost of seeding one sample's stream, which StandardDraws pays once per (seed, samples).
+struct LandingBench {
+  double t{0.0};                ///< the final correction, TDB s
+  std::vector<Vector6d> x;      ///< dispersed states at t that reach entry
+  std::vector<double> dt;       ///< their times to entry, s
+  std::vector<Vector6d> entry;  ///< their entry states
+};
+const LandingBench& Landing() {
+  static const LandingBench b = [] {
+    const LunarReturnScenario& sc = Scenario(0);
+    LandingBench l;
+    for (const Event& e : sc.events) l.t = e.kind == EventKind::kCorrection ? e.t : l.t;
+    const Vector6d x_ref = sc.table->State(l.t);
+    Matrix6d f = Matrix6d::Zero();
+    f.diagonal() << 10.0, 10.0, 10.0, 1e-3, 1e-3, 1e-3;  // km, km/s: the size of W_3's dispersion
+    for (const Vector6d& z : *StandardDraws(1965, 1000)) {
+      const Vector6d x = x_ref + f * z;
+      const EntryLanding e = LandingFromState(l.t, x, *sc.dynamics.earth, sc.spec.site);
+      if (!e.ok) continue;
+      l.x.push_back(x);
+      l.dt.push_back(e.time_to_entry_s);
+      l.entry.push_back(e.entry_state);
+    }
+    return l;
+  }();
+  return b;
+}
+
 void BM_LandingFromState(benchmark::State& state) {
   const LunarReturnScenario& sc = Scenario(0);
-  double t = 0.0;  // the final correction
-  for (const Event& e : sc.events) t = e.kind == EventKind::kCorrection ? e.t : t;
-  const Vector6d x_ref = sc.table->State(t);
-  Matrix6d f = Matrix6d::Zero();
-  f.diagonal() << 10.0, 10.0, 10.0, 1e-3, 1e-3, 1e-3;  // km, km/s: the size of W_3's dispersion
-  std::uint64_t i = 0;
+  const LandingBench& l = Landing();
+  std::size_t i = 0;
   for (auto _ : state) {
-    const Vector6d x = x_ref + f * StandardDraw(1965, i++ % 1000);
-    benchmark::DoNotOptimize(LandingFromState(t, x, *sc.dynamics.earth, sc.spec.site));
+    benchmark::DoNotOptimize(LandingFromState(l.t, l.x[i], *sc.dynamics.earth, sc.spec.site));
+    i = (i + 1) % l.x.size();
   }
 }
 BENCHMARK(BM_LandingFromState)->Unit(benchmark::kMicrosecond);
+
+void BM_KeplerToEntry(benchmark::State& state) {
+  const LandingBench& l = Landing();
+  std::size_t i = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(models::PropagateKepler(l.x[i], l.dt[i], constants::kGmEarth));
+    i = (i + 1) % l.x.size();
+  }
+}
+BENCHMARK(BM_KeplerToEntry)->Unit(benchmark::kMicrosecond);
+
+void BM_EvaluateLanding(benchmark::State& state) {
+  const LunarReturnScenario& sc = Scenario(0);
+  const LandingBench& l = Landing();
+  std::size_t i = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(
+        models::EvaluateLanding(l.t + l.dt[i], l.entry[i], *sc.dynamics.earth, sc.spec.site));
+    i = (i + 1) % l.x.size();
+  }
+}
+BENCHMARK(BM_EvaluateLanding)->Unit(benchmark::kMicrosecond);
+
+void BM_SiteUnitGcrs(benchmark::State& state) {
+  const LunarReturnScenario& sc = Scenario(0);
+  double t = sc.reference.landing_time;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(sc.dynamics.earth->SiteUnitGcrs(sc.spec.site, t));
+    t += 1.0;
+  }
+}
+BENCHMARK(BM_SiteUnitGcrs)->Unit(benchmark::kNanosecond);
 
 void BM_StandardDraw(benchmark::State& state) {
   std::uint64_t i = 0;

@@ -180,15 +180,19 @@ void BM_LandingFromState(benchmark::State& state) {
 }
 BENCHMARK(BM_LandingFromState)->Unit(benchmark::kMicrosecond);
 
+/// Arg 0: UniversalSolver::kBracketedNewton (the references' solver), 1: kLaguerreConway (App. D).
 void BM_KeplerToEntry(benchmark::State& state) {
   const LandingBench& l = Landing();
+  const models::UniversalSolver solver = state.range(0) == 0
+                                             ? models::UniversalSolver::kBracketedNewton
+                                             : models::UniversalSolver::kLaguerreConway;
   std::size_t i = 0;
   for (auto _ : state) {
-    benchmark::DoNotOptimize(models::PropagateKepler(l.x[i], l.dt[i], constants::kGmEarth));
+    benchmark::DoNotOptimize(models::PropagateKepler(l.x[i], l.dt[i], constants::kGmEarth, solver));
     i = (i + 1) % l.x.size();
   }
 }
-BENCHMARK(BM_KeplerToEntry)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_KeplerToEntry)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
 void BM_EvaluateLanding(benchmark::State& state) {
   const LunarReturnScenario& sc = Scenario(0);

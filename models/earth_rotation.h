@@ -29,20 +29,24 @@ class EarthRotation {
 
   /// Earth's rotation axis (CIP), unit vector in GCRS: the seed's K.
   const Vector3d& Pole() const { return pole_; }
-  /// Earth-fixed -> GCRS rotation at TDB seconds t.
+  /// Earth-fixed -> GCRS rotation at TDB seconds t (the matrix form; SiteUnitGcrs applies it to
+  /// one vector without forming it).
   Matrix3d ItrsToGcrs(double t_tdb) const;
-  /// Unit vector to the site in GCRS at t.
-  Vector3d SiteUnitGcrs(const LandingSite& site, double t_tdb) const {
-    return ItrsToGcrs(t_tdb) * site.unit_itrs;
-  }
+  /// Unit vector to the site in GCRS at t: the site's Earth-fixed vector turned about the CIP by
+  /// the ERA, NPB^T R3(-ERA) u_itrs, evaluated as NPB^T (cos ERA u_xy + sin ERA z x u_xy + u_z z)
+  /// (one sincos and one 3x3 product; ItrsToGcrs(t) * unit_itrs to rounding, ~1e-16).
+  Vector3d SiteUnitGcrs(const LandingSite& site, double t_tdb) const;
   /// Time derivative of a GCRS vector fixed to the Earth: omega K x u.
   Vector3d RotationRate(const Vector3d& u_gcrs) const;
   double t_ref() const { return t_ref_; }
+  /// Earth rotation angle at TDB seconds t, rad: ERA(t_ref) + omega (t - t_ref), not reduced.
+  double RotationAngle(double t_tdb) const;
 
  private:
   double t_ref_;
   double era_ref_;  ///< Earth rotation angle at t_ref, rad
   Matrix3d npb_;    ///< GCRS -> CIP/TIRS frame at t_ref (rows: x, y, z of the true frame)
+  Matrix3d npb_t_;  ///< npb_^T: CIRS -> GCRS (columns: x, y, z of the true frame in GCRS)
   Vector3d pole_;
 };
 

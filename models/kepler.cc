@@ -19,15 +19,23 @@ constexpr double kEps = std::numeric_limits<double>::epsilon();
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kTwoPi = 2.0 * constants::kPi;
 
-/// Iteration cap of the universal-anomaly solve: bracket expansion by doubling (< 64 steps
+/// Iteration cap of the universal-anomaly solves: bracket expansion by doubling (< 64 steps
 /// cover the double range from a sensible guess) plus bisection (53 halvings reach eps) with
-/// margin; Newton normally converges in < 10.
+/// margin; Newton normally converges in < 10, Laguerre-Conway in 2-4.
 constexpr int kMaxUniversalIterations = 300;
 /// Convergence of the universal-anomaly solve: step or bracket below this many eps of |chi|, or
 /// residual below this many eps of the largest term of the Kepler equation (rounding level).
 constexpr double kUniversalTolEps = 4.0;
 /// |alpha r0| below which the conic is treated as parabolic for the initial guess only.
 constexpr double kParabolicGuessBand = 1e-6;
+/// Order n of the Laguerre-Conway iteration: Conway (1986) found n = 5 fastest and the choice
+/// uncritical (any n >= 2 converges for the Kepler equation).
+constexpr double kLaguerreOrder = 5.0;
+/// Newton iterations on Kepler's equation E - e sin E = M for the elliptic initial guess, and the
+/// step (rad) below which they stop: the guess then carries ~1e-9 of relative error, which one
+/// Laguerre step of the universal equation (order >= 3) removes.
+constexpr int kGuessKeplerIterations = 8;
+constexpr double kGuessKeplerTolRad = 1e-9;
 
 /// |e - 1| below which PropagateLagrange refuses (the oracle is not meant for it).
 constexpr double kLagrangeParabolicBand = 1e-6;
@@ -56,14 +64,36 @@ void CheckState(const char* where, double dt, const Vector3d& r0, const Vector3d
   }
 }
 
-/// Vallado (4th ed.) Algorithm 8 initial guesses for the universal anomaly; any value of the
-/// right sign works because the solve is bracketed.
-double InitialGuess(double r0, double rdotv, double alpha, double dt, double mu) {
+/// The elliptic initial guess chi = sqrt(a) (E1 - E0): E0 from e cos E0 = 1 - alpha r0,
+/// e sin E0 = sigma0 sqrt(alpha) (sigma0 = r0.v0 / sqrt(mu)), E1 from Kepler's equation
+/// E1 - e sin E1 = E0 - e sin E0 + n dt by Newton from Danby's start (revolutions kept).
+double EllipticGuess(double r0, double sigma0, double alpha, double dt, double mu) {
+  const double e_cos = 1.0 - alpha * r0;
+  const double e_sin = sigma0 * std::sqrt(alpha);
+  const double e = std::hypot(e_cos, e_sin);
+  const double e0 = std::atan2(e_sin, e_cos);
+  const double m = e0 - e_sin + std::sqrt(mu * alpha) * alpha * dt;
+  const double revs = std::round(m / kTwoPi);
+  const double m_red = m - revs * kTwoPi;  // in [-pi, pi]
+  double ecc_anom = m_red + std::copysign(kDanbyGuess * e, m_red);
+  for (int k = 0; k < kGuessKeplerIterations; ++k) {
+    const double step =
+        (ecc_anom - e * std::sin(ecc_anom) - m_red) / (1.0 - e * std::cos(ecc_anom));
+    ecc_anom -= step;
+    if (!(std::abs(step) > kGuessKeplerTolRad)) break;  // also stops on NaN
+  }
+  return (ecc_anom + revs * kTwoPi - e0) / std::sqrt(alpha);
+}
+
+/// Initial guesses for the universal anomaly: for an ellipse EllipticGuess (elliptic = true) or
+/// Vallado (4th ed.) Algorithm 8's sqrt(mu) dt alpha, for a hyperbola Algorithm 8, sqrt(mu) dt / r0
+/// near a parabola; any value of the right sign works because the solve is bracketed.
+double InitialGuess(double r0, double rdotv, double alpha, double dt, double mu, bool elliptic) {
   const double sqrt_mu = std::sqrt(mu);
   const double fallback = sqrt_mu * dt / r0;
   double chi = fallback;
   if (alpha * r0 > kParabolicGuessBand) {
-    chi = sqrt_mu * dt * alpha;
+    chi = elliptic ? EllipticGuess(r0, rdotv / sqrt_mu, alpha, dt, mu) : sqrt_mu * dt * alpha;
   } else if (alpha * r0 < -kParabolicGuessBand) {
     const double a = 1.0 / alpha;
     const double sign = dt > 0.0 ? 1.0 : -1.0;
@@ -94,18 +124,17 @@ double SolveUniversalAnomaly(const Vector3d& r0_km, const Vector3d& v0_kms, doub
   // the magnitudes of the terms of F, so that eps * noise is the rounding level of F.
   auto eval = [&](double chi, double* f, double* df, double* noise) {
     double sqrt_mu_t = 0.0, r = 0.0, c2 = 0.0, c3 = 0.0;
-    UniversalKepler(chi, r0, sigma0, alpha, &sqrt_mu_t, &r);
+    UniversalKepler(chi, r0, sigma0, alpha, &sqrt_mu_t, &r, &c2, &c3);  // c2, c3 at alpha chi^2
     *f = sqrt_mu_t - target;
     *df = r;
     if (!std::isfinite(*f)) *f = chi > 0.0 ? kInf : -kInf;
-    Stumpff(alpha * chi * chi, &c2, &c3);
     *noise = std::abs(sigma0) * chi * chi * c2 +
              std::abs((1.0 - alpha * r0) * chi * chi * chi) * c3 + r0 * std::abs(chi) +
              std::abs(target);
   };
 
   double lo = 0.0, hi = 0.0;  // F(lo) < 0 < F(hi)
-  double chi = InitialGuess(r0, r0_km.dot(v0_kms), alpha, dt, mu);
+  double chi = InitialGuess(r0, r0_km.dot(v0_kms), alpha, dt, mu, false);
   double f = 0.0, df = 0.0, noise = 0.0;
   // Expand from the guess away from zero until the root is bracketed.
   int iter = 0;
@@ -153,10 +182,74 @@ double SolveUniversalAnomaly(const Vector3d& r0_km, const Vector3d& v0_kms, doub
                            DescribeState(dt, r0_km, v0_kms));
 }
 
+double SolveUniversalAnomalyLaguerre(const Vector3d& r0_km, const Vector3d& v0_kms, double dt,
+                                     double mu) {
+  CheckState("SolveUniversalAnomalyLaguerre", dt, r0_km, v0_kms, mu);
+  if (dt == 0.0) return 0.0;
+  const double sqrt_mu = std::sqrt(mu);
+  const double r0 = r0_km.norm();
+  const double sigma0 = r0_km.dot(v0_kms) / sqrt_mu;
+  const double alpha = 2.0 / r0 - v0_kms.squaredNorm() / mu;
+  const double target = sqrt_mu * dt;
+
+  // F(chi) = sqrt(mu) t(chi) - sqrt(mu) dt is increasing (F' = r > 0) with F(0) < 0 for dt > 0,
+  // > 0 for dt < 0. Overflow (cosh of a huge argument) means |chi| is far too large: it is given
+  // the sign of chi so that it shrinks the bracket from the correct side. *noise is the sum of
+  // the magnitudes of the terms of F, so that eps * noise is the rounding level of F.
+  // F'' = dr/dchi = sigma0 (1 - psi c2) + (1 - alpha r0) chi (1 - psi c3) (Vallado eq. 2-113).
+  auto eval = [&](double chi, double* f, double* df, double* d2f, double* noise) {
+    double sqrt_mu_t = 0.0, r = 0.0, c2 = 0.0, c3 = 0.0;
+    UniversalKepler(chi, r0, sigma0, alpha, &sqrt_mu_t, &r, &c2, &c3);
+    *f = sqrt_mu_t - target;
+    *df = r;
+    const double psi = alpha * chi * chi;
+    *d2f = sigma0 * (1.0 - psi * c2) + (1.0 - alpha * r0) * chi * (1.0 - psi * c3);
+    if (!std::isfinite(*f)) *f = chi > 0.0 ? kInf : -kInf;
+    *noise = std::abs(sigma0) * chi * chi * c2 +
+             std::abs((1.0 - alpha * r0) * chi * chi * chi) * c3 + r0 * std::abs(chi) +
+             std::abs(target);
+  };
+
+  // The root lies in (lo, hi), F(lo) < 0 < F(hi); chi = 0 is one bound, the other is unknown
+  // (infinite) until an iterate passes the root.
+  double lo = dt > 0.0 ? 0.0 : -kInf;
+  double hi = dt > 0.0 ? kInf : 0.0;
+  double chi = InitialGuess(r0, r0_km.dot(v0_kms), alpha, dt, mu, true);
+  double step = kInf;
+  for (int iter = 0; iter < kMaxUniversalIterations; ++iter) {
+    double f = 0.0, df = 0.0, d2f = 0.0, noise = 0.0;
+    eval(chi, &f, &df, &d2f, &noise);
+    if (f == 0.0) return chi;
+    if (f < 0.0) {
+      lo = chi;
+    } else {
+      hi = chi;
+    }
+    const double tol = kUniversalTolEps * kEps * std::abs(chi);
+    if (step <= tol || (hi - lo) <= tol || std::abs(f) <= kUniversalTolEps * kEps * noise) {
+      return chi;
+    }
+    // Laguerre-Conway step; bisection if it leaves the bracket, doubling while one side is open.
+    double next = std::isfinite(lo) && std::isfinite(hi) ? 0.5 * (lo + hi) : 2.0 * chi;
+    if (std::isfinite(f) && std::isfinite(df) && std::isfinite(d2f) && df > 0.0) {
+      const double n = kLaguerreOrder;
+      const double disc =
+          std::sqrt(std::abs((n - 1.0) * (n - 1.0) * df * df - n * (n - 1.0) * f * d2f));
+      const double laguerre = chi - n * f / (df + disc);
+      if (laguerre > lo && laguerre < hi) next = laguerre;
+    }
+    step = std::abs(next - chi);
+    chi = next;
+  }
+  throw std::runtime_error("SolveUniversalAnomalyLaguerre: no convergence in " +
+                           std::to_string(kMaxUniversalIterations) + " iterations for " +
+                           DescribeState(dt, r0_km, v0_kms));
+}
+
 }  // namespace kepler_internal
 
-Vector6d PropagateKepler(const Vector6d& x0, double dt, double mu) {
-  return PropagateKepler<double>(x0, dt, mu);
+Vector6d PropagateKepler(const Vector6d& x0, double dt, double mu, UniversalSolver solver) {
+  return PropagateKepler<double>(x0, dt, mu, solver);
 }
 
 Matrix6d KeplerStm(const Vector6d& x0, double dt, double mu) {

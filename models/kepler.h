@@ -78,27 +78,49 @@ void Stumpff(const T& psi, T* c2, T* c3) {
 /// Fundamentals of Astrodynamics, 4th ed., eq. 2-110 with sigma0 = r0.v0 / sqrt(mu)) and in *r
 /// its derivative d(sqrt(mu) t)/dchi = r(chi) = chi^2 c2 + sigma0 chi (1 - psi c3) +
 /// r0 (1 - psi c2) (km), psi = alpha chi^2, alpha = 2/r0 - v0^2/mu = 1/a (1/km).
+/// c2, c3 (may be null): the Stumpff functions at psi, for a caller that needs them too.
 template <typename T>
-void UniversalKepler(const T& chi, const T& r0, const T& sigma0, const T& alpha, T* sqrt_mu_t,
-                     T* r) {
+void UniversalKepler(const T& chi, const T& r0, const T& sigma0, const T& alpha, T* sqrt_mu_t, T* r,
+                     T* c2_out = nullptr, T* c3_out = nullptr) {
   const T chi2 = chi * chi;
   const T psi = alpha * chi2;
   T c2, c3;
   Stumpff(psi, &c2, &c3);
   *sqrt_mu_t = sigma0 * chi2 * c2 + (T(1.0) - alpha * r0) * chi2 * chi * c3 + r0 * chi;
   *r = chi2 * c2 + sigma0 * chi * (T(1.0) - psi * c3) + r0 * (T(1.0) - psi * c2);
+  if (c2_out != nullptr) *c2_out = c2;
+  if (c3_out != nullptr) *c3_out = c3;
 }
 
 /// Solves the universal Kepler equation for chi (sqrt(km)) in double precision: Newton's method
 /// kept inside a bracket [lo, hi] of the root (the equation is monotone, d/dchi = r > 0), with a
-/// bisection step whenever Newton would leave the bracket or the function overflows.
+/// bisection step whenever Newton would leave the bracket or the function overflows, from
+/// Vallado's initial guesses (UniversalSolver::kBracketedNewton).
 /// r0_km, v0_kms: initial position and velocity, 3x1, km and km/s, inertial; dt in s (either
 /// sign); mu in km^3/s^2.
 /// @throws std::invalid_argument on mu <= 0, r0 = 0 or non-finite input.
 /// @throws std::runtime_error naming dt, r0, v0 if the iteration does not converge.
 double SolveUniversalAnomaly(const Vector3d& r0_km, const Vector3d& v0_kms, double dt, double mu);
 
+/// The same root by the Laguerre-Conway iteration (Conway 1986, Celest. Mech. 39, 199:
+/// Laguerre's method of order 5, convergent from a crude start for every conic) from a better
+/// initial guess (for an ellipse from Kepler's equation in the eccentric anomaly), kept inside a
+/// bracket (lo, hi) of the root: doubling away from zero while one side is unbounded, bisection
+/// when a step would leave the bracket (UniversalSolver::kLaguerreConway). Typically 2-3
+/// evaluations of the universal equation against ~10 for SolveUniversalAnomaly; the root is the
+/// same to the convergence tolerance (a few eps of chi), not bit for bit. Arguments and throws as
+/// SolveUniversalAnomaly.
+double SolveUniversalAnomalyLaguerre(const Vector3d& r0_km, const Vector3d& v0_kms, double dt,
+                                     double mu);
+
 }  // namespace kepler_internal
+
+/// How PropagateKepler solves the universal Kepler equation (kepler_internal): kBracketedNewton
+/// is the solver the targeted references were converged with, kept so that they keep their bits
+/// (their final cost, ~5e-10 km^2, moves with the rounding of the model, and with it the linear
+/// figures at ~1e-4: docs/performance.md, issue 15 session 5); kLaguerreConway is ~2.5x faster and
+/// agrees to rounding (models/kepler_test). The App. D landing Monte Carlo uses the latter.
+enum class UniversalSolver { kBracketedNewton, kLaguerreConway };
 
 /// Two-body propagation of x0 = [r0; v0] (6x1, km, km/s, inertial about the body of mu) over dt
 /// seconds (forward or backward, any conic, any number of revolutions) by universal variables.
@@ -108,7 +130,8 @@ double SolveUniversalAnomaly(const Vector3d& r0_km, const Vector3d& v0_kms, doub
 /// Returns x(t0 + dt), 6x1, km and km/s, same frame.
 /// @throws std::invalid_argument, std::runtime_error as SolveUniversalAnomaly.
 template <typename T>
-Eigen::Matrix<T, 6, 1> PropagateKepler(const Eigen::Matrix<T, 6, 1>& x0, const T& dt, double mu) {
+Eigen::Matrix<T, 6, 1> PropagateKepler(const Eigen::Matrix<T, 6, 1>& x0, const T& dt, double mu,
+                                       UniversalSolver solver = UniversalSolver::kBracketedNewton) {
   using kepler_internal::ValuePart;
   using std::sqrt;
   const Eigen::Matrix<T, 3, 1> r0_vec = x0.template head<3>();
@@ -119,7 +142,9 @@ Eigen::Matrix<T, 6, 1> PropagateKepler(const Eigen::Matrix<T, 6, 1>& x0, const T
     v0_value(i) = ValuePart(v0_vec(i));
   }
   const double chi_value =
-      kepler_internal::SolveUniversalAnomaly(r0_value, v0_value, ValuePart(dt), mu);
+      solver == UniversalSolver::kLaguerreConway
+          ? kepler_internal::SolveUniversalAnomalyLaguerre(r0_value, v0_value, ValuePart(dt), mu)
+          : kepler_internal::SolveUniversalAnomaly(r0_value, v0_value, ValuePart(dt), mu);
 
   const double sqrt_mu = std::sqrt(mu);
   const T r0 = sqrt(r0_vec.squaredNorm());
@@ -149,7 +174,8 @@ Eigen::Matrix<T, 6, 1> PropagateKepler(const Eigen::Matrix<T, 6, 1>& x0, const T
 }
 
 /// Double-precision convenience overload of PropagateKepler.
-Vector6d PropagateKepler(const Vector6d& x0, double dt, double mu);
+Vector6d PropagateKepler(const Vector6d& x0, double dt, double mu,
+                         UniversalSolver solver = UniversalSolver::kBracketedNewton);
 
 /// Two-body state transition matrix Phi = dx(t0 + dt)/dx0, 6x6 (blocks as the seed's (C7):
 /// Phi1 = dr/dr0 [-], Phi2 = dr/dv0 [s], Phi3 = dv/dr0 [1/s], Phi4 = dv/dv0 [-]), by

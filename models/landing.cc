@@ -18,6 +18,13 @@ constexpr double kAngleTolerance = 1e-15;  // rad; the contraction reaches it in
 /// stops there. Seen with clang -O2 on one of 120 sampled near-parabolic entries
 /// (models/landing_test): a 2-cycle of 8.25e-12 rad instead of a step under 1e-15.
 constexpr double kFloorUlps = 4.0;
+/// Newton steps of the iteration are taken while its residual exceeds this many floors
+/// (~1e-9 rad at 1969 epochs): far above the rounding staircase of g, so that a Newton step
+/// is not steered by it; the last ~2 steps are plain ones.
+constexpr double kNewtonBandFloors = 30.0;
+/// sin g below which no Newton step is taken (g' has 1 / sin g; the entry point within ~6 m of
+/// the site's track point): plain steps converge there as well.
+constexpr double kNewtonMinSin = 1e-6;
 }  // namespace
 
 double FlightTimeFromEntry(double phi_rad) {
@@ -36,22 +43,39 @@ LandingConditions EvaluateLanding(double t_entry, const Vector6d& entry_state,
   const Vector3d u_e = r.normalized();
   LandingConditions out;
   out.entry_time = t_entry;
-  // Start from the site's angle at entry time; iterate phi <- acos(u_E . u_L(t_E + t_F(phi))).
+  // Start from the site's angle at entry time. phi is the fixed point of
+  // g(phi) = angle(u_E, u_L(t_E + t_F(phi))), with g' = -t_F' u_E . (omega K x u_L) / sin g
+  // (d cos g = u_E . du_L, du_L/dt = omega K x u_L, u_L . du_L = 0), |g'| <= omega t_F' ~ 0.06.
+  // Newton steps phi <- phi - (phi - g) / (1 - g') while the residual |g(phi) - phi| is well above
+  // the rounding staircase of g, then plain steps phi <- g(phi): they end on the same fixed point
+  // of the rounded g as the plain iteration alone (which needs ~13 steps instead of ~5).
   double phi = std::acos(std::clamp(u_e.dot(earth.SiteUnitGcrs(site, t_entry)), -1.0, 1.0));
   int it = 0;
   double last_change = std::numeric_limits<double>::infinity();
   for (; it < kMaxIterations; ++it) {
     const Vector3d u_l = earth.SiteUnitGcrs(site, t_entry + FlightTimeFromEntry(phi));
     // atan2 form of acos: accurate for small and near-pi angles.
-    const double next = std::atan2(u_e.cross(u_l).norm(), u_e.dot(u_l));
-    const double change = std::abs(next - phi);
-    phi = next;
-    if (change < kAngleTolerance) break;
-    const double t_land = std::abs(t_entry + FlightTimeFromEntry(phi));
+    const double sin_g = u_e.cross(u_l).norm();
+    const double g = std::atan2(sin_g, u_e.dot(u_l));
+    const double change = std::abs(g - phi);
+    if (change < kAngleTolerance) {
+      phi = g;
+      break;
+    }
+    const double t_land = std::abs(t_entry + FlightTimeFromEntry(g));
     const double floor = kFloorUlps * constants::kEarthRotationRate *
                          (std::nextafter(t_land, std::numeric_limits<double>::infinity()) - t_land);
-    if (change < floor && change >= last_change) break;
+    if (change < floor && change >= last_change) {
+      phi = g;
+      break;
+    }
     last_change = change;
+    if (change > kNewtonBandFloors * floor && sin_g > kNewtonMinSin) {
+      const double g_prime = -FlightTimeSlope() * u_e.dot(earth.RotationRate(u_l)) / sin_g;
+      phi -= (phi - g) / (1.0 - g_prime);
+    } else {
+      phi = g;
+    }
   }
   if (it == kMaxIterations) {
     throw std::runtime_error("landing model: entry range angle iteration did not converge (phi = " +

@@ -108,7 +108,8 @@ EntryLanding LandingFromState(double t, const Vector6d& x, const models::EarthRo
   }
   out.time_to_entry_s = *dt;
   try {
-    out.entry_state = models::PropagateKepler(x, *dt, c::kGmEarth);
+    out.entry_state =
+        models::PropagateKepler(x, *dt, c::kGmEarth, models::UniversalSolver::kLaguerreConway);
     out.landing = models::EvaluateLanding(t + *dt, out.entry_state, earth, site);
   } catch (const std::runtime_error& e) {  // Kepler or landing iteration did not converge
     out.failure = std::string("entry propagation or landing model: ") + e.what();

@@ -6,7 +6,8 @@
 //
 // App. D, steps 1-4, as implemented here (the one landing model, DESIGN.md):
 //  1. From the state x(t) just after the final correction, two-body Earth motion
-//     (models::TimeToRadius, models::PropagateKepler) to the inbound crossing of the entry radius
+//     (models::TimeToRadius, models::PropagateKepler with the Laguerre-Conway solver) to the
+//     inbound crossing of the entry radius
 //     6500 km; the vacuum perigee radius is that of the osculating conic of x(t).
 //  2. models::EvaluateLanding at the entry state: entry range angle phi, flight time t_F,
 //     landing time t_L = t_E + t_F, crossrange CR (tan CR = tan i sin phi).

@@ -5,6 +5,7 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <limits>
 
 #include "models/constants.h"
 
@@ -155,6 +156,34 @@ TEST(EarthRotation, PoleIsThePrecessedPoleOfDate) {
         (earth.ItrsToGcrs(t_ref + 0.5) * fixed - earth.ItrsToGcrs(t_ref - 0.5) * fixed);
     EXPECT_LT((rate - earth.RotationRate(u)).norm(), 1e-12) << ep.name;
   }
+}
+
+TEST(EarthRotation, SiteUnitGcrsIsTheMatrixFormBitForBit) {
+  // SiteUnitGcrs (one sincos, the nonzero entries of NPB^T R3 summed in the 3x3 product's order,
+  // then the matrix-vector product's order) against the matrix form ItrsToGcrs(t) * u_itrs: the
+  // same operations on the same values, so equal bits with the project's compilers (g++ and
+  // clang at -O3 on x86-64, no FMA contraction). If a compiler contracts differently the
+  // difference is rounding: each component is a sum of 3 products of 2 factors of magnitude
+  // <= 1 rounded 5 times, < 8 eps, also asserted. A one-line bug (s for -s, a wrong column of
+  // NPB^T, ERA with the wrong sign) moves u by ~1, or by omega dt at the site.
+  const EarthRotation earth(-9.5e8);  // July 1969
+  const double eps = std::numeric_limits<double>::epsilon();
+  int identical = 0, total = 0;
+  for (double lat_deg : {-89.0, -33.2, 0.0, 13.3, 28.5, 90.0}) {
+    for (double lon_deg : {-169.15, -80.6, 0.0, 45.0, 179.9}) {
+      const LandingSite site =
+          LandingSite::FromGeodetic(lat_deg * c::kDegToRad, lon_deg * c::kDegToRad);
+      for (double dt : {-4.0e5, -1234.5, 0.0, 0.1, 806.0, 3.0e4, 2.5e5}) {
+        const double t = earth.t_ref() + dt;
+        const Vector3d fast = earth.SiteUnitGcrs(site, t);
+        const Vector3d matrix = earth.ItrsToGcrs(t) * site.unit_itrs;
+        EXPECT_LT((fast - matrix).cwiseAbs().maxCoeff(), 8.0 * eps) << lat_deg << " " << dt;
+        identical += fast == matrix ? 1 : 0;
+        ++total;
+      }
+    }
+  }
+  EXPECT_EQ(identical, total);
 }
 
 TEST(LandingSite, GeodeticToGeocentricOnWgs84) {

@@ -79,15 +79,49 @@ std::vector<Case> PropagationCases() {
 // sensitivity of x(t) to rounding in the anomaly and the state, is up to ~1e3 here (|Phi| in units
 // of r0 and sqrt(r0^3/mu)); 1e-10 = 2e-16 * 5e5 keeps that margin (observed <= 7e-15) and
 // still catches any formula error (those show at 1e-6 or worse).
+// Both solvers of the universal equation (UniversalSolver) are held to it.
+constexpr UniversalSolver kSolvers[] = {UniversalSolver::kBracketedNewton,
+                                        UniversalSolver::kLaguerreConway};
+std::string SolverName(UniversalSolver s) {
+  return s == UniversalSolver::kBracketedNewton ? "bracketed Newton" : "Laguerre-Conway";
+}
+
 TEST(Kepler, UniversalMatchesLagrangeForwardAndBackward) {
   for (const Case& c : PropagationCases()) {
     const Vector6d x0 = StateFromElements(c.rp, c.e, c.nu_deg * kDegToRad);
     for (const double dt : {c.dt, -c.dt}) {
+      for (const UniversalSolver solver : kSolvers) {
+        SCOPED_TRACE(c.name + " dt = " + std::to_string(dt) + " " + SolverName(solver));
+        const Vector6d x_u = PropagateKepler(x0, dt, kMu, solver);
+        const Vector6d x_l = PropagateLagrange(x0, dt, kMu);
+        EXPECT_TRUE(CompareMatrices(x_u.head<3>(), x_l.head<3>(), 1e-10, Tolerance::kRelative));
+        EXPECT_TRUE(CompareMatrices(x_u.tail<3>(), x_l.tail<3>(), 1e-10, Tolerance::kRelative));
+      }
+    }
+  }
+}
+
+// Oracle: the other solver. Both return a root of the same universal equation within
+// kUniversalTolEps = 4 eps of chi (or a residual at its rounding level) and then share the
+// Lagrange coefficients, so the states differ by ~kappa * 4 eps, kappa <= ~1e3 here (see
+// UniversalMatchesLagrangeForwardAndBackward): 1e-12 relative (observed <= 1e-14). Also every
+// entry-like arc of the App. D Monte Carlo (from 2-30 h before entry down to 6500 km on the
+// lunar-return conic) and a circular orbit, where the elliptic guess has e = 0.
+TEST(Kepler, LaguerreConwayMatchesBracketedNewton) {
+  std::vector<Case> cases = PropagationCases();
+  for (double hours : {2.0, 6.0, 12.0, 30.0}) {
+    cases.push_back({"entry_arc_" + std::to_string(hours) + "h", kLunarRp, kLunarE, -120.0,
+                     hours * kHour, 0.0});
+  }
+  cases.push_back({"circular", 7000.0, 0.0, 10.0, 3.3 * Period(7000.0, 0.0), 0.0});
+  for (const Case& c : cases) {
+    const Vector6d x0 = StateFromElements(c.rp, c.e, c.nu_deg * kDegToRad);
+    for (const double dt : {c.dt, -c.dt}) {
       SCOPED_TRACE(c.name + " dt = " + std::to_string(dt));
-      const Vector6d x_u = PropagateKepler(x0, dt, kMu);
-      const Vector6d x_l = PropagateLagrange(x0, dt, kMu);
-      EXPECT_TRUE(CompareMatrices(x_u.head<3>(), x_l.head<3>(), 1e-10, Tolerance::kRelative));
-      EXPECT_TRUE(CompareMatrices(x_u.tail<3>(), x_l.tail<3>(), 1e-10, Tolerance::kRelative));
+      const Vector6d x_n = PropagateKepler(x0, dt, kMu, UniversalSolver::kBracketedNewton);
+      const Vector6d x_l = PropagateKepler(x0, dt, kMu, UniversalSolver::kLaguerreConway);
+      EXPECT_TRUE(CompareMatrices(x_l.head<3>(), x_n.head<3>(), 1e-12, Tolerance::kRelative));
+      EXPECT_TRUE(CompareMatrices(x_l.tail<3>(), x_n.tail<3>(), 1e-12, Tolerance::kRelative));
     }
   }
 }
@@ -107,13 +141,16 @@ TEST(Kepler, LunarReturnPassesPerigee) {
 // kappa <= ~50 (two solves, error ~ kappa^2 eps; observed <= 1.4e-14), looser where noted.
 TEST(Kepler, RoundTripForwardThenBackward) {
   for (const Case& c : PropagationCases()) {
-    SCOPED_TRACE(c.name);
-    const Vector6d x0 = StateFromElements(c.rp, c.e, c.nu_deg * kDegToRad);
-    const Vector6d back = PropagateKepler(PropagateKepler(x0, c.dt, kMu), -c.dt, kMu);
-    EXPECT_TRUE(
-        CompareMatrices(back.head<3>(), x0.head<3>(), c.round_trip_tol, Tolerance::kRelative));
-    EXPECT_TRUE(
-        CompareMatrices(back.tail<3>(), x0.tail<3>(), c.round_trip_tol, Tolerance::kRelative));
+    for (const UniversalSolver solver : kSolvers) {
+      SCOPED_TRACE(c.name + " " + SolverName(solver));
+      const Vector6d x0 = StateFromElements(c.rp, c.e, c.nu_deg * kDegToRad);
+      const Vector6d back =
+          PropagateKepler(PropagateKepler(x0, c.dt, kMu, solver), -c.dt, kMu, solver);
+      EXPECT_TRUE(
+          CompareMatrices(back.head<3>(), x0.head<3>(), c.round_trip_tol, Tolerance::kRelative));
+      EXPECT_TRUE(
+          CompareMatrices(back.tail<3>(), x0.tail<3>(), c.round_trip_tol, Tolerance::kRelative));
+    }
   }
 }
 
@@ -126,14 +163,16 @@ TEST(Kepler, ConservesEnergyAndAngularMomentum) {
     return 0.5 * x.tail<3>().squaredNorm() - kMu / x.head<3>().norm();
   };
   for (const Case& c : PropagationCases()) {
-    SCOPED_TRACE(c.name);
-    const Vector6d x0 = StateFromElements(c.rp, c.e, c.nu_deg * kDegToRad);
-    const Vector6d x = PropagateKepler(x0, c.dt, kMu);
-    const double energy_scale = kMu / std::min(x0.head<3>().norm(), x.head<3>().norm());
-    EXPECT_NEAR(energy(x), energy(x0), 1e-12 * energy_scale);
-    const Vector3d h0 = x0.head<3>().cross(x0.tail<3>());
-    const Vector3d h = x.head<3>().cross(x.tail<3>());
-    EXPECT_TRUE(CompareMatrices(h, h0, 1e-12, Tolerance::kRelative));
+    for (const UniversalSolver solver : kSolvers) {
+      SCOPED_TRACE(c.name + " " + SolverName(solver));
+      const Vector6d x0 = StateFromElements(c.rp, c.e, c.nu_deg * kDegToRad);
+      const Vector6d x = PropagateKepler(x0, c.dt, kMu, solver);
+      const double energy_scale = kMu / std::min(x0.head<3>().norm(), x.head<3>().norm());
+      EXPECT_NEAR(energy(x), energy(x0), 1e-12 * energy_scale);
+      const Vector3d h0 = x0.head<3>().cross(x0.tail<3>());
+      const Vector3d h = x.head<3>().cross(x.tail<3>());
+      EXPECT_TRUE(CompareMatrices(h, h0, 1e-12, Tolerance::kRelative));
+    }
   }
 }
 
@@ -261,9 +300,12 @@ TEST(Kepler, ParabolaMatchesBarker) {
   const Vector6d x0 = StateFromElements(rp, 1.0, nu0);
   const Vector6d x1 = StateFromElements(rp, 1.0, nu1);
   const double dt = barker_time(nu1) - barker_time(nu0);
-  const Vector6d x = PropagateKepler(x0, dt, kMu);
-  EXPECT_TRUE(CompareMatrices(x.head<3>(), x1.head<3>(), 1e-10, Tolerance::kRelative));
-  EXPECT_TRUE(CompareMatrices(x.tail<3>(), x1.tail<3>(), 1e-10, Tolerance::kRelative));
+  for (const UniversalSolver solver : kSolvers) {
+    SCOPED_TRACE(SolverName(solver));
+    const Vector6d x = PropagateKepler(x0, dt, kMu, solver);
+    EXPECT_TRUE(CompareMatrices(x.head<3>(), x1.head<3>(), 1e-10, Tolerance::kRelative));
+    EXPECT_TRUE(CompareMatrices(x.tail<3>(), x1.tail<3>(), 1e-10, Tolerance::kRelative));
+  }
   EXPECT_NEAR(TimeToPeriapsis(x0, kMu), -barker_time(nu0), 1e-9 * std::abs(barker_time(nu0)));
 }
 
@@ -274,6 +316,10 @@ TEST(Kepler, RejectsInvalidInput) {
   EXPECT_THROW(PropagateKepler(at_centre, 10.0, kMu), std::invalid_argument);
   EXPECT_THROW(PropagateKepler(x0, std::nan(""), kMu), std::invalid_argument);
   EXPECT_THROW(PropagateKepler(x0, 10.0, -1.0), std::invalid_argument);
+  EXPECT_THROW(PropagateKepler(at_centre, 10.0, kMu, UniversalSolver::kLaguerreConway),
+               std::invalid_argument);
+  EXPECT_THROW(PropagateKepler(x0, std::nan(""), kMu, UniversalSolver::kLaguerreConway),
+               std::invalid_argument);
   EXPECT_THROW(TimeToRadius(x0, -1.0, kMu), std::invalid_argument);
 }
 

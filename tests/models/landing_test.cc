@@ -5,6 +5,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <optional>
 #include <vector>
 
@@ -95,6 +96,35 @@ TEST(EvaluateLanding, RecoversKnownArrivalParameters) {
         const Vector3d n = a.x_entry.head<3>().cross(a.x_entry.tail<3>()).normalized();
         EXPECT_NEAR(TrackAzimuth(n, l.site_unit_gcrs, f.earth.Pole()), a.zeta(1), 1e-9);
       }
+    }
+  }
+}
+
+// Oracle: the plain fixed-point iteration phi <- angle(u_E, u_L(t_E + t_F(phi))) of (D3)-(D5),
+// written here from ItrsToGcrs (the matrix form) and run 60 times (a contraction with factor
+// omega t_F' ~ 0.06: 60 steps are far past convergence). EvaluateLanding's Newton steps must end
+// on the same fixed point: within the rounding staircase of g, kFloorUlps = 4 steps of
+// omega * ulp(t_L) ~ 4 * 8.6e-12 rad at 1969 epochs (observed: identical in most cases), and in
+// at most 6 evaluations (the plain iteration needs ~13; a wrong sign or factor in g' makes the
+// Newton steps linear again, ~9-12).
+TEST(EvaluateLanding, NewtonStepsEndOnThePlainIterationsFixedPoint) {
+  const Fixture f;
+  for (double phi : {0.05, 0.30, 0.44, 0.60, 1.2}) {
+    for (double alpha : {40.0, 120.0}) {
+      const Arrival a = MakeArrival(f, phi, alpha, 11.0);
+      const Vector3d u_e = a.x_entry.head<3>().normalized();
+      double plain = std::acos(u_e.dot(f.earth.ItrsToGcrs(a.t_entry) * f.site.unit_itrs));
+      for (int k = 0; k < 60; ++k) {
+        const Vector3d u_l =
+            f.earth.ItrsToGcrs(a.t_entry + FlightTimeFromEntry(plain)) * f.site.unit_itrs;
+        plain = std::atan2(u_e.cross(u_l).norm(), u_e.dot(u_l));
+      }
+      const LandingConditions l = EvaluateLanding(a.t_entry, a.x_entry, f.earth, f.site);
+      const double t_l = std::abs(l.landing_time);
+      const double staircase = c::kEarthRotationRate *
+                               (std::nextafter(t_l, std::numeric_limits<double>::infinity()) - t_l);
+      EXPECT_NEAR(l.entry_range_angle, plain, 4.0 * staircase) << phi << " " << alpha;
+      EXPECT_LE(l.iterations, 6) << phi << " " << alpha;
     }
   }
 }

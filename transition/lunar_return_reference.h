@@ -86,10 +86,12 @@ struct LunarReturnReference {
 };
 
 /// Builds the Earth-Moon-Sun propagator over a span that covers the search window and flight.
+/// Immutable once built and shared (a copy shares the same objects): the points of a sweep that
+/// keeps the reference and dynamics sections use one (lincov/lunar_return/sweep).
 struct LunarReturnDynamics {
   std::shared_ptr<const models::EphemerisTable> ephemeris;
-  std::unique_ptr<Propagator> propagator;
-  std::unique_ptr<models::EarthRotation> earth;
+  std::shared_ptr<const Propagator> propagator;
+  std::shared_ptr<const models::EarthRotation> earth;
 };
 LunarReturnDynamics MakeLunarReturnDynamics(const LunarReturnSpec& spec,
                                             const PropagatorOptions& options, bool include_moon,

@@ -174,7 +174,8 @@ std::string UnreachableConfigText(const ScenarioConfig& config,
 }
 
 LunarReturnScenario BuildLunarReturn(const ScenarioConfig& config,
-                                     const transition::LunarReturnReference* targeted) {
+                                     const transition::LunarReturnReference* targeted,
+                                     const transition::LunarReturnDynamics* dynamics) {
   LunarReturnScenario s;
   s.config = config;
   s.spec = MakeLunarReturnSpec(config);
@@ -190,7 +191,9 @@ LunarReturnScenario BuildLunarReturn(const ScenarioConfig& config,
     s.spec.tei_epoch_guess_tdb = oem->times.front();
     s.spec.tei_to_entry_s = oem->entry_time - oem->times.front();
   }
-  s.dynamics = transition::MakeLunarReturnDynamics(s.spec, options, moon, sun);
+  s.dynamics = targeted != nullptr && dynamics != nullptr && oem == nullptr
+                   ? *dynamics
+                   : transition::MakeLunarReturnDynamics(s.spec, options, moon, sun);
   if (oem != nullptr) {
     ImportReference(&s);
   } else {

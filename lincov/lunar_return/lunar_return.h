@@ -55,8 +55,12 @@ struct LunarReturnScenario {
 /// targeted (may be null): the reference TargetLunarReturn gave for a config with the same
 /// reference and dynamics sections (the only ones it reads), e.g. another point of a sweep over
 /// schedule or error keys; it is used as is instead of targeting again (~25 ms, the same bits).
+/// dynamics (may be null): the dynamics MakeLunarReturnDynamics built for a config with the same
+/// reference and dynamics sections, shared instead of building the ephemeris table again (only
+/// with targeted; ignored with reference.oem, whose span is the file's).
 LunarReturnScenario BuildLunarReturn(const ScenarioConfig& config,
-                                     const transition::LunarReturnReference* targeted = nullptr);
+                                     const transition::LunarReturnReference* targeted = nullptr,
+                                     const transition::LunarReturnDynamics* dynamics = nullptr);
 
 /// Re-times the events of `scenario` to `schedule` on its reference (no re-targeting): sets
 /// config.schedule, events, the STM table (rebuilt: nodes TEI, every event, entry, perigee) and the

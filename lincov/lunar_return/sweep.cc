@@ -87,11 +87,13 @@ SweepCaseSummary Summarize(const CaseResult& cr) {
 /// One grid point's run: its cases' summaries, or its numerical failure in `error`.
 /// targeted: as BuildLunarReturn (null: the point targets its own reference).
 /// @throws std::invalid_argument if BuildLunarReturn rejects the point's schedule.
+/// dynamics: as BuildLunarReturn (null: the point builds its own).
 SweepPointResult RunPoint(const ScenarioConfig& config,
-                          const transition::LunarReturnReference* targeted) {
+                          const transition::LunarReturnReference* targeted,
+                          const transition::LunarReturnDynamics* dynamics) {
   SweepPointResult slot;
   try {
-    const LunarReturnScenario sc = BuildLunarReturn(config, targeted);
+    const LunarReturnScenario sc = BuildLunarReturn(config, targeted, dynamics);
     const LunarReturnResults res = RunLunarReturn(sc, 1);
     for (const CaseResult& cr : res.cases) slot.cases.push_back(Summarize(cr));
     slot.landing_longitude_deg = sc.reference.landing_longitude_rad * constants::kRadToDeg;
@@ -315,22 +317,28 @@ SweepResults RunSweep(const std::string& config_path,
   // bad input (std::invalid_argument from BuildLunarReturn) is rethrown, the lowest point first.
   // Only keys read after targeting vary: every point has the same reference, targeted once here
   // (point 1's; if point 1 cannot be built, each point builds its own and reports its own error).
+  // With it the dynamics (the ephemeris table, ~10 % of a point) are shared too.
   std::optional<transition::LunarReturnReference> shared;
+  std::optional<transition::LunarReturnDynamics> shared_dynamics;
   if (SweepSharesReference(vary) && configs.size() > 1) {
     try {
-      shared = BuildLunarReturn(configs.front()).reference;
+      LunarReturnScenario first = BuildLunarReturn(configs.front());
+      shared = first.reference;
+      shared_dynamics = first.dynamics;
     } catch (const std::exception&) {
       shared.reset();
+      shared_dynamics.reset();
     }
   }
   const transition::LunarReturnReference* targeted = shared ? &*shared : nullptr;
+  const transition::LunarReturnDynamics* dynamics = shared_dynamics ? &*shared_dynamics : nullptr;
   auto cancelled = [&] { return options.cancel != nullptr && options.cancel->load(); };
-  const DistributedResults gathered =
-      DistributedFor(static_cast<int>(grid.size()), std::max(options.threads, 1), "sweep point",
-                     true, options.cancel, [&](int i) -> std::string {
-                       if (cancelled()) return "";
-                       return EncodePoint(RunPoint(configs[static_cast<std::size_t>(i)], targeted));
-                     });
+  const DistributedResults gathered = DistributedFor(
+      static_cast<int>(grid.size()), std::max(options.threads, 1), "sweep point", true,
+      options.cancel, [&](int i) -> std::string {
+        if (cancelled()) return "";
+        return EncodePoint(RunPoint(configs[static_cast<std::size_t>(i)], targeted, dynamics));
+      });
   if (gathered.cancelled) throw Interrupted();
   out.points.resize(grid.size());
   for (std::size_t i = 0; i < grid.size(); ++i) {

@@ -1,6 +1,8 @@
 #include "lincov/engine/error_budget.h"
 
 #include <functional>
+#include <stdexcept>
+#include <string>
 
 #include "lincov/engine/joint_covariance.h"
 
@@ -80,6 +82,19 @@ ErrorBudget ComputeErrorBudget(const EngineSetup& setup, const EngineResult& run
   b.total =
       Run(setup, run, {true, true, setup.mechanization_errors ? -1 : 0, true}, "total", &unused);
   return b;
+}
+
+BudgetSource MechanizationSource(const EngineSetup& setup, const EngineResult& run, int n) {
+  bool found = false;
+  for (const CorrectionRecord& rec : run.corrections) found = found || rec.number == n;
+  if (!found || !setup.mechanization_errors) {
+    throw std::invalid_argument("MechanizationSource: no mechanization error of correction " +
+                                std::to_string(n) + " in " + setup.label);
+  }
+  SourceMask m;
+  m.mechanization = n;
+  Matrix6d unused = Matrix6d::Zero();
+  return Run(setup, run, m, "S_" + std::to_string(n), &unused);
 }
 
 }  // namespace lincov

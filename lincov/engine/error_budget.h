@@ -38,4 +38,11 @@ struct ErrorBudget {
 /// Reruns setup's schedule with the gains of `run` fixed, one source at a time.
 ErrorBudget ComputeErrorBudget(const EngineSetup& setup, const EngineResult& run);
 
+/// The source "S_n" of ComputeErrorBudget alone (the mechanization error of correction number n,
+/// 1-based), bit for bit the same: for a caller that needs one share, not the ~3 + n joint
+/// propagations of the whole budget (the lunar-return tables need S_1 .. S_{n-1}).
+/// @throws std::invalid_argument if the run has no correction numbered n or setup has no
+/// mechanization errors.
+BudgetSource MechanizationSource(const EngineSetup& setup, const EngineResult& run, int n);
+
 }  // namespace lincov

@@ -31,16 +31,14 @@ LawResult Summarize(const LunarReturnScenario& /*sc*/, const GuidanceLaw& law,
       r.previous_correction_error_rms_mps.push_back(std::nullopt);
     }
   }
-  // Exact share of the previous correction's mechanization error (linear superposition).
-  const ErrorBudget budget = ComputeErrorBudget(setup, r.engine);
+  // Exact share of the previous correction's mechanization error (linear superposition: the
+  // source S_{n-1} of the error budget alone).
   for (std::size_t n = 0; n < r.engine.corrections.size(); ++n) {
     std::optional<double> exact;
     if (n > 0 && setup.mechanization_errors) {
-      for (const BudgetSource& src : budget.sources) {
-        if (src.name == "S_" + std::to_string(r.engine.corrections[n - 1].number)) {
-          exact = std::sqrt(std::max(src.C[n].trace(), 0.0)) * kKmsToMps;
-        }
-      }
+      const BudgetSource src =
+          MechanizationSource(setup, r.engine, r.engine.corrections[n - 1].number);
+      exact = std::sqrt(std::max(src.C[n].trace(), 0.0)) * kKmsToMps;
     } else if (n > 0) {
       exact = 0.0;
     }

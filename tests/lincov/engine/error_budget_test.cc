@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <stdexcept>
+#include <string>
+
 #include "lincov/lunar_return/lunar_return_run.h"
 #include "tests/lincov/lunar_return/scenario_fixture.h"
 #include "tests/test_util.h"
@@ -97,6 +100,40 @@ TEST(ErrorBudget, MeasurementErrorCorrelationIsSmall) {
   for (std::size_t n = 0; n < run.corrections.size(); ++n) {
     EXPECT_NEAR(b.total.C[n].trace() / run.corrections[n].C.trace(), 1.0, 0.02) << n + 1;
   }
+}
+
+// Oracle: ComputeErrorBudget's source "S_n". MechanizationSource runs the same joint
+// propagation with the same mask, so every share is the same bits (EXPECT_EQ, no tolerance): a
+// wrong mask (another correction's eta, or all of them) changes C_n by the other sources' shares.
+// A run without mechanization errors, or a correction number not in the run, is refused.
+TEST(ErrorBudget, MechanizationSourceIsTheBudgetsShareBitForBit) {
+  const LunarReturnScenario& s = ShippedScenario();
+  const CaseConfig& cs = s.config.cases.at(3);  // 1b, with mechanization errors
+  ASSERT_TRUE(cs.mechanization_errors);
+  const FixedLandingSite fls(*s.table, s.t_perigee(), s.psi_p);
+  const EngineSetup setup = MakeEngineSetup(s, cs, WUpdate::kC4);
+  const EngineResult run = RunLinearCovariance(setup, fls);
+  const ErrorBudget b = ComputeErrorBudget(setup, run);
+  for (const CorrectionRecord& rec : run.corrections) {
+    const BudgetSource one = MechanizationSource(setup, run, rec.number);
+    const std::string name = "S_" + std::to_string(rec.number);
+    EXPECT_EQ(one.name, name);
+    int matched = 0;
+    for (const BudgetSource& src : b.sources) {
+      if (src.name != name) continue;
+      ++matched;
+      ASSERT_EQ(src.C.size(), one.C.size());
+      for (std::size_t n = 0; n < src.C.size(); ++n) EXPECT_EQ(src.C[n], one.C[n]) << name;
+      EXPECT_EQ(src.W_end.matrix, one.W_end.matrix) << name;
+      EXPECT_EQ(src.P_end.matrix, one.P_end.matrix) << name;
+    }
+    EXPECT_EQ(matched, 1) << name;
+  }
+  EXPECT_THROW(MechanizationSource(setup, run, 99), std::invalid_argument);
+  EngineSetup without = setup;
+  without.mechanization_errors = false;
+  EXPECT_THROW(MechanizationSource(without, run, run.corrections.front().number),
+               std::invalid_argument);
 }
 
 // Table III: the part of correction n due to errors in making correction n-1. Because the

@@ -199,7 +199,7 @@ double SolveUniversalAnomalyLaguerre(const Vector3d& r0_km, const Vector3d& v0_k
   // F'' = dr/dchi = sigma0 (1 - psi c2) + (1 - alpha r0) chi (1 - psi c3) (Vallado eq. 2-113).
   auto eval = [&](double chi, double* f, double* df, double* d2f, double* noise) {
     double sqrt_mu_t = 0.0, r = 0.0, c2 = 0.0, c3 = 0.0;
-    UniversalKepler(chi, r0, sigma0, alpha, &sqrt_mu_t, &r, &c2, &c3);
+    UniversalKepler<double, true>(chi, r0, sigma0, alpha, &sqrt_mu_t, &r, &c2, &c3);
     *f = sqrt_mu_t - target;
     *df = r;
     const double psi = alpha * chi * chi;

@@ -39,10 +39,27 @@ double ValuePart(const ceres::Jet<T, N>& x) {
 inline constexpr double kStumpffSeriesBand = 1.0;
 inline constexpr int kStumpffSeriesTerms = 12;
 
+/// The ratios term_k / term_{k-1} / (-psi) of the Stumpff series, k = 0 .. kStumpffSeriesTerms - 1
+/// (entry 0 unused): 1 / ((2k+1)(2k+2)) for c2, 1 / ((2k+2)(2k+3)) for c3.
+struct StumpffSeriesRatios {
+  double c2[kStumpffSeriesTerms];
+  double c3[kStumpffSeriesTerms];
+  constexpr StumpffSeriesRatios() : c2(), c3() {
+    for (int k = 0; k < kStumpffSeriesTerms; ++k) {
+      c2[k] = 1.0 / double((2 * k + 1) * (2 * k + 2));
+      c3[k] = 1.0 / double((2 * k + 2) * (2 * k + 3));
+    }
+  }
+};
+inline constexpr StumpffSeriesRatios kStumpffSeriesRatios{};
+
 /// Stumpff functions c2(psi) = (1 - cos sqrt(psi)) / psi and c3(psi) = (sqrt(psi) -
 /// sin sqrt(psi)) / sqrt(psi)^3 (hyperbolic continuations for psi < 0; c2(0) = 1/2, c3(0) = 1/6).
 /// psi = alpha chi^2 is dimensionless. The branch is chosen on the value part of psi.
-template <typename T>
+/// kByReciprocals: the series multiplies by the rounded ratios kStumpffSeriesRatios instead of
+/// dividing by the integers: the same sum to one rounding per term, without 22 divisions (used
+/// inside the Laguerre-Conway solve only; the default keeps the bits PropagateKepler had).
+template <typename T, bool kByReciprocals = false>
 void Stumpff(const T& psi, T* c2, T* c3) {
   using std::cos;
   using std::cosh;
@@ -55,8 +72,13 @@ void Stumpff(const T& psi, T* c2, T* c3) {
     // last term: term_k / term_{k-1} = -psi / ((2k+1)(2k+2)) for c2, -psi / ((2k+2)(2k+3)) for c3.
     T s2(1.0), s3(1.0);
     for (int k = kStumpffSeriesTerms - 1; k >= 1; --k) {
-      s2 = T(1.0) - psi * s2 / double((2 * k + 1) * (2 * k + 2));
-      s3 = T(1.0) - psi * s3 / double((2 * k + 2) * (2 * k + 3));
+      if constexpr (kByReciprocals) {
+        s2 = T(1.0) - psi * s2 * kStumpffSeriesRatios.c2[k];
+        s3 = T(1.0) - psi * s3 * kStumpffSeriesRatios.c3[k];
+      } else {
+        s2 = T(1.0) - psi * s2 / double((2 * k + 1) * (2 * k + 2));
+        s3 = T(1.0) - psi * s3 / double((2 * k + 2) * (2 * k + 3));
+      }
     }
     *c2 = s2 / 2.0;
     *c3 = s3 / 6.0;
@@ -79,13 +101,14 @@ void Stumpff(const T& psi, T* c2, T* c3) {
 /// its derivative d(sqrt(mu) t)/dchi = r(chi) = chi^2 c2 + sigma0 chi (1 - psi c3) +
 /// r0 (1 - psi c2) (km), psi = alpha chi^2, alpha = 2/r0 - v0^2/mu = 1/a (1/km).
 /// c2, c3 (may be null): the Stumpff functions at psi, for a caller that needs them too.
-template <typename T>
+/// kByReciprocals: as Stumpff.
+template <typename T, bool kByReciprocals = false>
 void UniversalKepler(const T& chi, const T& r0, const T& sigma0, const T& alpha, T* sqrt_mu_t, T* r,
                      T* c2_out = nullptr, T* c3_out = nullptr) {
   const T chi2 = chi * chi;
   const T psi = alpha * chi2;
   T c2, c3;
-  Stumpff(psi, &c2, &c3);
+  Stumpff<T, kByReciprocals>(psi, &c2, &c3);
   *sqrt_mu_t = sigma0 * chi2 * c2 + (T(1.0) - alpha * r0) * chi2 * chi * c3 + r0 * chi;
   *r = chi2 * c2 + sigma0 * chi * (T(1.0) - psi * c3) + r0 * (T(1.0) - psi * c2);
   if (c2_out != nullptr) *c2_out = c2;

@@ -278,6 +278,13 @@ TEST(Kepler, StumpffSeriesMatchesClosedForm) {
         psi > 0 ? (s - std::sin(s)) / (s * s * s) : (std::sinh(s) - s) / (s * s * s);
     EXPECT_NEAR(c2, c2_ref, 1e-14 * c2_ref);
     EXPECT_NEAR(c3, c3_ref, 1e-14 * c3_ref);
+    // The series by reciprocals (the Laguerre-Conway solve's): the same sum with one more
+    // rounding per term, 12 terms -> within 1e-15 relative of the division form (a wrong ratio
+    // shows at |psi| / 20 or more).
+    double c2_r = 0.0, c3_r = 0.0;
+    kepler_internal::Stumpff<double, true>(psi, &c2_r, &c3_r);
+    EXPECT_NEAR(c2_r, c2, 1e-15 * c2);
+    EXPECT_NEAR(c3_r, c3, 1e-15 * c3);
   }
   double c2 = 0.0, c3 = 0.0;
   kepler_internal::Stumpff(0.0, &c2, &c3);

@@ -87,14 +87,14 @@ LawResult Summarize(const LunarReturnScenario& /*sc*/, const GuidanceLaw& law,
 /// each is distributed over the ranks of an MPI run (DistributedFor: its collectives must come
 /// in the same order on every rank) and over `threads`; the result does not depend on either.
 void AddEntryTables(const LunarReturnScenario& sc, int threads, const std::atomic<bool>* cancel,
-                    LawResult* r) {
+                    bool entry_c4, LawResult* r) {
   if (r->engine.corrections.empty()) return;
   const CorrectionRecord& last = r->engine.corrections.back();
   const EntryConfig& ec = sc.config.entry;
   r->entry = MakeEntryTables(RunEntryMonteCarlo(sc, last.t, last.W_after.matrix, ec.samples,
                                                 ec.seed, threads, false, cancel),
                              r->entry_range_adjustment_rms_km, r->landing_time_adjustment_rms_s);
-  if (r->law == "fls") {
+  if (r->law == "fls" && entry_c4) {
     // The full (C4) W contains the accepted part W1 that the adjustments describe, so its
     // deviations are already totals: no adjustment is added (it would be counted twice).
     r->entry_c4 = MakeEntryTables(RunEntryMonteCarlo(sc, last.t, last.W_c4_after.matrix, ec.samples,
@@ -129,6 +129,11 @@ LunarReturnResults RunLunarReturn(const LunarReturnScenario& sc, int threads) {
 }
 
 LunarReturnResults RunLunarReturn(const LunarReturnScenario& sc, const RunContext& context) {
+  return RunLunarReturn(sc, context, LunarReturnRunOptions{});
+}
+
+LunarReturnResults RunLunarReturn(const LunarReturnScenario& sc, const RunContext& context,
+                                  const LunarReturnRunOptions& options) {
   const std::atomic<bool>* cancel = context.cancel;
   const long long total = 2 * static_cast<long long>(sc.config.cases.size());
   std::atomic<long long> done{0};
@@ -160,8 +165,8 @@ LunarReturnResults RunLunarReturn(const LunarReturnScenario& sc, const RunContex
   // samples over MPI ranks, whose collectives must come in the same order on every rank.
   for (CaseResult& cr : out.cases) {
     CheckCancel(cancel);
-    AddEntryTables(sc, context.threads, cancel, &cr.fta);
-    AddEntryTables(sc, context.threads, cancel, &cr.fls);
+    AddEntryTables(sc, context.threads, cancel, options.entry_c4, &cr.fta);
+    AddEntryTables(sc, context.threads, cancel, options.entry_c4, &cr.fls);
     cr.fls_to_fta_total_ratio = cr.fls.total_rms_mps / cr.fta.total_rms_mps;
   }
 

@@ -73,6 +73,18 @@ LunarReturnResults RunLunarReturn(const LunarReturnScenario& scenario, int threa
 /// those of the overload above.
 LunarReturnResults RunLunarReturn(const LunarReturnScenario& scenario, const RunContext& context);
 
+/// What RunLunarReturn computes beyond the linear analysis.
+struct LunarReturnRunOptions {
+  /// The FLS entry Monte Carlo from the full (C4) W as well (LawResult::entry_c4): one of the
+  /// three Monte Carlos per case, which a sweep does not report (lincov/lunar_return/sweep).
+  bool entry_c4{true};
+};
+
+/// The same with options; with the defaults, the overload above. Every other figure is the same
+/// bits whatever the options.
+LunarReturnResults RunLunarReturn(const LunarReturnScenario& scenario, const RunContext& context,
+                                  const LunarReturnRunOptions& options);
+
 /// The engine setup of one case (W0 = P0 = k_sigma x injection, seed 001 App. C).
 EngineSetup MakeEngineSetup(const LunarReturnScenario& scenario, const CaseConfig& c,
                             WUpdate w_update);

@@ -94,7 +94,11 @@ SweepPointResult RunPoint(const ScenarioConfig& config,
   SweepPointResult slot;
   try {
     const LunarReturnScenario sc = BuildLunarReturn(config, targeted, dynamics);
-    const LunarReturnResults res = RunLunarReturn(sc, 1);
+    RunContext context;
+    context.threads = 1;  // the points run in parallel
+    LunarReturnRunOptions options;
+    options.entry_c4 = false;  // not in the sweep's tables (SweepCaseSummary)
+    const LunarReturnResults res = RunLunarReturn(sc, context, options);
     for (const CaseResult& cr : res.cases) slot.cases.push_back(Summarize(cr));
     slot.landing_longitude_deg = sc.reference.landing_longitude_rad * constants::kRadToDeg;
     slot.entry_range_angle_rad = sc.reference.entry_range_angle;

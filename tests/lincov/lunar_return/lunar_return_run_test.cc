@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <utility>
+
 #include <cmath>
 #include <map>
 
@@ -161,6 +163,35 @@ TEST(LunarReturnRun, ThreadCountDoesNotChangeResults) {
   for (std::size_t i = 0; i < one.cases.size(); ++i) {
     EXPECT_EQ(one.cases[i].fta.corrections_rms_mps, Results().cases[i].fta.corrections_rms_mps);
     EXPECT_EQ(one.cases[i].fls.corrections_rms_mps, Results().cases[i].fls.corrections_rms_mps);
+  }
+}
+
+// Oracle: the default run. Without the FLS (C4)-W Monte Carlo (LunarReturnRunOptions, the
+// sweep's) entry_c4 is absent and everything else the same bits: the Monte Carlos share nothing
+// but the draws z_i, which do not depend on how many run (a Monte Carlo that drew its own z after
+// another's would shift the streams and change every figure at the 1e-2 level).
+TEST(LunarReturnRun, WithoutTheC4MonteCarloTheRestIsUnchanged) {
+  RunContext context;
+  context.threads = 2;
+  LunarReturnRunOptions options;
+  options.entry_c4 = false;
+  const LunarReturnResults lean = RunLunarReturn(ShippedScenario(), context, options);
+  ASSERT_EQ(lean.cases.size(), Results().cases.size());
+  for (std::size_t i = 0; i < lean.cases.size(); ++i) {
+    const CaseResult& a = lean.cases[i];
+    const CaseResult& b = Results().cases[i];
+    EXPECT_FALSE(a.fls.entry_c4.has_value());
+    EXPECT_TRUE(b.fls.entry_c4.has_value());
+    EXPECT_EQ(a.fta.corrections_rms_mps, b.fta.corrections_rms_mps);
+    EXPECT_EQ(a.fls.corrections_rms_mps, b.fls.corrections_rms_mps);
+    for (const auto& [x, y] :
+         {std::pair{&a.fta.entry, &b.fta.entry}, {&a.fls.entry, &b.fls.entry}}) {
+      EXPECT_EQ(x->perigee_altitude_rms_km, y->perigee_altitude_rms_km);
+      EXPECT_EQ(x->crossrange_rms_km, y->crossrange_rms_km);
+      EXPECT_EQ(x->entry_range_deviation_rms_km, y->entry_range_deviation_rms_km);
+      EXPECT_EQ(x->landing_time_deviation_rms_s, y->landing_time_deviation_rms_s);
+      EXPECT_EQ(x->perigee_altitude_rms_km_linear, y->perigee_altitude_rms_km_linear);
+    }
   }
 }
 

@@ -191,8 +191,16 @@ LunarReturnScenario BuildLunarReturn(const ScenarioConfig& config,
     s.spec.tei_epoch_guess_tdb = oem->times.front();
     s.spec.tei_to_entry_s = oem->entry_time - oem->times.front();
   }
-  s.dynamics = transition::MakeLunarReturnDynamics(
-      s.spec, options, moon, sun, like != nullptr ? like->dynamics.ephemeris : nullptr);
+  const bool same_dynamics = like != nullptr && oem == nullptr &&
+                             like->config.dynamics.third_bodies == config.dynamics.third_bodies &&
+                             like->config.dynamics.rel_tol == config.dynamics.rel_tol &&
+                             like->config.dynamics.abs_tol == config.dynamics.abs_tol;
+  if (!same_dynamics) like = nullptr;
+  s.dynamics =
+      targeted != nullptr && like != nullptr
+          ? like->dynamics
+          : transition::MakeLunarReturnDynamics(
+                s.spec, options, moon, sun, like != nullptr ? like->dynamics.ephemeris : nullptr);
   if (oem != nullptr) {
     ImportReference(&s);
   } else {

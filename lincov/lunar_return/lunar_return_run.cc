@@ -31,16 +31,14 @@ LawResult Summarize(const LunarReturnScenario& /*sc*/, const GuidanceLaw& law,
       r.previous_correction_error_rms_mps.push_back(std::nullopt);
     }
   }
-  // Exact share of the previous correction's mechanization error (linear superposition).
-  const ErrorBudget budget = ComputeErrorBudget(setup, r.engine);
+  // Exact share of the previous correction's mechanization error (linear superposition: the
+  // source S_{n-1} of the error budget alone).
   for (std::size_t n = 0; n < r.engine.corrections.size(); ++n) {
     std::optional<double> exact;
     if (n > 0 && setup.mechanization_errors) {
-      for (const BudgetSource& src : budget.sources) {
-        if (src.name == "S_" + std::to_string(r.engine.corrections[n - 1].number)) {
-          exact = std::sqrt(std::max(src.C[n].trace(), 0.0)) * kKmsToMps;
-        }
-      }
+      const BudgetSource src =
+          MechanizationSource(setup, r.engine, r.engine.corrections[n - 1].number);
+      exact = std::sqrt(std::max(src.C[n].trace(), 0.0)) * kKmsToMps;
     } else if (n > 0) {
       exact = 0.0;
     }
@@ -89,14 +87,14 @@ LawResult Summarize(const LunarReturnScenario& /*sc*/, const GuidanceLaw& law,
 /// each is distributed over the ranks of an MPI run (DistributedFor: its collectives must come
 /// in the same order on every rank) and over `threads`; the result does not depend on either.
 void AddEntryTables(const LunarReturnScenario& sc, int threads, const std::atomic<bool>* cancel,
-                    LawResult* r) {
+                    bool entry_c4, LawResult* r) {
   if (r->engine.corrections.empty()) return;
   const CorrectionRecord& last = r->engine.corrections.back();
   const EntryConfig& ec = sc.config.entry;
   r->entry = MakeEntryTables(RunEntryMonteCarlo(sc, last.t, last.W_after.matrix, ec.samples,
                                                 ec.seed, threads, false, cancel),
                              r->entry_range_adjustment_rms_km, r->landing_time_adjustment_rms_s);
-  if (r->law == "fls") {
+  if (r->law == "fls" && entry_c4) {
     // The full (C4) W contains the accepted part W1 that the adjustments describe, so its
     // deviations are already totals: no adjustment is added (it would be counted twice).
     r->entry_c4 = MakeEntryTables(RunEntryMonteCarlo(sc, last.t, last.W_c4_after.matrix, ec.samples,
@@ -131,6 +129,11 @@ LunarReturnResults RunLunarReturn(const LunarReturnScenario& sc, int threads) {
 }
 
 LunarReturnResults RunLunarReturn(const LunarReturnScenario& sc, const RunContext& context) {
+  return RunLunarReturn(sc, context, LunarReturnRunOptions{});
+}
+
+LunarReturnResults RunLunarReturn(const LunarReturnScenario& sc, const RunContext& context,
+                                  const LunarReturnRunOptions& options) {
   const std::atomic<bool>* cancel = context.cancel;
   const long long total = 2 * static_cast<long long>(sc.config.cases.size());
   std::atomic<long long> done{0};
@@ -162,8 +165,8 @@ LunarReturnResults RunLunarReturn(const LunarReturnScenario& sc, const RunContex
   // samples over MPI ranks, whose collectives must come in the same order on every rank.
   for (CaseResult& cr : out.cases) {
     CheckCancel(cancel);
-    AddEntryTables(sc, context.threads, cancel, &cr.fta);
-    AddEntryTables(sc, context.threads, cancel, &cr.fls);
+    AddEntryTables(sc, context.threads, cancel, options.entry_c4, &cr.fta);
+    AddEntryTables(sc, context.threads, cancel, options.entry_c4, &cr.fls);
     cr.fls_to_fta_total_ratio = cr.fls.total_rms_mps / cr.fta.total_rms_mps;
   }
 

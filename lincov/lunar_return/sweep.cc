@@ -85,14 +85,20 @@ SweepCaseSummary Summarize(const CaseResult& cr) {
 }
 
 /// One grid point's run: its cases' summaries, or its numerical failure in `error`.
-/// targeted: as BuildLunarReturn (null: the point targets its own reference).
+/// targeted, like: as BuildLunarReturn (null: the point targets its own reference, builds its own
+/// dynamics).
 /// @throws std::invalid_argument if BuildLunarReturn rejects the point's schedule.
 SweepPointResult RunPoint(const ScenarioConfig& config,
-                          const transition::LunarReturnReference* targeted) {
+                          const transition::LunarReturnReference* targeted,
+                          const LunarReturnScenario* like) {
   SweepPointResult slot;
   try {
-    const LunarReturnScenario sc = BuildLunarReturn(config, targeted);
-    const LunarReturnResults res = RunLunarReturn(sc, 1);
+    const LunarReturnScenario sc = BuildLunarReturn(config, targeted, like);
+    RunContext context;
+    context.threads = 1;  // the points run in parallel
+    LunarReturnRunOptions options;
+    options.entry_c4 = false;  // not in the sweep's tables (SweepCaseSummary)
+    const LunarReturnResults res = RunLunarReturn(sc, context, options);
     for (const CaseResult& cr : res.cases) slot.cases.push_back(Summarize(cr));
     slot.landing_longitude_deg = sc.reference.landing_longitude_rad * constants::kRadToDeg;
     slot.entry_range_angle_rad = sc.reference.entry_range_angle;
@@ -313,24 +319,30 @@ SweepResults RunSweep(const std::string& config_path,
   // Points over ranks and threads (DistributedFor: contiguous blocks per rank, static stride
   // per thread), each point's summaries as bytes; a cancelled sweep skips the rest. A point's
   // bad input (std::invalid_argument from BuildLunarReturn) is rethrown, the lowest point first.
-  // Only keys read after targeting vary: every point has the same reference, targeted once here
-  // (point 1's; if point 1 cannot be built, each point builds its own and reports its own error).
-  std::optional<transition::LunarReturnReference> shared;
-  if (SweepSharesReference(vary) && configs.size() > 1) {
+  // Point 1's scenario is built once here and every point builds "like" it
+  // (BuildLunarReturn): if only keys read after targeting vary, every point has its reference
+  // and dynamics (ephemeris table included); otherwise (e.g. a sweep over the geometry keys) its
+  // ephemeris table and the targeting's steps 1-2 where they fit. Either way each point's
+  // results are bit for bit those of a build on its own. If point 1 cannot be built, each point
+  // builds its own and reports its own error.
+  std::optional<LunarReturnScenario> first;
+  if (configs.size() > 1) {
     try {
-      shared = BuildLunarReturn(configs.front()).reference;
+      first = BuildLunarReturn(configs.front());
     } catch (const std::exception&) {
-      shared.reset();
+      first.reset();
     }
   }
-  const transition::LunarReturnReference* targeted = shared ? &*shared : nullptr;
+  const LunarReturnScenario* like = first ? &*first : nullptr;
+  const transition::LunarReturnReference* targeted =
+      first && SweepSharesReference(vary) ? &first->reference : nullptr;
   auto cancelled = [&] { return options.cancel != nullptr && options.cancel->load(); };
-  const DistributedResults gathered =
-      DistributedFor(static_cast<int>(grid.size()), std::max(options.threads, 1), "sweep point",
-                     true, options.cancel, [&](int i) -> std::string {
-                       if (cancelled()) return "";
-                       return EncodePoint(RunPoint(configs[static_cast<std::size_t>(i)], targeted));
-                     });
+  const DistributedResults gathered = DistributedFor(
+      static_cast<int>(grid.size()), std::max(options.threads, 1), "sweep point", true,
+      options.cancel, [&](int i) -> std::string {
+        if (cancelled()) return "";
+        return EncodePoint(RunPoint(configs[static_cast<std::size_t>(i)], targeted, like));
+      });
   if (gathered.cancelled) throw Interrupted();
   out.points.resize(grid.size());
   for (std::size_t i = 0; i < grid.size(); ++i) {

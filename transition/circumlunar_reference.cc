@@ -28,19 +28,53 @@ constexpr double kPeriluneSearchStartS = 0.5 * 86400.0;
 constexpr double kPeriluneSearchEndS = 5.0 * 86400.0;
 // After perilune: entry within this time (a free return takes ~3 days back).
 constexpr double kReturnSearchS = 4.5 * 86400.0;
-// Convergence of the 4x4 solve (as the lunar-return reference): cost below 1e-8 km^2, i.e.
-// residuals below ~1.4e-4 km; stop as soon as the cost is below 1e-9 km^2 (integration noise).
-constexpr double kConvergedCostKm2 = 1e-8;
+// Convergence of the 4x4 solve: cost 0.5 sum r^2 below this (km^2), i.e. residuals below
+// ~1.4e-3 km. The residuals carry the integration's step-sequence noise (the set of RKF78 steps
+// changes with every change of u, and six days of flight with a lunar flyby amplify each step's
+// local error): measured up to ~1e-4 km rms on residual 2 (the perigee radius) along lines of u
+// through the shipped reference (circumlunar_reference_test,
+// ResidualNoiseIsBelowTheConvergenceCriterion), a cost floor of ~1e-8 km^2, which the old
+// criterion of 1e-8 sat on. The criterion sits ~100 times above that floor, so a converged Newton
+// iteration always meets it, and far below what the analysis resolves (perilune altitude to
+// 1e-3 km; the corrections are printed to ~0.01 mph = 4.5e-6 km/s, for which the reference must
+// move by ~km).
+constexpr double kConvergedCostKm2 = 1e-6;
+// The final solve stops as soon as the cost is below this (at the noise, by luck), or at the
+// first failed step once it is below kConvergedCostKm2: below that the steps only chase noise.
 constexpr double kStopCostKm2 = 1e-9;
-// Central-difference steps: epoch (h), theta (rad), speed (km/s), phi (rad). The TLI state is
-// ~1e4 times more sensitive than a TEI state (6 days of flight, a lunar flyby): a 1e-9 rad /
-// 1e-9 km/s step moves the return perigee by ~1e-3 km, 1e6 times the integration noise, while
-// the truncation error (quadratic terms) stays below 1e-6 relative.
-constexpr std::array<double, 4> kJacobianSteps = {1e-6, 1e-8, 1e-8, 1e-8};
-// With the geometry given the fourth unknown is the longitude, and only the return plane's motion
-// with the Moon tells the epoch from the longitude: epoch step 1e-3 h, as the lunar-return
-// reference (transition/lunar_return_reference.cc) explains.
-constexpr std::array<double, 4> kGeometryGivenJacobianSteps = {1e-3, 1e-8, 1e-8, 1e-8};
+// The guess stages (1x1 and 2x2 solves on the perigee conic) stop here (residuals ~1 m): they only
+// feed the epoch search and the final 4x4 solve's start, which removes what is left.
+constexpr double kGuessStopCostKm2 = 1e-6;
+// The solves start undamped (Levenberg-Marquardt radius 1e12: Gauss-Newton steps), as the
+// lunar-return reference's (transition/lunar_return_reference.cc): the variational Jacobian is
+// accurate, and with the geometry given the epoch and the longitude are told apart only weakly
+// (both turn the site about the pole), a direction Ceres' default damping slows most. The trust
+// region still shrinks after a failed step.
+constexpr double kInitialTrustRegionRadius = 1e12;
+// The variational Jacobian (Shooter::EvaluateWithJacobian): the central difference of the cheap
+// residual map (the residuals from the perilune and end-event states) moves the larger of the two
+// states by this much along each column (km): large against the map's rounding (~1e-12 of the
+// 6500 km entry radius, ~1e-8 km: relative error ~1e-7) and small against the scale of its
+// curvature (the perilune radius, 1888 km: truncation ~(0.1 / 1888)^2 ~ 3e-9).
+constexpr double kTangentStepKm = 0.1;
+// The same for a column that moves neither state (phi or the longitude, rad): 1.6e-5 rad moves
+// the site by 0.1 km at the Earth's surface.
+constexpr double kTangentStepRad = kTangentStepKm / c::kRadiusEarth;
+// Step-error tolerance (relative and absolute) of the state + STM propagation that gives the
+// Jacobian's Phi (the residuals keep the dynamics' own, 1e-12 by default): a Newton step needs the
+// Jacobian to ~1e-6 relative; Phi at 1e-10 matches central differences of the full residuals to
+// ~1e-5 relative or better (circumlunar_reference_test), with ~(1e2)^(1/8) = 1.8 times fewer
+// RKF78 steps than 1e-12 on the 42 components.
+constexpr double kJacobianTolerance = 1e-10;
+// Epoch step of the TLI state's time derivative (the Moon frame's motion), s: the Chebyshev
+// ephemeris is smooth, so the central difference's truncation (dt^2/6 times the frame's third
+// derivative, ~omega^3 ~ 2e-18 rad/s^3 times 1e4 km/s: ~1e-11) and rounding (ulp(1e4 km/s) / 2 dt
+// ~ 1e-14) are far below the ~1e-2 km/s^2 derivative.
+constexpr double kEpochDerivativeStepS = 60.0;
+// Time step of the central difference that gives an event function's rate along the flow
+// (dg/dt = g_t + g_x . f), s: g is smooth on the scale of the arc's hours, so truncation
+// (1 s / 1 h)^2 ~ 1e-7 relative; rounding ulp(g) / 2 s is far below.
+constexpr double kEventRateStepS = 1.0;
 
 struct Residuals {
   std::array<double, 4> r{};
@@ -59,9 +93,21 @@ double EntryToPerigeeAngle(const Vector6d& x_e) {
                           conic.h.normalized());
 }
 
+// The trajectory's two events: perilune and the end event (the return perigee on the guess
+// conic's stages, else the entry crossing), each at its time with the state there.
+struct Events {
+  double t_p{0.0};
+  Vector6d x_p{Vector6d::Zero()};
+  double t_end{0.0};
+  Vector6d x_end{Vector6d::Zero()};
+};
+
 class Shooter {
  public:
-  Shooter(const CircumlunarSpec& spec, const CircumlunarDynamics& dyn) : spec_(spec), dyn_(dyn) {
+  Shooter(const CircumlunarSpec& spec, const CircumlunarDynamics& dyn)
+      : spec_(spec),
+        dyn_(dyn),
+        jacobian_propagator_(dyn.propagator->gravity(), JacobianOptions(dyn)) {
     const models::BodyState moon =
         dyn.ephemeris->State(models::Body::kMoon, spec.tli_epoch_guess_tdb);
     moon_pole_ = moon.r.cross(moon.v).normalized();
@@ -86,19 +132,18 @@ class Shooter {
     return TliState(*dyn_.ephemeris, Epoch(u[0]), u[1], u[2], spec_.parking_radius_km);
   }
 
-  // Perilune (first (r - r_M).(v - v_M) = 0 after kPeriluneSearchStartS) from TLI at u.
+  // Perilune (first (r - r_M).(v - v_M) = 0 after kPeriluneSearchStartS) from TLI at u: the
+  // event's time (refined to the time's resolution, kEventTimeUlps) and the state there.
   void Perilune(const double* u, double* t_p, Vector6d* x_p) const {
     const double t0 = Epoch(u[0]);
     const double ts = t0 + kPeriluneSearchStartS;
     const Vector6d xs = dyn_.propagator->Propagate(t0, Tli(u), ts);
-    const auto& eph = *dyn_.ephemeris;
-    const auto tp = dyn_.propagator->FindEvent(
-        ts, xs, t0 + kPeriluneSearchEndS, [&eph](double t, const Vector6d& x) {
-          return Selenocentric(eph, t, x).head<3>().dot(Selenocentric(eph, t, x).tail<3>());
-        });
-    if (!tp) throw std::runtime_error("circumlunar reference: trial trajectory has no perilune");
-    *t_p = *tp;
-    *x_p = dyn_.propagator->Propagate(ts, xs, *tp);
+    const auto e = dyn_.propagator->FindEventState(
+        ts, xs, t0 + kPeriluneSearchEndS,
+        [this](double t, const Vector6d& x) { return PeriluneFunction(t, x); });
+    if (!e) throw std::runtime_error("circumlunar reference: trial trajectory has no perilune");
+    *t_p = e->t;
+    *x_p = e->x;
   }
 
   // Residual 1 in km: zero exactly when the perilune radius is R_pl on a retrograde flyby
@@ -115,39 +160,170 @@ class Shooter {
   }
 
   // With `guess`, the perigee residual and the entry state come from the osculating Earth conic
-  // kGuessConicLeadS after perilune (smooth far from the solution).
+  // at the integrated return perigee (smooth far from the solution).
   Residuals Evaluate(const double* u, bool guess) const {
-    Residuals out;
-    Perilune(u, &out.perilune_time, &out.perilune_state);
-    out.r[0] = PeriluneResidual(out.perilune_time, out.perilune_state);
+    return FromEvents(u, Trace(u, guess), guess);
+  }
+
+  // Evaluate, and writes d r_i / d u_k (4 x 4, row-major; r in km, u in h, rad, km/s, rad) to
+  // jacobian, by the chain rule through the two event states (perilune x_p at t_p, the end event
+  // x_e at t_e) of the trajectory from x0(u) at t0:
+  //   the state at the fixed time t_p (t_e) moves along column k by
+  //     d_k = Phi(t_p, t0) dx0/du_k                    (k = 1, 2: theta, speed),
+  //     d_0 = 3600 Phi(t_p, t0) (dx0/dt0 - f(t0, x0))  (epoch: the state at a fixed time),
+  //     d_3 = 0,
+  //   and the event moves with it: to first order tau = -g_x d / (dg/dt) along the flow, the event
+  //   state x + d + f tau at t + tau (exact first derivatives at the event).
+  // Phi comes from the variational equations (transition/propagator, 42 ODEs, at
+  // kJacobianTolerance), f = [v; a(t, r)]. The residuals from the event states (conics, the site's
+  // direction) cost microseconds, so each column is a central difference of that map alone, with
+  // a step moving the states by kTangentStepKm: one state + STM propagation per Jacobian instead
+  // of two trajectories per free unknown, and no integration noise in the differences. The
+  // residuals are Evaluate's (Ceres compares costs from both).
+  Residuals EvaluateWithJacobian(const double* u, bool guess, double* jacobian) const {
+    const Events ev = Trace(u, guess);
+    const Residuals out = FromEvents(u, ev, guess);
+    const double t0 = Epoch(u[0]);
+    const Vector6d x0 = Tli(u);
+    const StateAndStm to_p = jacobian_propagator_.PropagateWithStm(t0, x0, ev.t_p);
+    const Matrix6d phi_p = to_p.phi;
+    const Matrix6d phi_e =
+        jacobian_propagator_.PropagateWithStm(ev.t_p, ev.x_p, ev.t_end).phi * phi_p;
+    // dx0/du_k.
+    std::array<Vector6d, 4> dx0;
+    const double dt = kEpochDerivativeStepS;
+    dx0[0] = c::kSecondsPerHour *
+             ((TliState(*dyn_.ephemeris, t0 + dt, u[1], u[2], spec_.parking_radius_km) -
+               TliState(*dyn_.ephemeris, t0 - dt, u[1], u[2], spec_.parking_radius_km)) /
+                  (2.0 * dt) -
+              Dynamics(t0, x0));
+    const models::BodyState moon = dyn_.ephemeris->State(models::Body::kMoon, t0);
+    const Vector3d h = moon.r.cross(moon.v).normalized();
+    const Vector3d e1 = moon.r.normalized();
+    const Vector3d e2 = h.cross(e1);
+    const Vector3d radial = std::cos(u[1]) * e1 + std::sin(u[1]) * e2;
+    const Vector3d along = -std::sin(u[1]) * e1 + std::cos(u[1]) * e2;
+    dx0[1] << spec_.parking_radius_km * along, -u[2] * radial;
+    dx0[2] << Vector3d::Zero(), along;
+    dx0[3].setZero();
+    // The events' flows and rates along them.
+    const Vector6d f_p = Dynamics(ev.t_p, ev.x_p);
+    const Vector6d f_e = Dynamics(ev.t_end, ev.x_end);
+    const auto g_end = [this, guess](double t, const Vector6d& x) {
+      return EndFunction(t, x, guess);
+    };
+    const auto g_p = [this](double t, const Vector6d& x) { return PeriluneFunction(t, x); };
+    const double rate_p = Rate(g_p, ev.t_p, ev.x_p, f_p);
+    const double rate_e = Rate(g_end, ev.t_end, ev.x_end, f_e);
+    const double g_p0 = g_p(ev.t_p, ev.x_p);
+    const double g_e0 = g_end(ev.t_end, ev.x_end);
+    for (int k = 0; k < 4; ++k) {
+      const Vector6d d_p = phi_p * dx0[k];
+      const Vector6d d_e = phi_e * dx0[k];
+      const double move = std::max(d_p.head<3>().norm(), d_e.head<3>().norm());
+      const double h_k = move > 0.0 ? kTangentStepKm / move : kTangentStepRad;
+      std::array<Residuals, 2> r;
+      for (int side = 0; side < 2; ++side) {
+        const double s = side == 0 ? h_k : -h_k;
+        std::array<double, 4> us{u[0], u[1], u[2], u[3]};
+        us[k] += s;
+        Events moved;
+        const Vector6d y_p = ev.x_p + s * d_p;
+        const double tau_p = -(g_p(ev.t_p, y_p) - g_p0) / rate_p;
+        moved.t_p = ev.t_p + tau_p;
+        moved.x_p = y_p + tau_p * f_p;
+        const Vector6d y_e = ev.x_end + s * d_e;
+        const double tau_e = -(g_end(ev.t_end, y_e) - g_e0) / rate_e;
+        moved.t_end = ev.t_end + tau_e;
+        moved.x_end = y_e + tau_e * f_e;
+        r[side] = FromEvents(us.data(), moved, guess);
+      }
+      for (int i = 0; i < 4; ++i) jacobian[i * 4 + k] = (r[0].r[i] - r[1].r[i]) / (2.0 * h_k);
+    }
+    return out;
+  }
+
+  const Vector3d& moon_pole() const { return moon_pole_; }
+
+ private:
+  static PropagatorOptions JacobianOptions(const CircumlunarDynamics& dyn) {
+    PropagatorOptions o = dyn.propagator->options();
+    o.rel_tol = std::max(o.rel_tol, kJacobianTolerance);
+    o.abs_tol = std::max(o.abs_tol, kJacobianTolerance);
+    return o;
+  }
+
+  // (r - r_M) . (v - v_M), km^2/s: zero at perilune.
+  double PeriluneFunction(double t, const Vector6d& x) const {
+    const Vector6d s = Selenocentric(*dyn_.ephemeris, t, x);
+    return s.head<3>().dot(s.tail<3>());
+  }
+  // The end event's function: r . v (the return perigee) with `guess`, else |r| - R_entry.
+  double EndFunction(double, const Vector6d& x, bool guess) const {
+    return guess ? x.head<3>().dot(x.tail<3>()) : x.head<3>().norm() - spec_.entry_radius_km;
+  }
+  // f(t, x) = [v; a(t, r)], km/s and km/s^2.
+  Vector6d Dynamics(double t, const Vector6d& x) const {
+    Vector6d f;
+    f << x.tail<3>(), dyn_.propagator->gravity().Acceleration(t, x.head<3>());
+    return f;
+  }
+  // dg/dt along the flow at (t, x): the central difference along the tangent (1, f).
+  template <typename G>
+  static double Rate(const G& g, double t, const Vector6d& x, const Vector6d& f) {
+    const double e = kEventRateStepS;
+    return (g(t + e, x + e * f) - g(t - e, x - e * f)) / (2.0 * e);
+  }
+
+  // The integrations: perilune, then the end event.
+  Events Trace(const double* u, bool guess) const {
+    Events ev;
+    Perilune(u, &ev.t_p, &ev.x_p);
+    const auto& prop = *dyn_.propagator;
     if (guess) {
       // Perigee: r.v from negative to positive (first past an apogee if still receding).
       const auto rv = [](double, const Vector6d& x) { return x.head<3>().dot(x.tail<3>()); };
-      double t_s = out.perilune_time;
-      Vector6d x_s = out.perilune_state;
+      double t_s = ev.t_p;
+      Vector6d x_s = ev.x_p;
       if (rv(t_s, x_s) > 0.0) {
-        const auto t_apo = dyn_.propagator->FindEvent(t_s, x_s, t_s + kReturnSearchS, rv);
-        if (!t_apo) throw std::runtime_error("circumlunar reference: trial does not return");
-        x_s = dyn_.propagator->Propagate(t_s, x_s, *t_apo + 1.0);
-        t_s = *t_apo + 1.0;
+        const auto apo = prop.FindEventState(t_s, x_s, t_s + kReturnSearchS, rv);
+        if (!apo) throw std::runtime_error("circumlunar reference: trial does not return");
+        x_s = prop.Propagate(apo->t, apo->x, apo->t + 1.0);
+        t_s = apo->t + 1.0;
       }
-      const auto t_v = dyn_.propagator->FindEvent(t_s, x_s, t_s + kReturnSearchS, rv);
-      if (!t_v) throw std::runtime_error("circumlunar reference: trial has no return perigee");
-      const Vector6d x_v = dyn_.propagator->Propagate(t_s, x_s, *t_v);
+      const auto v = prop.FindEventState(t_s, x_s, t_s + kReturnSearchS, rv);
+      if (!v) throw std::runtime_error("circumlunar reference: trial has no return perigee");
+      ev.t_end = v->t;
+      ev.x_end = v->x;
+    } else {
+      const auto e = prop.FindEventState(
+          ev.t_p, ev.x_p, ev.t_p + kReturnSearchS,
+          [this](double t, const Vector6d& x) { return EndFunction(t, x, false); });
+      if (!e) throw std::runtime_error("circumlunar reference: trial does not reach entry");
+      ev.t_end = e->t;
+      ev.x_end = e->x;
+    }
+    return ev;
+  }
+
+  // The residuals at u from the trajectory's event states.
+  Residuals FromEvents(const double* u, const Events& ev, bool guess) const {
+    Residuals out;
+    out.perilune_time = ev.t_p;
+    out.perilune_state = ev.x_p;
+    out.r[0] = PeriluneResidual(ev.t_p, ev.x_p);
+    if (guess) {
+      const Vector6d& x_v = ev.x_end;
       // Entry on the perigee's conic, by symmetry (the perigee itself if it lies above entry).
       const std::optional<double> from_entry =
           models::TimeToRadius(x_v, spec_.entry_radius_km, c::kGmEarth);
       const double back = from_entry ? *from_entry : 0.0;
       out.entry_state = models::PropagateKepler(x_v, -back, c::kGmEarth);
-      out.entry_time = *t_v - back;
+      out.entry_time = ev.t_end - back;
       out.r[1] = x_v.head<3>().norm() - spec_.perigee_radius_km;
     } else {
-      const auto t_e = dyn_.propagator->FindEvent(
-          out.perilune_time, out.perilune_state, out.perilune_time + kReturnSearchS,
-          [this](double, const Vector6d& x) { return x.head<3>().norm() - spec_.entry_radius_km; });
-      if (!t_e) throw std::runtime_error("circumlunar reference: trial does not reach entry");
-      out.entry_time = *t_e;
-      out.entry_state = dyn_.propagator->Propagate(out.perilune_time, out.perilune_state, *t_e);
+      out.entry_time = ev.t_end;
+      out.entry_state = ev.x_end;
       out.r[1] = models::PerigeeRadius(out.entry_state, c::kGmEarth) - spec_.perigee_radius_km;
     }
     const Vector3d r = out.entry_state.head<3>();
@@ -161,27 +337,33 @@ class Shooter {
     return out;
   }
 
-  const Vector3d& moon_pole() const { return moon_pole_; }
-
- private:
   const CircumlunarSpec& spec_;
   const CircumlunarDynamics& dyn_;
+  Propagator jacobian_propagator_;  ///< the dynamics' at kJacobianTolerance, for Phi only
   Vector3d moon_pole_;
 };
 
 // The targeting's solves: the first `residuals` of the shooter's residuals over the unknowns
-// marked free (a trial without perilune or return throws: Ceres shrinks the step).
+// marked free (a trial without perilune or return throws: Ceres shrinks the step). Jacobian from
+// the variational equations (Shooter::EvaluateWithJacobian).
 ceres::Solver::Summary Solve(const Shooter& shooter, ShootingVector* u, const ShootingMask& free,
                              int residuals, bool guess) {
   ShootingOptions options;
-  options.jacobian_steps = shooter.GeometryGiven() ? kGeometryGivenJacobianSteps : kJacobianSteps;
-  options.stop_cost = kStopCostKm2;
+  options.stop_cost = guess ? kGuessStopCostKm2 : kStopCostKm2;
+  options.floor_cost = guess ? 0.0 : kConvergedCostKm2;
   options.max_num_iterations = 60;
   options.parameter_tolerance = 1e-15;
+  options.initial_trust_region_radius = kInitialTrustRegionRadius;
   return SolveShooting(
       [&](const ShootingVector& x, double* r) {
         const Residuals res = shooter.Evaluate(x.data(), guess);
         std::copy_n(res.r.begin(), residuals, r);
+      },
+      [&](const ShootingVector& x, double* r, double* jacobian) {
+        std::array<double, 16> full{};
+        const Residuals res = shooter.EvaluateWithJacobian(x.data(), guess, full.data());
+        std::copy_n(res.r.begin(), residuals, r);
+        std::copy_n(full.begin(), residuals * kShootingUnknowns, jacobian);
       },
       residuals, free, options, u);
 }
@@ -402,13 +584,35 @@ Vector6d TliState(const models::EphemerisTable& ephemeris, double t, double thet
   return x;
 }
 
-CircumlunarDynamics MakeCircumlunarDynamics(const CircumlunarSpec& spec,
-                                            const PropagatorOptions& options) {
+bool CircumlunarTargetingStart::Fits(const CircumlunarSpec& spec) const {
+  return valid && tli_epoch_guess_tdb == spec.tli_epoch_guess_tdb &&
+         parking_radius_km == spec.parking_radius_km &&
+         perilune_radius_km == spec.perilune_radius_km &&
+         perigee_radius_km == spec.perigee_radius_km && entry_radius_km == spec.entry_radius_km &&
+         tli_speed_guess_kms == spec.tli_speed_guess_kms;
+}
+
+std::array<double, 4> CircumlunarTargetingResiduals(const CircumlunarSpec& spec,
+                                                    const CircumlunarDynamics& dynamics,
+                                                    const CircumlunarUnknowns& u, bool guess,
+                                                    std::array<double, 16>* jacobian) {
+  const Shooter shooter(spec, dynamics);
+  if (jacobian != nullptr) return shooter.EvaluateWithJacobian(u.data(), guess, jacobian->data()).r;
+  return shooter.Evaluate(u.data(), guess).r;
+}
+
+CircumlunarDynamics MakeCircumlunarDynamics(
+    const CircumlunarSpec& spec, const PropagatorOptions& options,
+    std::shared_ptr<const models::EphemerisTable> ephemeris) {
   const double margin = c::kSecondsPerDay;
+  const double begin = spec.tli_epoch_guess_tdb - spec.epoch_search_window_s - margin;
+  const double end =
+      spec.tli_epoch_guess_tdb + spec.epoch_search_window_s + spec.flight_span_s + margin;
   CircumlunarDynamics d;
-  auto eph = std::make_shared<models::EphemerisTable>(
-      spec.tli_epoch_guess_tdb - spec.epoch_search_window_s - margin,
-      spec.tli_epoch_guess_tdb + spec.epoch_search_window_s + spec.flight_span_s + margin);
+  std::shared_ptr<const models::EphemerisTable> eph = std::move(ephemeris);
+  if (eph == nullptr || eph->begin() > begin || eph->end() < end) {
+    eph = std::make_shared<models::EphemerisTable>(begin, end);
+  }
   std::vector<models::ThirdBody> bodies = {{models::Body::kMoon, c::kGmMoon},
                                            {models::Body::kSun, c::kGmSun}};
   d.ephemeris = eph;
@@ -418,16 +622,32 @@ CircumlunarDynamics MakeCircumlunarDynamics(const CircumlunarSpec& spec,
   return d;
 }
 
-CircumlunarReference TargetCircumlunar(const CircumlunarSpec& spec,
-                                       const CircumlunarDynamics& dyn) {
+CircumlunarReference TargetCircumlunar(const CircumlunarSpec& spec, const CircumlunarDynamics& dyn,
+                                       const CircumlunarTargetingStart* start) {
   const models::EphemerisTable& eph = *dyn.ephemeris;
   const Shooter shooter(spec, dyn);
 
-  // 1.-2. The free return at the guessed epoch, then the 2x2 solve (theta, speed).
-  std::array<double, 4> u =
-      FreeReturnGuess(spec, eph, shooter, 0.0,
-                      shooter.GeometryGiven() ? spec.site.east_longitude_rad : spec.phi_guess_rad);
-  Solve(shooter, &u, {false, true, true, false}, 2, true);
+  // 1.-2. The free return at the guessed epoch, then the 2x2 solve (theta, speed): residuals 1-2
+  // only, so u[3] (phi or the longitude) is carried through unchanged.
+  const double fourth = shooter.GeometryGiven() ? spec.site.east_longitude_rad : spec.phi_guess_rad;
+  std::array<double, 4> u;
+  CircumlunarTargetingStart solved;
+  if (start != nullptr && start->Fits(spec)) {
+    solved = *start;
+    u = {0.0, start->theta_rad, start->speed_kms, fourth};
+  } else {
+    u = FreeReturnGuess(spec, eph, shooter, 0.0, fourth);
+    Solve(shooter, &u, {false, true, true, false}, 2, true);
+    solved = {u[1],
+              u[2],
+              spec.tli_epoch_guess_tdb,
+              spec.parking_radius_km,
+              spec.perilune_radius_km,
+              spec.perigee_radius_km,
+              spec.entry_radius_km,
+              spec.tli_speed_guess_kms,
+              true};
+  }
 
   // 3. Epoch (and phi, or the longitude with the geometry given).
   if (!shooter.GeometryGiven() && spec.epoch_search_window_s <= kCircumlunarRigidPlaneWindowS) {
@@ -444,6 +664,7 @@ CircumlunarReference TargetCircumlunar(const CircumlunarSpec& spec,
   }
 
   CircumlunarReference ref;
+  ref.start = solved;
   ref.ceres_iterations = static_cast<int>(summary.iterations.size()) - 1;
   ref.ceres_final_cost = summary.final_cost;
   ref.ceres_report = summary.BriefReport();

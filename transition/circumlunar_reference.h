@@ -31,6 +31,7 @@
 //
 // The Moon's sphere of influence: Laplace's radius r_SOI = D (m_Moon / m_Earth)^(2/5) with D the
 // Earth-Moon distance at the reference's perilune time (ephemeris), ~66,000 km.
+#include <array>
 #include <memory>
 #include <optional>
 #include <string>
@@ -67,6 +68,27 @@ struct CircumlunarSpec {
 /// return (transition/return_geometry).
 inline constexpr double kCircumlunarRigidPlaneWindowS = 24.0 * 3600.0;
 
+/// Steps 1-2 of a targeting (the free return at the guessed epoch: the Keplerian intercept, the
+/// aim scan, the speed bracket and the 2x2 solve of theta and speed). They use residuals 1-2 only
+/// (perilune and perigee radius at the fixed guessed epoch), so they do not depend on the site,
+/// phi or alpha0: a targeting for another geometry with the same spec otherwise and the same
+/// dynamics may start from them (the geometry study's points), bit for bit as if it had solved
+/// them itself.
+struct CircumlunarTargetingStart {
+  double theta_rad{0.0};
+  double speed_kms{0.0};
+  // What it was solved for (a start is used only where all of these are the spec's):
+  double tli_epoch_guess_tdb{0.0};
+  double parking_radius_km{0.0};
+  double perilune_radius_km{0.0};
+  double perigee_radius_km{0.0};
+  double entry_radius_km{0.0};
+  double tli_speed_guess_kms{0.0};
+  bool valid{false};
+  /// Whether this start was solved for `spec` (every field above equal).
+  bool Fits(const CircumlunarSpec& spec) const;
+};
+
 /// The targeted reference, its events and the Moon's sphere of influence.
 struct CircumlunarReference {
   double tli_time{0.0};                  ///< TDB s past J2000
@@ -100,6 +122,8 @@ struct CircumlunarReference {
   double ceres_final_cost{0.0};  ///< 0.5 sum r_i^2, km^2
   std::string ceres_report;
   double final_residual_km[4]{0, 0, 0, 0};
+  /// Steps 1-2 as solved (or reused) for this reference.
+  CircumlunarTargetingStart start;
 };
 
 /// Earth-Moon-Sun dynamics over [guess - window - 1 d, guess + window + span + 1 d].
@@ -108,15 +132,35 @@ struct CircumlunarDynamics {
   std::unique_ptr<Propagator> propagator;
   std::unique_ptr<models::EarthRotation> earth;
 };
-CircumlunarDynamics MakeCircumlunarDynamics(const CircumlunarSpec& spec,
-                                            const PropagatorOptions& options);
+/// ephemeris: a table to reuse (e.g. the one built for a spec with the same epoch guess, window
+/// and span); null, or one not covering the span, builds a new one.
+CircumlunarDynamics MakeCircumlunarDynamics(
+    const CircumlunarSpec& spec, const PropagatorOptions& options,
+    std::shared_ptr<const models::EphemerisTable> ephemeris = nullptr);
 
 /// Targets the reference. @throws std::runtime_error (with Ceres' report) if it does not converge
-/// (final cost above 1e-8 km^2) or the guess finds no free return; UnreachableGeometry
+/// (final cost above 1e-6 km^2) or the guess finds no free return; UnreachableGeometry
 /// (transition/return_geometry.h, a std::invalid_argument) if no epoch in the window meets the
-/// site (or the latitude and alpha0).
+/// site (or the latitude and alpha0). start: steps 1-2 of an earlier targeting with the same
+/// dynamics; used where start->Fits(spec), otherwise (or null) they are solved here.
 CircumlunarReference TargetCircumlunar(const CircumlunarSpec& spec,
-                                       const CircumlunarDynamics& dynamics);
+                                       const CircumlunarDynamics& dynamics,
+                                       const CircumlunarTargetingStart* start = nullptr);
+
+/// The targeting's unknowns: [TLI epoch offset from spec.tli_epoch_guess_tdb (h), theta (rad),
+/// TLI speed (km/s), phi (rad) or, with the geometry given, the site's east longitude (rad)].
+using CircumlunarUnknowns = std::array<double, 4>;
+
+/// The targeting's residuals (km) at u, as its solves evaluate them (the file comment's 1-4; with
+/// `guess`, residual 2 and the entry state from the integrated return perigee, as the guess
+/// stages'). With jacobian non-null, also d r_i / d u_k (4 x 4, row-major, km per unit of u_k)
+/// from the variational equations as the solves use it. For tests and diagnostics.
+/// @throws std::runtime_error where the solves would find the trial undefined (no perilune, no
+/// return).
+std::array<double, 4> CircumlunarTargetingResiduals(const CircumlunarSpec& spec,
+                                                    const CircumlunarDynamics& dynamics,
+                                                    const CircumlunarUnknowns& u, bool guess,
+                                                    std::array<double, 16>* jacobian = nullptr);
 
 /// TLI state (GCRS) for epoch t, position angle theta and speed on the parking orbit.
 Vector6d TliState(const models::EphemerisTable& ephemeris, double t, double theta, double speed,

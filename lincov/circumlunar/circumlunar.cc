@@ -85,7 +85,8 @@ std::string RangesInDegrees(const std::string& message) {
 
 }  // namespace
 
-CircumlunarScenario BuildCircumlunarScenario(const CircumlunarConfig& config) {
+CircumlunarScenario BuildCircumlunarScenario(const CircumlunarConfig& config,
+                                             const CircumlunarScenario* like) {
   CircumlunarScenario s;
   s.config = config;
   const auto& r = config.reference;
@@ -107,9 +108,13 @@ CircumlunarScenario BuildCircumlunarScenario(const CircumlunarConfig& config) {
   transition::PropagatorOptions opt;
   opt.rel_tol = config.rel_tol;
   opt.abs_tol = config.abs_tol;
-  s.dynamics = transition::MakeCircumlunarDynamics(s.spec, opt);
+  const bool same_dynamics = like != nullptr && like->config.rel_tol == config.rel_tol &&
+                             like->config.abs_tol == config.abs_tol;
+  s.dynamics = transition::MakeCircumlunarDynamics(
+      s.spec, opt, like != nullptr ? like->dynamics.ephemeris : nullptr);
   try {
-    s.reference = transition::TargetCircumlunar(s.spec, s.dynamics);
+    s.reference = transition::TargetCircumlunar(s.spec, s.dynamics,
+                                                same_dynamics ? &like->reference.start : nullptr);
   } catch (const transition::UnreachableGeometry& e) {
     ThrowUnreachableInConfigTerms(e, config);
   }

@@ -46,7 +46,13 @@ struct CircumlunarScenario {
 };
 
 /// Targets the reference and sets up points and targets. @throws std::runtime_error.
-CircumlunarScenario BuildCircumlunarScenario(const CircumlunarConfig& config);
+/// like (may be null): a scenario built from a config whose reference differs at most in the
+/// site's longitude or alpha0 (the geometry study's points): its ephemeris table (where it covers
+/// the span) and its targeting's steps 1-2 (transition::CircumlunarTargetingStart, where it fits
+/// and the integrator's tolerances are the same) are reused; the results are bit-identical to a
+/// build without it.
+CircumlunarScenario BuildCircumlunarScenario(const CircumlunarConfig& config,
+                                             const CircumlunarScenario* like = nullptr);
 
 /// The correction at point k (0-based) for procedure `id` from the estimate x_hat at t.
 /// *law names the law used ("position", "perilune", "perigee", ...).

@@ -38,7 +38,7 @@ CircumlunarGeometryPoint StudyOne(const CircumlunarScenario& s, double alpha0_ra
   cfg.reference.perigee_to_site_angle_deg = alpha0_rad * c::kRadToDeg;
   CircumlunarScenario g;
   try {
-    g = BuildCircumlunarScenario(cfg);
+    g = BuildCircumlunarScenario(cfg, &s);
   } catch (const std::exception& e) {  // unreachable or not converged: a row saying so
     p.failure = FirstLine(e.what());
     return p;

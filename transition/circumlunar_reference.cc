@@ -29,16 +29,16 @@ constexpr double kPeriluneSearchEndS = 5.0 * 86400.0;
 // After perilune: entry within this time (a free return takes ~3 days back).
 constexpr double kReturnSearchS = 4.5 * 86400.0;
 // Convergence of the 4x4 solve: cost 0.5 sum r^2 below this (km^2), i.e. residuals below
-// ~1.4e-3 km. The residuals carry the integration's step-sequence noise (the set of RKF78 steps
+// ~4.5e-4 km. The residuals carry the integration's step-sequence noise (the set of RKF78 steps
 // changes with every change of u, and six days of flight with a lunar flyby amplify each step's
-// local error): measured up to ~1e-4 km rms on residual 2 (the perigee radius) along lines of u
-// through the shipped reference (circumlunar_reference_test,
-// ResidualNoiseIsBelowTheConvergenceCriterion), a cost floor of ~1e-8 km^2, which the old
-// criterion of 1e-8 sat on. The criterion sits ~100 times above that floor, so a converged Newton
-// iteration always meets it, and far below what the analysis resolves (perilune altitude to
-// 1e-3 km; the corrections are printed to ~0.01 mph = 4.5e-6 km/s, for which the reference must
-// move by ~km).
-constexpr double kConvergedCostKm2 = 1e-6;
+// local error): measured along lines of u through the site-given and the shipped references
+// (circumlunar_reference_test, ResidualNoiseIsBelowTheConvergenceCriterion) 7.9e-5 km rms on the
+// range-angle residual (site given), 1e-5 km or less on the others, a cost floor of ~3e-9 km^2,
+// which the old criterion (1e-8) sat just above. This one sits ~30 times above the floor, so a
+// converged Newton iteration always meets it (as the lunar-return reference's, whose floor is
+// 3e-8 and criterion 1e-6), and far below what the analysis resolves (perilune altitude checked
+// to 1e-3 km; the reference's site within 0.01 deg of longitude, ~1 km).
+constexpr double kConvergedCostKm2 = 1e-7;
 // The final solve stops as soon as the cost is below this (at the noise, by luck), or at the
 // first failed step once it is below kConvergedCostKm2: below that the steps only chase noise.
 constexpr double kStopCostKm2 = 1e-9;
@@ -430,7 +430,7 @@ std::array<double, 4> FreeReturnGuess(const CircumlunarSpec& spec,
     }
     if (!std::isfinite(best)) return false;
     const ceres::Solver::Summary s1 = Solve(shooter, &w, {false, true, false, false}, 1, true);
-    if (!(s1.final_cost < kConvergedCostKm2)) return false;
+    if (!(s1.final_cost < kGuessStopCostKm2)) return false;
     *trial_u = w;
     return true;
   };

@@ -139,7 +139,7 @@ CircumlunarDynamics MakeCircumlunarDynamics(
     std::shared_ptr<const models::EphemerisTable> ephemeris = nullptr);
 
 /// Targets the reference. @throws std::runtime_error (with Ceres' report) if it does not converge
-/// (final cost above 1e-6 km^2) or the guess finds no free return; UnreachableGeometry
+/// (final cost above 1e-7 km^2) or the guess finds no free return; UnreachableGeometry
 /// (transition/return_geometry.h, a std::invalid_argument) if no epoch in the window meets the
 /// site (or the latitude and alpha0). start: steps 1-2 of an earlier targeting with the same
 /// dynamics; used where start->Fits(spec), otherwise (or null) they are solved here.

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -25,6 +27,149 @@ CircumlunarSpec LevineSpec() {
   spec.perigee_radius_km = c::kRadiusEarth + 38.0;
   spec.site = models::LandingSite::FromGeodetic(13.3 * c::kDegToRad, -169.15 * c::kDegToRad);
   return spec;
+}
+
+// The shipped scenario's geometry (configs/levine1963.yaml): latitude -10 deg, alpha0 43.9 deg,
+// TLI within +-3 days of the guess; the longitude is solved.
+CircumlunarSpec ShippedSpec(double alpha0_deg = 43.9) {
+  CircumlunarSpec spec = LevineSpec();
+  spec.site = models::LandingSite::FromGeodetic(-10.0 * c::kDegToRad, 0.0);
+  spec.perigee_to_site_angle_rad = alpha0_deg * c::kDegToRad;
+  spec.epoch_search_window_s = 3.0 * c::kSecondsPerDay;
+  return spec;
+}
+
+// The targeting's unknowns at a reference (CircumlunarUnknowns).
+CircumlunarUnknowns UnknownsOf(const CircumlunarSpec& spec, const CircumlunarReference& ref) {
+  return {(ref.tli_time - spec.tli_epoch_guess_tdb) / c::kSecondsPerHour, ref.tli_position_angle,
+          ref.tli_speed,
+          spec.perigee_to_site_angle_rad ? ref.landing_longitude_rad : ref.entry_range_angle};
+}
+
+// Largest column-wise relative difference between the variational Jacobian and central
+// differences of the full residuals (each a six-day propagation with its events) at u.
+double JacobianMismatch(const CircumlunarSpec& spec, const CircumlunarDynamics& dyn,
+                        const CircumlunarUnknowns& u, bool guess) {
+  std::array<double, 16> jv{};
+  CircumlunarTargetingResiduals(spec, dyn, u, guess, &jv);
+  // Steps large against the residuals' integration noise (<~1e-4 km: each column then moves the
+  // residuals by >= ~10 km, noise ~1e-5 relative) and small against their curvature (the TLI
+  // state is ~1e4 times more sensitive than a TEI state: theta and speed steps 1e-7 move the
+  // return by ~10-100 km of 6500-400,000 km): 1e-3 h (3.6 s) of epoch, 1e-7 rad of theta,
+  // 1e-7 km/s, 1e-4 rad of phi / longitude (0.64 km at the Earth's surface).
+  const std::array<double, 4> h = {1e-3, 1e-7, 1e-7, 1e-4};
+  double worst = 0.0;
+  for (int k = 0; k < 4; ++k) {
+    CircumlunarUnknowns up = u, um = u;
+    up[k] += h[k];
+    um[k] -= h[k];
+    const std::array<double, 4> rp = CircumlunarTargetingResiduals(spec, dyn, up, guess);
+    const std::array<double, 4> rm = CircumlunarTargetingResiduals(spec, dyn, um, guess);
+    double diff = 0.0, norm = 0.0;
+    for (int i = 0; i < 4; ++i) {
+      const double cd = (rp[i] - rm[i]) / (2.0 * h[k]);
+      diff += std::pow(cd - jv[i * 4 + k], 2);
+      norm += cd * cd;
+    }
+    std::printf("column %d (guess %d): |J| %.6e, relative difference %.3e\n", k, guess,
+                std::sqrt(norm), std::sqrt(diff / norm));
+    worst = std::max(worst, std::sqrt(diff / norm));
+  }
+  return worst;
+}
+
+TEST(CircumlunarReference, VariationalJacobianMatchesCentralDifferences) {
+  // The solves' Jacobian (Phi from the state + STM propagation to perilune and on to the end
+  // event, the events' first-order motion along the flow, the TLI state's epoch derivative)
+  // against central differences of the full residuals, site given (phi the fourth unknown) and
+  // geometry given (the longitude), final and guess residuals. Tolerance 1e-3: the central
+  // differences' own error (integration noise <~1e-4 km over column changes of >= ~10 km; the
+  // truncation below that) with a margin (measured: 5.8e-5 at most, epoch column). A missing
+  // term is far larger: without the entry event's motion (tau_e = 0) the targeting itself no
+  // longer converges (checked: 60 iterations, final cost 6e5 km^2).
+  constexpr double kTol = 1e-3;
+  const CircumlunarSpec site = LevineSpec();
+  const CircumlunarDynamics dyn = MakeCircumlunarDynamics(site, PropagatorOptions{});
+  const CircumlunarReference ref = TargetCircumlunar(site, dyn);
+  EXPECT_LT(JacobianMismatch(site, dyn, UnknownsOf(site, ref), false), kTol);
+  EXPECT_LT(JacobianMismatch(site, dyn, UnknownsOf(site, ref), true), kTol);
+  CircumlunarSpec given = site;
+  given.perigee_to_site_angle_rad = ref.perigee_to_site_angle_rad;
+  EXPECT_LT(JacobianMismatch(given, dyn, UnknownsOf(given, ref), false), kTol);
+}
+
+TEST(CircumlunarReference, ResidualNoiseIsBelowTheConvergenceCriterion) {
+  // The targeting's criterion (cost < 1e-7 km^2, circumlunar_reference.cc) rests on the
+  // residuals' integration noise being far below it: at the site-given reference and the shipped
+  // geometry the residuals along a line of 41 points 2e-11 rad / 6e-12 km/s apart (far inside the
+  // linear range: the linear part moves them by ~1e-3 km in all) minus their linear part (the
+  // variational Jacobian) are the noise. Bound 1.5e-4 km rms per residual: with all four at it
+  // the cost floor 0.5 x 4 x (1.5e-4)^2 = 4.5e-8 km^2 is still below the criterion (measured
+  // 7.9e-5 km on the range angle, site given; 1e-5 km or less on the others).
+  constexpr double kNoiseBoundKm = 1.5e-4;
+  constexpr int kHalf = 20;
+  for (const CircumlunarSpec& spec : {LevineSpec(), ShippedSpec()}) {
+    const CircumlunarDynamics dyn = MakeCircumlunarDynamics(spec, PropagatorOptions{});
+    const CircumlunarReference ref = TargetCircumlunar(spec, dyn);
+    const CircumlunarUnknowns u = UnknownsOf(spec, ref);
+    std::array<double, 16> J{};
+    const std::array<double, 4> r0 = CircumlunarTargetingResiduals(spec, dyn, u, false, &J);
+    std::array<double, 4> sum2{};
+    for (int k = -kHalf; k <= kHalf; ++k) {
+      CircumlunarUnknowns v = u;
+      v[1] += k * 2e-11;
+      v[2] += k * 6e-12;
+      const std::array<double, 4> r = CircumlunarTargetingResiduals(spec, dyn, v, false);
+      for (int i = 0; i < 4; ++i) {
+        const double linear = r0[i] + J[i * 4 + 1] * k * 2e-11 + J[i * 4 + 2] * k * 6e-12;
+        sum2[i] += std::pow(r[i] - linear, 2);
+      }
+    }
+    for (int i = 0; i < 4; ++i) {
+      const double rms = std::sqrt(sum2[i] / (2 * kHalf + 1));
+      std::printf("geometry given %d residual %d: noise %.2e km rms (linear part %.2e km)\n",
+                  spec.perigee_to_site_angle_rad.has_value(), i, rms,
+                  std::abs(J[i * 4 + 1] * 2 * kHalf * 2e-11 + J[i * 4 + 2] * 2 * kHalf * 6e-12));
+      EXPECT_LT(rms, kNoiseBoundKm) << "residual " << i;
+    }
+  }
+}
+
+TEST(CircumlunarReference, StartFromAnotherGeometryGivesTheSameBits) {
+  // Steps 1-2 (the free return at the guessed epoch, residuals 1-2 only) do not depend on the
+  // site or alpha0: a targeting at alpha0 = 50 deg started from the shipped (43.9 deg)
+  // targeting's start is the targeting without it, bit for bit; a start solved for another
+  // perigee radius does not fit and is not used (again the same bits as without).
+  const CircumlunarSpec a = ShippedSpec();
+  const CircumlunarSpec b = ShippedSpec(50.0);
+  const CircumlunarDynamics dyn = MakeCircumlunarDynamics(a, PropagatorOptions{});
+  const CircumlunarReference ref_a = TargetCircumlunar(a, dyn);
+  ASSERT_TRUE(ref_a.start.Fits(b));
+  const CircumlunarReference fresh = TargetCircumlunar(b, dyn);
+  const CircumlunarReference started = TargetCircumlunar(b, dyn, &ref_a.start);
+  EXPECT_EQ(started.tli_time, fresh.tli_time);
+  EXPECT_EQ(started.tli_state, fresh.tli_state);
+  EXPECT_EQ(started.landing_longitude_rad, fresh.landing_longitude_rad);
+  EXPECT_EQ(started.ceres_report, fresh.ceres_report);
+  CircumlunarTargetingStart other = ref_a.start;
+  other.perigee_radius_km += 1.0;
+  EXPECT_FALSE(other.Fits(b));
+  other.theta_rad += 0.5;  // would lead elsewhere if it were used
+  const CircumlunarReference refused = TargetCircumlunar(b, dyn, &other);
+  EXPECT_EQ(refused.tli_state, fresh.tli_state);
+}
+
+TEST(CircumlunarReference, SharedEphemerisIsUsedWhereItCoversTheSpan) {
+  // MakeCircumlunarDynamics reuses a table that covers its span (the geometry study's points
+  // share the scenario's) and builds its own where it does not.
+  const CircumlunarSpec spec = ShippedSpec();
+  const CircumlunarDynamics a = MakeCircumlunarDynamics(spec, PropagatorOptions{});
+  const CircumlunarDynamics b = MakeCircumlunarDynamics(spec, PropagatorOptions{}, a.ephemeris);
+  EXPECT_EQ(b.ephemeris.get(), a.ephemeris.get());
+  CircumlunarSpec later = spec;
+  later.tli_epoch_guess_tdb += 10.0 * c::kSecondsPerDay;
+  const CircumlunarDynamics d = MakeCircumlunarDynamics(later, PropagatorOptions{}, a.ephemeris);
+  EXPECT_NE(d.ephemeris.get(), a.ephemeris.get());
 }
 
 TEST(CircumlunarReference, LaplaceSphereOfInfluence) {
@@ -60,8 +205,8 @@ TEST(CircumlunarReference, TargetsFreeReturn) {
               (ref.entry_time - ref.tli_time) / 3600.0, ref.entry_range_angle,
               ref.perigee_radius_km, (ref.perigee_time - ref.tli_time) / 3600.0,
               (ref.landing_time - ref.tli_time) / 3600.0);
-  // Residuals: the convergence criterion (cost < 1e-8 km^2 -> each |r| < 1.5e-4 km).
-  for (double r : ref.final_residual_km) EXPECT_LT(std::abs(r), 1.5e-4);
+  // Residuals: the convergence criterion (cost < 1e-7 km^2 -> each |r| < 4.5e-4 km).
+  for (double r : ref.final_residual_km) EXPECT_LT(std::abs(r), 4.5e-4);
   // Independent checks of what the residuals encode. Perilune altitude from the event state
   // (not the h-residual): 1e-3 km, the residual bound times the conic's dr/dh factor (~2).
   EXPECT_NEAR(ref.perilune_altitude_km, 150.0, 1e-3);
@@ -100,13 +245,13 @@ TEST(CircumlunarReference, SiteGivenRoundTripsThroughAlpha0) {
   std::printf("alpha0 %.6f deg -> longitude %.6f deg (%.1f s); TLI dt %.3e s\n",
               site.perigee_to_site_angle_rad * c::kRadToDeg,
               ref.landing_longitude_rad * c::kRadToDeg, seconds, ref.tli_time - site.tli_time);
-  // Converged (cost < 1e-8 km^2: each |r| < 1.5e-4 km).
-  for (double r : ref.final_residual_km) EXPECT_LT(std::abs(r), 1.5e-4);
+  // Converged (cost < 1e-7 km^2: each |r| < 4.5e-4 km).
+  for (double r : ref.final_residual_km) EXPECT_LT(std::abs(r), 4.5e-4);
   // Issue 14's acceptance: the same site longitude within 0.01 deg.
   constexpr double kLongitudeTolDeg = 0.01;
   EXPECT_NEAR(ref.landing_longitude_rad * c::kRadToDeg, -169.15, kLongitudeTolDeg);
   // alpha0 measured on the result is the one given: the residuals bound the site's position in
-  // the plane to 1.5e-4 km, 2.4e-8 rad; the entry conic's perigee (which the residual uses) and
+  // the plane to 4.5e-4 km, 7e-8 rad; the entry conic's perigee (which the residual uses) and
   // the integrated one differ by the Moon's and Sun's pull over ~130 s, ~1e-8 rad: 1e-6 rad.
   EXPECT_NEAR(ref.perigee_to_site_angle_rad, site.perigee_to_site_angle_rad, 1e-6);
   // 0.01 deg of Earth rotation is 2.4 s of epoch: the TLI time within that.

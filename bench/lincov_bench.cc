@@ -26,6 +26,8 @@
 #include "lincov/lunar_return/lunar_return.h"
 #include "lincov/lunar_return/lunar_return_run.h"
 #include "lincov/lunar_return/validation.h"
+#include "models/constants.h"
+#include "transition/circumlunar_reference.h"
 
 namespace lincov {
 namespace {
@@ -202,6 +204,22 @@ void BM_CircumlunarSample(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_CircumlunarSample)->Unit(benchmark::kMillisecond);
+
+// The reference's targeting (transition::TargetCircumlunar): Arg(0) the scenario's own geometry
+// from scratch (what `lincov run` does first, serially), Arg(1) a geometry-study point (alpha0
+// 50 deg instead of 43.9) started from the scenario's steps 1-2, as the study's points are.
+void BM_CircumlunarTargeting(benchmark::State& state) {
+  const CircumlunarBench& b = Circumlunar();
+  transition::CircumlunarSpec spec = b.s.spec;
+  const bool from_start = state.range(0) != 0;
+  constexpr double kStudyAlpha0Rad = 50.0 * constants::kDegToRad;
+  if (from_start) spec.perigee_to_site_angle_rad = kStudyAlpha0Rad;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(transition::TargetCircumlunar(
+        spec, b.s.dynamics, from_start ? &b.s.reference.start : nullptr));
+  }
+}
+BENCHMARK(BM_CircumlunarTargeting)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 constexpr long kSecondsInADay = 86400;
 

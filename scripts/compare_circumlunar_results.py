@@ -1,11 +1,15 @@
-#!/usr/bin/env python3
-"""Compare two circumlunar reports (lincov run configs/levine1963.yaml -o DIR) of the same config.
+#!/ usr / bin / env python3
+""
+    "Compare two circumlunar reports (lincov run configs/levine1963.yaml -o DIR) of the same config.
 
-Usage: compare_circumlunar_results.py BEFORE_DIR AFTER_DIR
+    Usage
+    : compare_circumlunar_results
+          .py[--linear - moves] BEFORE_DIR AFTER_DIR
 
-A change that only alters the integration's bits (a speed-up: issue 15) must leave
-  * every linear figure unchanged to the printed digits: every cell of tables.md that is not a
-    Monte Carlo column is identical, and every paragraph line is identical;
+              A change that only alters the integration's bits (a speed-up: issue 15) must leave *
+                  every linear figure unchanged to the printed digits
+    : every cell of tables.md that is not a Monte Carlo column is identical,
+    and every paragraph line is identical;
   * every Monte Carlo figure inside its 95 % interval of the BEFORE run:
       - RMS corrections and the RMS of the run totals: the report's own interval (results.json
         corrections_rms_mc_ci95_mph, tables.md "MC 95% lo/hi");
@@ -17,6 +21,11 @@ A change that only alters the integration's bits (a speed-up: issue 15) must lea
       - the geometry study's MC RMS: its results.json mc_ci95_mph, and MC / linear the same
         interval over the linear RMS.
 Prints every Monte Carlo figure's relative change and exits 1 if any check fails.
+
+--linear-moves: for a change that moves the reference within its convergence tolerance (the
+targeting's start or Jacobian, issue 15), a linear cell that differs is reported as "moved" with
+its change in units of the last printed digit and its relative change instead of failing (a
+paragraph line, a table's shape or a geometry point no longer targeted still fail).
 """
 import json
 import math
@@ -43,7 +52,7 @@ def tables(path):
         if line.startswith("|"):
             block = []
             while i < len(lines) and lines[i].startswith("|"):
-                # Cells between unescaped pipes (a cell may hold "\|").
+#Cells between unescaped pipes(a cell may hold "\|").
                 cells = re.split(r"(?<!\\)\|", lines[i].strip())[1:-1]
                 block.append([c.strip() for c in cells])
                 i += 1
@@ -59,7 +68,7 @@ def tables(path):
 def is_mc_column(heading, header, rows, col):
     if header[col].startswith("MC"):
         return True
-    # The geometry table: a group header row names the columns "MC RMS" and "MC / linear".
+#The geometry table : a group header row names the columns "MC RMS" and "MC / linear".
     if "alpha0" in heading:
         groups = header
         label = ""
@@ -67,7 +76,7 @@ def is_mc_column(heading, header, rows, col):
             if groups[c]:
                 label = groups[c]
         return label.startswith("MC")
-    # The rule table's "as flown (Monte Carlo)" row is all Monte Carlo.
+#The rule table's "as flown (Monte Carlo)" row is all Monte Carlo.
     return False
 
 
@@ -86,19 +95,33 @@ class Checker:
               f"(rel. change {rel:.1e}) interval [{lo:.6g}, {hi:.6g}]")
 
 
+def last_digit_change(before, after):
+    """(units of the last printed digit, relative change) of two numeric cells, else None."""
+    try:
+        x, y = float(before), float(after)
+    except ValueError:
+        return None
+    decimals = len(before.split(".")[1]) if "." in before else 0
+    return round(abs(y - x) * 10 ** decimals), abs(y - x) / max(abs(x), 1e-300)
+
+
 def main():
-    if len(sys.argv) != 3:
+    args = sys.argv[1:]
+    linear_moves = "--linear-moves" in args
+    args = [x for x in args if x != "--linear-moves"]
+    if len(args) != 2:
         print(__doc__)
         return 2
-    before_dir, after_dir = Path(sys.argv[1]), Path(sys.argv[2])
+    before_dir, after_dir = Path(args[0]), Path(args[1])
     b = json.loads((before_dir / "results.json").read_text())
     a = json.loads((after_dir / "results.json").read_text())
     tb, pb = tables(before_dir / "tables.md")
     ta, pa = tables(after_dir / "tables.md")
     ck = Checker()
 
-    # Linear figures (and every printed line outside the Monte Carlo columns): identical.
+#Linear figures(and every printed line outside the Monte Carlo columns) : identical.
     linear_diffs = 0
+    moved = 0
     if pb != pa:
         for x, y in zip(pb, pa):
             if x != y:
@@ -113,13 +136,27 @@ def main():
             for col, (cb, ca) in enumerate(zip(rb, ra)):
                 if cb == ca or mc_row or is_mc_column(hb, headb, rowsb, col):
                     continue
+                change = last_digit_change(cb, ca)
+                if linear_moves:
+                    how = (f" ({change[0]} in the last printed digit, rel. change {change[1]:.1e})"
+                           if change else "")
+                    print(f"moved linear cell in {hb} row '{rb[0]}' column '{headb[col]}': "
+                          f"{cb} -> {ca}{how}")
+                    moved += 1
+                    continue
                 print(f"FAIL linear cell differs in {hb} row '{rb[0]}' column '{headb[col]}': "
                       f"{cb} -> {ca}")
                 linear_diffs += 1
     ck.failures += linear_diffs
-    print(f"linear figures: {'identical to the printed digits' if not linear_diffs else 'DIFFER'}")
+    if linear_diffs:
+        verdict = "DIFFER"
+    elif moved:
+        verdict = f"{moved} cells moved (listed above), the rest identical to the printed digits"
+    else:
+        verdict = "identical to the printed digits"
+    print(f"linear figures: {verdict}")
 
-    # Monte Carlo figures.
+#Monte Carlo figures.
     terminal_tables = [t for t in tb if t[1] and t[1][0] == "Quantity" and "MC 95% lo" in t[1]]
     correction_tables = [t for t in tb if t[1] and t[1][0] == "Point" and "MC RMS (mph)" in t[1]]
     for p_index, (pbef, paft) in enumerate(zip(b["procedures"], a["procedures"])):
@@ -159,6 +196,10 @@ def main():
         if not gb["ok"]:
             continue
         name = f"geometry alpha0 {gb['alpha0_deg']:.1f} deg"
+        if not ga["ok"]:
+            print(f"FAIL {name}: no longer targeted")
+            ck.failures += 1
+            continue
         if gb["linear_rms_mph"] != ga["linear_rms_mph"]:
             rel = max(abs(x - y) / abs(x) for x, y in zip(gb["linear_rms_mph"], ga["linear_rms_mph"]))
             print(f"note {name}: linear RMS rel. change {rel:.1e} (printed digits checked above)")

@@ -1,15 +1,11 @@
-#!/ usr / bin / env python3
-""
-    "Compare two circumlunar reports (lincov run configs/levine1963.yaml -o DIR) of the same config.
+#!/usr/bin/env python3
+"""Compare two circumlunar reports (lincov run configs/levine1963.yaml -o DIR) of the same config.
 
-    Usage
-    : compare_circumlunar_results
-          .py[--linear - moves] BEFORE_DIR AFTER_DIR
+Usage: compare_circumlunar_results.py [--linear-moves] BEFORE_DIR AFTER_DIR
 
-              A change that only alters the integration's bits (a speed-up: issue 15) must leave *
-                  every linear figure unchanged to the printed digits
-    : every cell of tables.md that is not a Monte Carlo column is identical,
-    and every paragraph line is identical;
+A change that only alters the integration's bits (a speed-up: issue 15) must leave
+  * every linear figure unchanged to the printed digits: every cell of tables.md that is not a
+    Monte Carlo column is identical, and every paragraph line is identical;
   * every Monte Carlo figure inside its 95 % interval of the BEFORE run:
       - RMS corrections and the RMS of the run totals: the report's own interval (results.json
         corrections_rms_mc_ci95_mph, tables.md "MC 95% lo/hi");
@@ -52,7 +48,7 @@ def tables(path):
         if line.startswith("|"):
             block = []
             while i < len(lines) and lines[i].startswith("|"):
-#Cells between unescaped pipes(a cell may hold "\|").
+                # Cells between unescaped pipes (a cell may hold "\|").
                 cells = re.split(r"(?<!\\)\|", lines[i].strip())[1:-1]
                 block.append([c.strip() for c in cells])
                 i += 1
@@ -68,7 +64,7 @@ def tables(path):
 def is_mc_column(heading, header, rows, col):
     if header[col].startswith("MC"):
         return True
-#The geometry table : a group header row names the columns "MC RMS" and "MC / linear".
+    # The geometry table: a group header row names the columns "MC RMS" and "MC / linear".
     if "alpha0" in heading:
         groups = header
         label = ""
@@ -76,7 +72,7 @@ def is_mc_column(heading, header, rows, col):
             if groups[c]:
                 label = groups[c]
         return label.startswith("MC")
-#The rule table's "as flown (Monte Carlo)" row is all Monte Carlo.
+    # The rule table's "as flown (Monte Carlo)" row is all Monte Carlo.
     return False
 
 
@@ -119,7 +115,7 @@ def main():
     ta, pa = tables(after_dir / "tables.md")
     ck = Checker()
 
-#Linear figures(and every printed line outside the Monte Carlo columns) : identical.
+    # Linear figures (and every printed line outside the Monte Carlo columns): identical.
     linear_diffs = 0
     moved = 0
     if pb != pa:
@@ -156,7 +152,7 @@ def main():
         verdict = "identical to the printed digits"
     print(f"linear figures: {verdict}")
 
-#Monte Carlo figures.
+    # Monte Carlo figures.
     terminal_tables = [t for t in tb if t[1] and t[1][0] == "Quantity" and "MC 95% lo" in t[1]]
     correction_tables = [t for t in tb if t[1] and t[1][0] == "Point" and "MC RMS (mph)" in t[1]]
     for p_index, (pbef, paft) in enumerate(zip(b["procedures"], a["procedures"])):

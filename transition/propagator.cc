@@ -23,15 +23,42 @@ constexpr int kEventMaxIterations = 100;
 template <typename State>
 using Stepper = odeint::runge_kutta_fehlberg78<State>;
 
-// Drives a controlled RKF78 stepper from t0 to t1 exactly (forward or backward), calling
-// on_step(t, x) after each accepted step. Returns the number of steps.
+// odeint's default error measure, max_i |err_i| / (abs + rel (|x_i| + |dt| |dxdt_i|)), with the
+// options' tolerances for the first `head` components and tail_tol (relative and absolute) for
+// the rest (PropagatePair: the two states, then the estimate's STM).
+struct SplitErrorChecker {
+  using value_type = double;
+  using algebra_type = odeint::array_algebra;
+  using operations_type = odeint::default_operations;
+  double abs_tol{0.0};
+  double rel_tol{0.0};
+  double tail_tol{0.0};
+  std::size_t head{0};
+  template <class S, class D, class E, class T>
+  double error(algebra_type& /*algebra*/, const S& x, const D& dxdt, E& err, T dt) const {
+    double worst = 0.0;
+    for (std::size_t i = 0; i < err.size(); ++i) {
+      const double a = i < head ? abs_tol : tail_tol;
+      const double r = i < head ? rel_tol : tail_tol;
+      const double scale = a + r * (std::abs(x[i]) + std::abs(dt) * std::abs(dxdt[i]));
+      worst = std::max(worst, std::abs(err[i]) / scale);
+    }
+    return worst;
+  }
+  template <class S, class D, class E, class T>
+  double error(const S& x, const D& dxdt, E& err, T dt) const {
+    algebra_type algebra;
+    return error(algebra, x, dxdt, err, dt);
+  }
+};
+
+// Drives the controlled RKF78 stepper `stepper` from t0 to t1 exactly (forward or backward),
+// calling on_step(t, x) after each accepted step. Returns the number of steps.
 // step_hint (may be null): in, |first trial step| (0: opt.initial_step_s); out, |the step the
 // controller proposes next| (before it was cut to land on t1).
-template <typename State, typename System, typename OnStep>
-long Integrate(const PropagatorOptions& opt, System&& system, State& x, double t0, double t1,
-               OnStep&& on_step, double* step_hint = nullptr) {
-  if (t1 == t0) return 0;
-  auto stepper = odeint::make_controlled(opt.abs_tol, opt.rel_tol, Stepper<State>());
+template <typename Controlled, typename State, typename System, typename OnStep>
+long Drive(const PropagatorOptions& opt, Controlled& stepper, System&& system, State& x, double t0,
+           double t1, OnStep&& on_step, double* step_hint) {
   const double direction = t1 > t0 ? 1.0 : -1.0;
   double t = t0;
   const double first = step_hint != nullptr && *step_hint > 0.0 ? *step_hint : opt.initial_step_s;
@@ -67,6 +94,20 @@ long Integrate(const PropagatorOptions& opt, System&& system, State& x, double t
     }
   }
   return steps;
+}
+
+// Drive with the options' tolerances for every component, or with `split`'s (may be null).
+template <typename State, typename System, typename OnStep>
+long Integrate(const PropagatorOptions& opt, System&& system, State& x, double t0, double t1,
+               OnStep&& on_step, double* step_hint = nullptr,
+               const SplitErrorChecker* split = nullptr) {
+  if (t1 == t0) return 0;
+  if (split != nullptr) {
+    auto stepper = odeint::controlled_runge_kutta<Stepper<State>, SplitErrorChecker>(*split);
+    return Drive(opt, stepper, system, x, t0, t1, on_step, step_hint);
+  }
+  auto stepper = odeint::make_controlled(opt.abs_tol, opt.rel_tol, Stepper<State>());
+  return Drive(opt, stepper, system, x, t0, t1, on_step, step_hint);
 }
 
 }  // namespace
@@ -116,7 +157,7 @@ StateAndStm Propagator::PropagateWithStm(double t0, const Vector6d& x0, double t
 }
 
 PairState Propagator::PropagatePair(double t0, const Vector6d& x0, const Vector6d& xh0, double t1,
-                                    double* step) const {
+                                    double* step, double stm_tol) const {
   State48 x{};
   Eigen::Map<Vector6d>(x.data()) = x0;
   Eigen::Map<Vector6d>(x.data() + 6) = xh0;
@@ -138,8 +179,12 @@ PairState Propagator::PropagatePair(double t0, const Vector6d& x0, const Vector6
     dphi.topRows<3>() = phi.bottomRows<3>();
     dphi.bottomRows<3>().noalias() = grad * phi.topRows<3>();
   };
+  // The two states (12 components) under the options' tolerances, Phi under stm_tol if given.
+  constexpr std::size_t kStates = 12;
+  const SplitErrorChecker split{options_.abs_tol, options_.rel_tol, stm_tol, kStates};
   Integrate(
-      options_, system, x, t0, t1, [](double, const State48&) {}, step);
+      options_, system, x, t0, t1, [](double, const State48&) {}, step,
+      stm_tol > 0.0 ? &split : nullptr);
   return {Eigen::Map<Vector6d>(x.data()),
           {Eigen::Map<Vector6d>(x.data() + 6), Eigen::Map<Matrix6d>(x.data() + 12)}};
 }

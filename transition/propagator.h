@@ -59,8 +59,10 @@ class Propagator {
   /// Runge-Kutta stage serves both (PointMassGravity::BodiesAt). The step control covers all 48
   /// components, so each state is integrated at least as finely as alone (the steps are the
   /// smaller of the two's; the bits differ from two separate calls). step: as Propagate.
+  /// stm_tol > 0: the step control's tolerance (relative and absolute) for Phi's 36 components;
+  /// the two states keep the options' (0: the options' for all 48, the same bits as before).
   PairState PropagatePair(double t0, const Vector6d& x0, const Vector6d& xh0, double t1,
-                          double* step = nullptr) const;
+                          double* step = nullptr, double stm_tol = 0.0) const;
 
   /// Integrates from (t0, x0) towards t_max and returns the first time where g(t, x) changes sign
   /// (found on the step points, refined by Brent's method on short propagations to 1e-9 s), or

@@ -23,6 +23,15 @@ namespace c = lincov::constants;
 constexpr double kMphPerKms = c::kSecondsPerHour / c::kKmPerStatuteMile;
 // Stream tag of this Monte Carlo (distinct from the lunar-return ones).
 constexpr std::uint32_t kStreamTag = 0x1e71e963u;
+// Step-control tolerance (relative and absolute) of the estimate's STM in a sample's pair
+// propagation (Propagator::PropagatePair's stm_tol); the truth and the estimate keep the config's
+// (dynamics.rel_tol / abs_tol, 1e-12). Phi only carries the EKF's covariance (P = Phi P Phi^T per
+// leg) into the gains, and the sample's figures are RMS over 1000 samples with ~+-4 % intervals:
+// Phi to ~1e-12 relative over a day (measured 7.7e-13, propagator_test,
+// PropagatePairWithLooserStmToleranceKeepsTheStates; bounded there at 1e-6) is far below anything
+// they resolve. At 1e-12 Phi's 36 components set the step size (the
+// estimate's own state alone allows longer steps): 1e-10 makes a sample ~25 % cheaper.
+constexpr double kSampleStmTolerance = 1e-10;
 
 double RadialRate(double, const Vector6d& x) { return x.head<3>().dot(x.tail<3>()); }
 
@@ -135,7 +144,8 @@ CircumlunarSample FlyCircumlunarSample(const CircumlunarScenario& s, const std::
     // flight itself. A correction changes v, not the step scale.
     double step = 0.0;
     for (const FlightEvent& e : events) {
-      const transition::PairState leg = prop.PropagatePair(t, x, xh, e.t, &step);
+      const transition::PairState leg =
+          prop.PropagatePair(t, x, xh, e.t, &step, kSampleStmTolerance);
       x = leg.truth;
       xh = leg.estimate.x;
       P = Symmetrize(leg.estimate.phi * P * leg.estimate.phi.transpose());

@@ -19,6 +19,10 @@
 // on the Moon's position at arrival), a 1x1 solve aims it at the perilune's angular momentum,
 // a 2x2 solve (theta, speed) fits perilune and perigee radius at the fixed epoch, a scan of the
 // epoch puts the site in the return plane (as the lunar-return reference does), then the 4x4.
+// The solves' Jacobians come from the variational equations (one state + STM propagation to
+// perilune and on to the end event, the events moved to first order along the flow; see
+// Shooter::EvaluateWithJacobian), they start undamped and stop at the residuals' noise floor
+// (convergence: cost below 1e-7 km^2, ~30 times the measured integration noise).
 //
 // Geometry given (CircumlunarSpec::perigee_to_site_angle_rad = alpha0 set): the site's latitude
 // and alpha0, the angle from the vacuum perigee to the site along the return plane, are given;

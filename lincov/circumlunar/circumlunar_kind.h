@@ -10,7 +10,7 @@
 //     context.threads workers (the results do not depend on it), checking context.cancel between
 //     stages and before each Monte Carlo sample (Interrupted), reporting each sample to
 //     context.progress and to a bar on stderr when context.progress_bar. Not interruptible: the
-//     reference's targeting at the start (transition::TargetCircumlunar, ~2-5 s, no cancel hook);
+//     reference's targeting at the start (transition::TargetCircumlunar, ~0.2 s, no cancel hook);
 //     the flag is checked right after it.
 // The output:
 //   Summary(): "" (with a report directory, `lincov run` shows nothing on the terminal for this

@@ -76,7 +76,7 @@ TEST(CircumlunarKind, ReportHasTablesFiguresJsonAndIndex) {
 
 // The flag is set from another thread 0.5 s after the Monte Carlo has started (its first
 // progress report), with enough samples that the run would otherwise last about a minute. Not
-// 0.5 s after Run is called: the first ~2-5 s of a run are the reference's targeting
+// 0.5 s after Run is called: the first ~0.2 s of a run are the reference's targeting
 // (transition::TargetCircumlunar, a Ceres solve with no cancel hook), which the flag cannot
 // interrupt; it is checked right after it. The interface promises a stop within 1 s; the bound
 // checked is 5 s because this 2-core machine runs other builds and tests at the same time (a

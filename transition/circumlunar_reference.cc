@@ -45,27 +45,9 @@ constexpr double kStopCostKm2 = 1e-9;
 // The guess stages (1x1 and 2x2 solves on the perigee conic) stop here (residuals ~1 m): they only
 // feed the epoch search and the final 4x4 solve's start, which removes what is left.
 constexpr double kGuessStopCostKm2 = 1e-6;
-// The solves start undamped (Levenberg-Marquardt radius 1e12: Gauss-Newton steps), as the
-// lunar-return reference's (transition/lunar_return_reference.cc): the variational Jacobian is
-// accurate, and with the geometry given the epoch and the longitude are told apart only weakly
-// (both turn the site about the pole), a direction Ceres' default damping slows most. The trust
-// region still shrinks after a failed step.
-constexpr double kInitialTrustRegionRadius = 1e12;
-// The variational Jacobian (Shooter::EvaluateWithJacobian): the central difference of the cheap
-// residual map (the residuals from the perilune and end-event states) moves the larger of the two
-// states by this much along each column (km): large against the map's rounding (~1e-12 of the
-// 6500 km entry radius, ~1e-8 km: relative error ~1e-7) and small against the scale of its
-// curvature (the perilune radius, 1888 km: truncation ~(0.1 / 1888)^2 ~ 3e-9).
-constexpr double kTangentStepKm = 0.1;
-// The same for a column that moves neither state (phi or the longitude, rad): 1.6e-5 rad moves
-// the site by 0.1 km at the Earth's surface.
+// A Jacobian column that moves no state (phi or the longitude, rad): 1.6e-5 rad moves the site
+// by kTangentStepKm (0.1 km) at the Earth's surface.
 constexpr double kTangentStepRad = kTangentStepKm / c::kRadiusEarth;
-// Step-error tolerance (relative and absolute) of the state + STM propagation that gives the
-// Jacobian's Phi (the residuals keep the dynamics' own, 1e-12 by default): a Newton step needs the
-// Jacobian to ~1e-6 relative; Phi at 1e-10 matches central differences of the full residuals to
-// ~1e-5 relative or better (circumlunar_reference_test), with ~(1e2)^(1/8) = 1.8 times fewer
-// RKF78 steps than 1e-12 on the 42 components.
-constexpr double kJacobianTolerance = 1e-10;
 // Epoch step of the TLI state's time derivative (the Moon frame's motion), s: the Chebyshev
 // ephemeris is smooth, so the central difference's truncation (dt^2/6 times the frame's third
 // derivative, ~omega^3 ~ 2e-18 rad/s^3 times 1e4 km/s: ~1e-11) and rounding (ulp(1e4 km/s) / 2 dt
@@ -175,10 +157,10 @@ class Shooter {
   //   and the event moves with it: to first order tau = -g_x d / (dg/dt) along the flow, the event
   //   state x + d + f tau at t + tau (exact first derivatives at the event).
   // Phi comes from the variational equations (transition/propagator, 42 ODEs, at
-  // kJacobianTolerance), f = [v; a(t, r)]. The residuals from the event states (conics, the site's
-  // direction) cost microseconds, so each column is a central difference of that map alone, with
-  // a step moving the states by kTangentStepKm: one state + STM propagation per Jacobian instead
-  // of two trajectories per free unknown, and no integration noise in the differences. The
+  // kJacobianStmTolerance), f = [v; a(t, r)]. The residuals from the event states (conics, the
+  // site's direction) cost microseconds, so each column is a central difference of that map alone,
+  // with a step moving the states by kTangentStepKm: one state + STM propagation per Jacobian
+  // instead of two trajectories per free unknown, and no integration noise in the differences. The
   // residuals are Evaluate's (Ceres compares costs from both).
   Residuals EvaluateWithJacobian(const double* u, bool guess, double* jacobian) const {
     const Events ev = Trace(u, guess);
@@ -248,8 +230,8 @@ class Shooter {
  private:
   static PropagatorOptions JacobianOptions(const CircumlunarDynamics& dyn) {
     PropagatorOptions o = dyn.propagator->options();
-    o.rel_tol = std::max(o.rel_tol, kJacobianTolerance);
-    o.abs_tol = std::max(o.abs_tol, kJacobianTolerance);
+    o.rel_tol = std::max(o.rel_tol, kJacobianStmTolerance);
+    o.abs_tol = std::max(o.abs_tol, kJacobianStmTolerance);
     return o;
   }
 
@@ -339,7 +321,7 @@ class Shooter {
 
   const CircumlunarSpec& spec_;
   const CircumlunarDynamics& dyn_;
-  Propagator jacobian_propagator_;  ///< the dynamics' at kJacobianTolerance, for Phi only
+  Propagator jacobian_propagator_;  ///< the dynamics' at kJacobianStmTolerance, for Phi only
   Vector3d moon_pole_;
 };
 
@@ -353,7 +335,7 @@ ceres::Solver::Summary Solve(const Shooter& shooter, ShootingVector* u, const Sh
   options.floor_cost = guess ? 0.0 : kConvergedCostKm2;
   options.max_num_iterations = 60;
   options.parameter_tolerance = 1e-15;
-  options.initial_trust_region_radius = kInitialTrustRegionRadius;
+  options.initial_trust_region_radius = kUndampedTrustRegionRadius;
   return SolveShooting(
       [&](const ShootingVector& x, double* r) {
         const Residuals res = shooter.Evaluate(x.data(), guess);

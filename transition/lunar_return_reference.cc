@@ -57,27 +57,9 @@ constexpr double kStopCostKm2 = 1e-9;
 // feed the epoch search and the final 4x4 solve's start, which removes what is left; below it
 // their solves would only chase the integration's step-sequence noise (~1e-5 km).
 constexpr double kGuessStopCostKm2 = 1e-6;
-// The solves start undamped (Levenberg-Marquardt radius 1e12, i.e. Gauss-Newton steps): the
-// variational Jacobian is accurate, and with the geometry given the epoch and the longitude are
-// told apart only weakly (both turn the site about the pole; only the return plane's motion with
-// the Moon, ~5e-7 rad/s, separates them), a direction Ceres' default damping (radius 1e4) slows
-// to ~10 iterations instead of 2. The trust region still shrinks after a failed step.
-constexpr double kInitialTrustRegionRadius = 1e12;
-// The variational Jacobian (Shooter::EvaluateWithJacobian): the central difference of the cheap
-// residual map R(x_e, u) moves the end state by this much along each column (km): large against
-// R's rounding (~1e-12 of the 6500 km entry radius, ~1e-8 km: relative error ~1e-7) and small
-// against the scale of its curvature (the entry radius: truncation ~(0.1 / 6500)^2 ~ 2e-10).
-constexpr double kTangentStepKm = 0.1;
-// The same for a column that does not move x_e (the longitude or phi, rad): 1.6e-5 rad moves the
-// site by 0.1 km at the Earth's surface.
+// A Jacobian column that moves no state (phi or the longitude, rad): 1.6e-5 rad moves the site
+// by kTangentStepKm (0.1 km) at the Earth's surface.
 constexpr double kTangentStepRad = kTangentStepKm / c::kRadiusEarth;
-// Step-error tolerance (relative and absolute) of the state + STM propagation that gives the
-// Jacobian's Phi (the residuals keep the dynamics' own, 1e-12 by default): a Newton step needs
-// the Jacobian to ~1e-6 relative to converge quadratically down to the residuals' noise, and the
-// integration at 1e-9 gives Phi to ~1e-8 (checked against central differences of the full
-// residuals in lunar_return_reference_test) with ~(1e3)^(1/8) = 2.4 times fewer RKF78 steps
-// than 1e-12 on the 42 components.
-constexpr double kJacobianTolerance = 1e-10;
 // Epoch step of the TEI state's time derivative (the Moon's motion), s: the Chebyshev ephemeris
 // is smooth, so the central difference's truncation (dt^2/6 times the Moon's jerk, ~omega^3 a
 // ~ 7e-12 km/s^3: ~4e-9 km/s) and rounding (ulp(4e5 km) / 2 dt ~ 5e-13 km/s) are far below the
@@ -203,8 +185,8 @@ class Shooter {
  private:
   static PropagatorOptions JacobianOptions(const LunarReturnDynamics& dyn) {
     PropagatorOptions o = dyn.propagator->options();
-    o.rel_tol = std::max(o.rel_tol, kJacobianTolerance);
-    o.abs_tol = std::max(o.abs_tol, kJacobianTolerance);
+    o.rel_tol = std::max(o.rel_tol, kJacobianStmTolerance);
+    o.abs_tol = std::max(o.abs_tol, kJacobianStmTolerance);
     return o;
   }
 
@@ -258,7 +240,7 @@ class Shooter {
 
   const LunarReturnSpec& spec_;
   const LunarReturnDynamics& dyn_;
-  Propagator jacobian_propagator_;  ///< the dynamics' at kJacobianTolerance, for Phi only
+  Propagator jacobian_propagator_;  ///< the dynamics' at kJacobianStmTolerance, for Phi only
 };
 
 // The targeting's solves: the first `residuals` of the shooter's residuals over the unknowns
@@ -271,7 +253,7 @@ ceres::Solver::Summary Solve(const Shooter& shooter, ShootingVector* u, const Sh
   options.floor_cost = approach ? 0.0 : kConvergedCostKm2;
   options.max_num_iterations = 50;
   options.parameter_tolerance = 1e-14;
-  options.initial_trust_region_radius = kInitialTrustRegionRadius;
+  options.initial_trust_region_radius = kUndampedTrustRegionRadius;
   return SolveShooting(
       [&](const ShootingVector& x, double* r) {
         const Residuals res = shooter.Evaluate(x.data(), approach);

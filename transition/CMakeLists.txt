@@ -3,6 +3,7 @@ add_library(lincov_transition STATIC
   propagator.cc
   lambert.cc
   stm_table.cc
+  parking_orbit.cc
   lunar_return_reference.cc
   circumlunar_reference.cc
   shooting.cc

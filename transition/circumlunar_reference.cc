@@ -13,6 +13,7 @@
 #include "models/constants.h"
 #include "models/kepler.h"
 #include "models/landing.h"
+#include "transition/parking_orbit.h"
 #include "transition/return_geometry.h"
 #include "transition/shooting.h"
 #include "transition/site_crossing.h"
@@ -179,14 +180,11 @@ class Shooter {
                TliState(*dyn_.ephemeris, t0 - dt, u[1], u[2], spec_.parking_radius_km)) /
                   (2.0 * dt) -
               Dynamics(t0, x0));
-    const models::BodyState moon = dyn_.ephemeris->State(models::Body::kMoon, t0);
-    const Vector3d h = moon.r.cross(moon.v).normalized();
-    const Vector3d e1 = moon.r.normalized();
-    const Vector3d e2 = h.cross(e1);
-    const Vector3d radial = std::cos(u[1]) * e1 + std::sin(u[1]) * e2;
-    const Vector3d along = -std::sin(u[1]) * e1 + std::cos(u[1]) * e2;
-    dx0[1] << spec_.parking_radius_km * along, -u[2] * radial;
-    dx0[2] << Vector3d::Zero(), along;
+    const ParkingBurn burn =
+        BurnOnParkingOrbit(MoonOrbitFrame(dyn_.ephemeris->State(models::Body::kMoon, t0)),
+                           spec_.parking_radius_km, u[1], u[2]);
+    dx0[1] = burn.d_theta;
+    dx0[2] = burn.d_speed;
     dx0[3].setZero();
     // The events' flows and rates along them.
     const Vector6d f_p = Dynamics(ev.t_p, ev.x_p);
@@ -356,9 +354,9 @@ ceres::Solver::Summary Solve(const Shooter& shooter, ShootingVector* u, const Sh
 std::optional<double> InterceptTheta(const CircumlunarSpec& spec, const models::EphemerisTable& eph,
                                      double t0, double v) {
   const models::BodyState moon0 = eph.State(models::Body::kMoon, t0);
-  const Vector3d h = moon0.r.cross(moon0.v).normalized();
-  const Vector3d e1 = moon0.r.normalized();
-  const Vector3d e2 = h.cross(e1);
+  const Matrix3d frame = MoonOrbitFrame(moon0);
+  const Vector3d e1 = frame.col(0);
+  const Vector3d e2 = frame.col(1);
   Vector6d x_peri;
   x_peri << spec.parking_radius_km, 0, 0, 0, v, 0;
   double distance = moon0.r.norm();
@@ -556,14 +554,9 @@ Vector6d Selenocentric(const models::EphemerisTable& ephemeris, double t, const 
 
 Vector6d TliState(const models::EphemerisTable& ephemeris, double t, double theta, double speed,
                   double parking_radius_km) {
-  const models::BodyState moon = ephemeris.State(models::Body::kMoon, t);
-  const Vector3d h = moon.r.cross(moon.v).normalized();
-  const Vector3d e1 = moon.r.normalized();
-  const Vector3d e2 = h.cross(e1);
-  Vector6d x;
-  x.head<3>() = parking_radius_km * (std::cos(theta) * e1 + std::sin(theta) * e2);
-  x.tail<3>() = speed * (-std::sin(theta) * e1 + std::cos(theta) * e2);
-  return x;
+  return BurnOnParkingOrbit(MoonOrbitFrame(ephemeris.State(models::Body::kMoon, t)),
+                            parking_radius_km, theta, speed)
+      .x;
 }
 
 bool CircumlunarTargetingStart::Fits(const CircumlunarSpec& spec) const {

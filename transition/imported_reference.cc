@@ -7,6 +7,7 @@
 
 #include "models/constants.h"
 #include "models/landing.h"
+#include "transition/parking_orbit.h"
 #include "transition/return_geometry.h"
 
 namespace lincov::transition {
@@ -31,9 +32,8 @@ ImportedLunarReturn ImportLunarReturn(const StateInterpolator& states, double t_
   // theta (position angle on a parking orbit in the Moon's plane) is a targeting unknown, not
   // defined for a given trajectory: the angle of the TEI position from the Earth->Moon line.
   const Vector3d s = (ref.tei_state.head<3>() - moon.r).normalized();
-  const Vector3d e1 = moon.r.normalized();
-  const Vector3d e2 = moon.r.cross(moon.v).normalized().cross(e1);
-  ref.tei_position_angle = std::atan2(s.dot(e2), s.dot(e1));
+  const Matrix3d frame = MoonOrbitFrame(moon);
+  ref.tei_position_angle = std::atan2(s.dot(frame.col(1)), s.dot(frame.col(0)));
 
   ref.entry_time = t_entry;
   ref.entry_state = states.State(t_entry);

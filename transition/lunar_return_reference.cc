@@ -13,6 +13,7 @@
 #include "models/constants.h"
 #include "models/kepler.h"
 #include "models/landing.h"
+#include "transition/parking_orbit.h"
 #include "transition/shooting.h"
 #include "transition/site_crossing.h"
 
@@ -155,18 +156,12 @@ class Shooter {
     const double dt = kEpochDerivativeStepS;
     const Vector6d dx0_dt0 = (TeiAt(t0 + dt, u[1], u[2]) - TeiAt(t0 - dt, u[1], u[2])) / (2.0 * dt);
     dx[0] = c::kSecondsPerHour * (phi * (dx0_dt0 - Dynamics(t0, x0)) + Dynamics(t_e, x_e));
-    // TeiState's derivatives in theta and speed (the Moon frame e1, e2 as in TeiState).
-    const models::BodyState moon = dyn_.ephemeris->State(models::Body::kMoon, t0);
-    const Vector3d h = moon.r.cross(moon.v).normalized();
-    const Vector3d e1 = moon.r.normalized();
-    const Vector3d e2 = h.cross(e1);
-    const Vector3d radial = std::cos(u[1]) * e1 + std::sin(u[1]) * e2;
-    const Vector3d along = -std::sin(u[1]) * e1 + std::cos(u[1]) * e2;
-    Vector6d dx0;
-    dx0 << spec_.parking_radius_km * along, -u[2] * radial;
-    dx[1] = phi * dx0;
-    dx0 << Vector3d::Zero(), along;
-    dx[2] = phi * dx0;
+    // TeiState's derivatives in theta and speed (the Moon's offset does not depend on them).
+    const ParkingBurn burn =
+        BurnOnParkingOrbit(MoonOrbitFrame(dyn_.ephemeris->State(models::Body::kMoon, t0)),
+                           spec_.parking_radius_km, u[1], u[2]);
+    dx[1] = phi * burn.d_theta;
+    dx[2] = phi * burn.d_speed;
     dx[3].setZero();
     for (int k = 0; k < 4; ++k) {
       const double move = dx[k].head<3>().norm();
@@ -291,15 +286,6 @@ std::optional<SelenocentricLeg> MoonLeg(const LunarReturnSpec& spec,
                           eph.State(models::Body::kMoon, t0 + *t_soi)};
 }
 
-// The Moon frame at TEI (TeiState's construction): columns e1, e2, h.
-Matrix3d MoonFrame(const models::BodyState& moon0) {
-  const Vector3d h = moon0.r.cross(moon0.v).normalized();
-  const Vector3d e1 = moon0.r.normalized();
-  Matrix3d m;
-  m << e1, h.cross(e1), h;
-  return m;
-}
-
 // Patched-conic residuals (flight time, perigee radius) for the leg of a speed at theta.
 std::optional<std::array<double, 2>> PatchedConic(const LunarReturnSpec& spec,
                                                   const SelenocentricLeg& leg, double theta,
@@ -335,7 +321,7 @@ CarriedReturn Carry(const Shooter& shooter, const models::EphemerisTable& eph,
 void PatchedConicGuess(const LunarReturnSpec& spec, const models::EphemerisTable& eph, double t0,
                        std::array<double, 4>* u_out) {
   std::array<double, 4>& u = *u_out;
-  const Matrix3d frame = MoonFrame(eph.State(models::Body::kMoon, t0));
+  const Matrix3d frame = MoonOrbitFrame(eph.State(models::Body::kMoon, t0));
   double best = std::numeric_limits<double>::infinity();
   auto scan = [&](double theta_lo, double theta_hi, int theta_steps, double v_lo, double v_hi,
                   int v_steps) {
@@ -450,12 +436,11 @@ std::array<double, 4> TargetingResiduals(const LunarReturnSpec& spec,
 Vector6d TeiState(const models::EphemerisTable& ephemeris, double t, double theta, double speed_mci,
                   double parking_radius_km) {
   const models::BodyState moon = ephemeris.State(models::Body::kMoon, t);
-  const Vector3d h = moon.r.cross(moon.v).normalized();
-  const Vector3d e1 = moon.r.normalized();
-  const Vector3d e2 = h.cross(e1);
+  const ParkingBurn burn =
+      BurnOnParkingOrbit(MoonOrbitFrame(moon), parking_radius_km, theta, speed_mci);
   Vector6d x;
-  x.head<3>() = moon.r + parking_radius_km * (std::cos(theta) * e1 + std::sin(theta) * e2);
-  x.tail<3>() = moon.v + speed_mci * (-std::sin(theta) * e1 + std::cos(theta) * e2);
+  x.head<3>() = moon.r + burn.x.head<3>();
+  x.tail<3>() = moon.v + burn.x.tail<3>();
   return x;
 }
 

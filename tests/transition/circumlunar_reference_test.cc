@@ -12,6 +12,7 @@
 #include "models/constants.h"
 #include "models/kepler.h"
 #include "models/time_scales.h"
+#include "tests/targeting_checks.h"
 
 namespace lincov::transition {
 namespace {
@@ -57,25 +58,11 @@ double JacobianMismatch(const CircumlunarSpec& spec, const CircumlunarDynamics& 
   // state is ~1e4 times more sensitive than a TEI state: theta and speed steps 1e-7 move the
   // return by ~10-100 km of 6500-400,000 km): 1e-3 h (3.6 s) of epoch, 1e-7 rad of theta,
   // 1e-7 km/s, 1e-4 rad of phi / longitude (0.64 km at the Earth's surface).
-  const std::array<double, 4> h = {1e-3, 1e-7, 1e-7, 1e-4};
-  double worst = 0.0;
-  for (int k = 0; k < 4; ++k) {
-    CircumlunarUnknowns up = u, um = u;
-    up[k] += h[k];
-    um[k] -= h[k];
-    const std::array<double, 4> rp = CircumlunarTargetingResiduals(spec, dyn, up, guess);
-    const std::array<double, 4> rm = CircumlunarTargetingResiduals(spec, dyn, um, guess);
-    double diff = 0.0, norm = 0.0;
-    for (int i = 0; i < 4; ++i) {
-      const double cd = (rp[i] - rm[i]) / (2.0 * h[k]);
-      diff += std::pow(cd - jv[i * 4 + k], 2);
-      norm += cd * cd;
-    }
-    std::printf("column %d (guess %d): |J| %.6e, relative difference %.3e\n", k, guess,
-                std::sqrt(norm), std::sqrt(diff / norm));
-    worst = std::max(worst, std::sqrt(diff / norm));
-  }
-  return worst;
+  return lincov::testing::JacobianMismatch(
+      [&](const CircumlunarUnknowns& x) {
+        return CircumlunarTargetingResiduals(spec, dyn, x, guess);
+      },
+      jv, u, {1e-3, 1e-7, 1e-7, 1e-4}, guess ? "guess" : "final");
 }
 
 TEST(CircumlunarReference, VariationalJacobianMatchesCentralDifferences) {
@@ -113,20 +100,14 @@ TEST(CircumlunarReference, ResidualNoiseIsBelowTheConvergenceCriterion) {
     const CircumlunarReference ref = TargetCircumlunar(spec, dyn);
     const CircumlunarUnknowns u = UnknownsOf(spec, ref);
     std::array<double, 16> J{};
-    const std::array<double, 4> r0 = CircumlunarTargetingResiduals(spec, dyn, u, false, &J);
-    std::array<double, 4> sum2{};
-    for (int k = -kHalf; k <= kHalf; ++k) {
-      CircumlunarUnknowns v = u;
-      v[1] += k * 2e-11;
-      v[2] += k * 6e-12;
-      const std::array<double, 4> r = CircumlunarTargetingResiduals(spec, dyn, v, false);
-      for (int i = 0; i < 4; ++i) {
-        const double linear = r0[i] + J[i * 4 + 1] * k * 2e-11 + J[i * 4 + 2] * k * 6e-12;
-        sum2[i] += std::pow(r[i] - linear, 2);
-      }
-    }
+    CircumlunarTargetingResiduals(spec, dyn, u, false, &J);
+    const std::array<double, 4> noise = lincov::testing::ResidualNoise(
+        [&](const CircumlunarUnknowns& x) {
+          return CircumlunarTargetingResiduals(spec, dyn, x, false);
+        },
+        J, u, {0.0, 2e-11, 6e-12, 0.0}, kHalf);
     for (int i = 0; i < 4; ++i) {
-      const double rms = std::sqrt(sum2[i] / (2 * kHalf + 1));
+      const double rms = noise[i];
       std::printf("geometry given %d residual %d: noise %.2e km rms (linear part %.2e km)\n",
                   spec.perigee_to_site_angle_rad.has_value(), i, rms,
                   std::abs(J[i * 4 + 1] * 2 * kHalf * 2e-11 + J[i * 4 + 2] * 2 * kHalf * 6e-12));

@@ -11,6 +11,7 @@
 
 #include "models/constants.h"
 #include "models/time_scales.h"
+#include "tests/targeting_checks.h"
 
 namespace lincov::transition {
 namespace {
@@ -104,35 +105,21 @@ double JacobianMismatch(const LunarReturnSpec& spec, const LunarReturnDynamics& 
   // residuals by >= ~1 km, noise ~1e-4 relative) and small against their curvature: 1e-3 h
   // (3.6 s) of epoch, 1e-6 rad of theta (~2 mm at TEI, ~1 km at entry), 1e-6 km/s, 1e-4 rad of
   // phi / longitude (0.64 km at the Earth's surface).
-  const std::array<double, 4> h = {1e-3, 1e-6, 1e-6, 1e-4};
-  double worst = 0.0;
-  for (int k = 0; k < 4; ++k) {
-    TargetingUnknowns up = u, um = u;
-    up[k] += h[k];
-    um[k] -= h[k];
-    const std::array<double, 4> rp = TargetingResiduals(spec, dyn, up, approach);
-    const std::array<double, 4> rm = TargetingResiduals(spec, dyn, um, approach);
-    double diff = 0.0, norm = 0.0;
-    for (int i = 0; i < 4; ++i) {
-      const double cd = (rp[i] - rm[i]) / (2.0 * h[k]);
-      diff += std::pow(cd - jv[i * 4 + k], 2);
-      norm += cd * cd;
-    }
-    std::printf("column %d (approach %d): |J| %.6e, relative difference %.3e\n", k, approach,
-                std::sqrt(norm), std::sqrt(diff / norm));
-    worst = std::max(worst, std::sqrt(diff / norm));
-  }
-  return worst;
+  return lincov::testing::JacobianMismatch(
+      [&](const TargetingUnknowns& x) { return TargetingResiduals(spec, dyn, x, approach); }, jv, u,
+      {1e-3, 1e-6, 1e-6, 1e-4}, approach ? "approach" : "final");
 }
 
 TEST(LunarReturnReference, VariationalJacobianMatchesCentralDifferences) {
   // The solves' Jacobian (Phi from the state + STM propagation, the chain rule through the end
   // state, the TEI state's epoch derivative) against central differences of the full residuals,
   // site given (phi the fourth unknown) and geometry given (the longitude), final and approach
-  // residuals. Tolerance 1e-3: the central differences' own error (integration noise ~1e-4 km
-  // over residual changes of >= ~1 km: ~1e-4; truncation h^2 terms below that) with a margin of
-  // 10 (measured: 1.2e-4 at most). A missing term is far larger: without the f(t_e) - Phi f(t0)
-  // of the epoch column the targeting itself no longer converges (checked).
+  // residuals. Tolerance 1e-3: the central differences' own error, largest on the theta column
+  // (noise ~2e-4 km rms per residual, ResidualNoiseIsBelowTheConvergenceCriterion, over a
+  // difference of 2 h |J| = 2e-6 x 4.7e5 = 0.94 km: ~3e-4; truncation h^2 terms below that),
+  // with a margin of 3 (measured: 3.4e-4 on that column, <= 6e-5 on the others). A missing term
+  // is far larger: without the f(t_e) - Phi f(t0) of the epoch column the targeting itself no
+  // longer converges (checked).
   constexpr double kTol = 1e-3;
   const LunarReturnSpec site = McLeanSpec();
   const LunarReturnDynamics dyn = MakeLunarReturnDynamics(site, PropagatorOptions{}, true, true);
@@ -161,20 +148,12 @@ TEST(LunarReturnReference, ResidualNoiseIsBelowTheConvergenceCriterion) {
     const LunarReturnReference ref = TargetLunarReturn(spec, dyn);
     const TargetingUnknowns u = UnknownsOf(spec, ref);
     std::array<double, 16> J{};
-    const std::array<double, 4> r0 = TargetingResiduals(spec, dyn, u, false, &J);
-    std::array<double, 4> sum2{};
-    for (int k = -kHalf; k <= kHalf; ++k) {
-      TargetingUnknowns v = u;
-      v[1] += k * 1e-11;
-      v[2] += k * 3e-12;
-      const std::array<double, 4> r = TargetingResiduals(spec, dyn, v, false);
-      for (int i = 0; i < 4; ++i) {
-        const double linear = r0[i] + J[i * 4 + 1] * k * 1e-11 + J[i * 4 + 2] * k * 3e-12;
-        sum2[i] += std::pow(r[i] - linear, 2);
-      }
-    }
+    TargetingResiduals(spec, dyn, u, false, &J);
+    const std::array<double, 4> noise = lincov::testing::ResidualNoise(
+        [&](const TargetingUnknowns& x) { return TargetingResiduals(spec, dyn, x, false); }, J, u,
+        {0.0, 1e-11, 3e-12, 0.0}, kHalf);
     for (int i = 0; i < 4; ++i) {
-      const double rms = std::sqrt(sum2[i] / (2 * kHalf + 1));
+      const double rms = noise[i];
       std::printf("phi %.2f residual %d: noise %.2e km rms\n", phi, i, rms);
       EXPECT_LT(rms, kNoiseBoundKm) << "phi " << phi << " residual " << i;
     }

@@ -1,0 +1,95 @@
+#pragma once
+// The closed-loop linear covariance engine on the augmented state (augmented_model.h): truth
+// dispersions and the onboard filter's estimate carried together, the filter's gains from its
+// DESIGN values, every covariance the report prints from the TRUE values (the augmented
+// [truth; navigation] formulation of Geller, "Linear covariance techniques for orbital
+// rendezvous analysis and autonomous onboard mission planning", JGCD 29(6), 2006).
+//
+// Carried vector z = [X_hat; eps] (n_f + n): X_hat the filter's estimate of its states' deviation
+// from the reference (n_f x 1), eps = X - S_f^T X_hat the true error of every truth state (n x 1;
+// an ignored state's error is the state itself). As the 12x12 joint of joint_covariance.h (its
+// n_f = n = 6 case), z carries the estimate rather than the dispersion so that the covariance a
+// correction is commanded from, cov(x_hat), is a block of a congruence of PSD matrices.
+//   true dispersion        W = cov(x),     x = eps_x + x_hat     (6x6, km^2 .. km^2/s^2)
+//   true estimation error  P = cov(eps_x)                         (6x6)
+//   filter's claimed error P_f (the filter's own recursion with its design values, 6x6 block)
+// Events (each a linear map of z plus independent noise; G, K, S_n fixed by the run):
+//   propagation   X_hat <- Phi_f X_hat;  eps <- Phi eps + (Phi S_f^T - S_f^T Phi_f) X_hat + w
+//   observation   K = Schmidt gain from P_f, H_f, R_design (considered rows zero);
+//                 X_hat <- X_hat + K (H eps + nu);  eps <- eps - S_f^T K (H eps + nu)
+//                 P_f <- Joseph update with K (valid for any gain)
+//   correction    dv = G x_hat (G: 3x6 of the law, seed 001 (C6)/(3));
+//                 x_hat <- A x_hat + B (eta + mu), eps_x <- eps_x - B mu   ((C4) recursion)
+//                 x_hat <- B (eta + mu),           eps_x <- eps_x - B mu   ((C5): the new
+//                 reference through the corrected estimate; the estimate's other states kept)
+//                 eta ~ (0, S_n) (App. B, from C_d = G cov(x_hat) G^T), mu ~ (0, S_M);
+//                 P_f <- P_f + B S_M B^T
+// i.e. the exact CorrectionMeasurement::kCorrelated treatment of the 6-state engine: with no error
+// states and design = truth this engine equals RunLinearCovariance with kCorrelated (to
+// rounding). The seed's own (C3)-(C5) pair (kSeed) is not a linear map of z and has no
+// superposition or Monte Carlo counterpart; a run with error states or a mistuned filter uses
+// this engine and the scenario says so.
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "lincov/engine/augmented_model.h"
+#include "lincov/engine/engine.h"
+
+namespace lincov {
+
+/// Everything one augmented run needs besides the guidance law. The events, times,
+/// mechanization, S_M, w_update and label mean what they mean in EngineSetup.
+struct AugmentedSetup {
+  const AugmentedTransition* transition{nullptr};  ///< nodes at t_start, every event, t_end
+  AugmentedModel model;
+  std::vector<Event> events;
+  std::vector<AugmentedObservation> observations;  ///< by observation number - 1
+  double t_start{0.0};
+  double t_end{0.0};
+  bool mechanization_errors{true};
+  models::MechanizationErrors mechanization;
+  Matrix3d S_M{Matrix3d::Zero()};
+  WUpdate w_update{WUpdate::kC4};
+  std::string label;
+  CovarianceFrame frame{CovarianceFrame::kGcrs};
+};
+
+/// One row of the error budget: a source's exact share (linear superposition with the run's
+/// gains fixed) in every correction and terminal figure. The shares sum to the total.
+struct AugmentedBudgetSource {
+  std::string name;  ///< "injection", "observation noise", an error state's source, "S_1".., "S_M"
+  std::vector<Matrix3d> C;                  ///< share in C_n (3x3, km^2/s^2), by correction
+  Matrix6d W_end{Matrix6d::Zero()};         ///< share in the true W at t_end (law's recursion)
+  Matrix6d W_c4_end{Matrix6d::Zero()};      ///< share in the true W at t_end, (C4) recursion
+  Matrix6d P_end{Matrix6d::Zero()};         ///< share in the true P at t_end
+  Matrix6d W_after_last{Matrix6d::Zero()};  ///< share in W just after the final correction
+};
+
+/// The filter's claim against the truth at one correction (just before it).
+struct FilterClaim {
+  int number{0};  ///< correction number
+  double t_h{0.0};
+  Matrix6d P_claimed{Matrix6d::Zero()};  ///< the filter's P_f, x block (6x6)
+  Matrix6d P_true{Matrix6d::Zero()};     ///< cov(eps_x) (6x6)
+};
+
+struct AugmentedResult {
+  /// The 6x6 view every report already reads: corrections (C_d, S, C, rms, W/P/E before and
+  /// after with P the TRUE estimation error), history (W and true P), kalman_gains (the x rows of
+  /// K, 6 x m, only for m = 3; empty otherwise), W_end, W_c4_end, P_end, zeta_total.
+  EngineResult engine;
+  std::vector<Eigen::MatrixXd> gains;         ///< K (n_f x m) by observation number - 1
+  std::vector<FilterClaim> claims;            ///< by correction
+  FilterClaim claim_end;                      ///< at t_end (number 0)
+  std::vector<AugmentedBudgetSource> budget;  ///< every source, in a fixed order
+  /// cov(z) at t_end, (n_f + n) x (n_f + n), the law's recursion.
+  Eigen::MatrixXd joint_end;
+};
+
+/// Runs one case with one law. Throws as RunLinearCovariance (NumericalError naming the event,
+/// ModelLimitError where C_d cannot be used), and std::invalid_argument for sizes that do not
+/// match (naming the observation and the matrix).
+AugmentedResult RunAugmentedCovariance(const AugmentedSetup& setup, const GuidanceLaw& law);
+
+}  // namespace lincov

@@ -1,5 +1,6 @@
 # The covariance engine of seed 001 App. C, scenario-independent.
 add_library(lincov_engine STATIC
+  augmented_model.cc
   covariance_events.cc
   engine.cc
   error_budget.cc

@@ -99,9 +99,8 @@ GeometryPoint RunPoint(const LunarReturnScenario& like, double phi) {
   for (const CaseConfig& cc : cfg.cases) {
     GeometryCase g;
     g.id = cc.id;
-    const EngineResult a = RunLinearCovariance(MakeEngineSetup(sc, cc, WUpdate::kC4), fta);
-    const EngineResult b =
-        RunLinearCovariance(MakeEngineSetup(sc, cc, cfg.guidance.fls_w_update), fls);
+    const EngineResult a = RunCaseEngine(sc, cc, fta, WUpdate::kC4);
+    const EngineResult b = RunCaseEngine(sc, cc, fls, cfg.guidance.fls_w_update);
     if (a.corrections.empty() || b.corrections.empty()) continue;
     for (const CorrectionRecord& r : a.corrections) g.fta_total_rms_mps += r.rms_kms;
     for (const CorrectionRecord& r : b.corrections) g.fls_total_rms_mps += r.rms_kms;

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "lincov/engine/augmented_model.h"
 #include "lincov/engine/schedule.h"
 #include "lincov/lunar_return/scenario_config.h"
 #include "models/arrival_map.h"
@@ -39,6 +40,10 @@ struct LunarReturnScenario {
   /// With reference.oem: the local consistency of the imported states with our dynamics (the
   /// gate) and how far our dynamics drift from them freely (TEI to entry; information).
   std::optional<transition::ReferenceDrift> oem_drift;
+  /// With config.augmentation active (error_states:, filter:): the augmented state's transition
+  /// along this reference and schedule (the error states' effect on the trajectory and their
+  /// process noise), shared by every case and law; null otherwise.
+  std::shared_ptr<const AugmentedTransition> augmented_transition;
 
   double t_tei() const { return reference.tei_time; }
   double t_perigee() const { return reference.perigee_time; }

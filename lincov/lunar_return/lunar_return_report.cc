@@ -9,7 +9,9 @@
 #include <sstream>
 #include <utility>
 
+#include "lincov/lunar_return/augmented_report.h"
 #include "lincov/lunar_return/conditioning.h"
+#include "lincov/lunar_return/report_common.h"
 #include "lincov/lunar_return/results_json.h"
 #include "lincov/sampling/parallel_for.h"
 #include "models/constants.h"
@@ -25,8 +27,11 @@ using reports::Table;
 
 namespace {
 
-constexpr char kFta[] = "Fixed time of arrival";
-constexpr char kFls[] = "Fixed landing site";
+using report_common::kFls;
+using report_common::kFta;
+using report_common::MaxCorrections;
+using report_common::PositionRms;
+using report_common::VelocityRms;
 constexpr char kSeed001[] = "McLean & Cicolani (1965), seed 001";
 /// The default's geometry rule (issue 14): every correction at least this far from -u_L, deg.
 constexpr double kWellConditionedDeg = 10.0;
@@ -110,14 +115,6 @@ Cell Num(double v) { return Cell{v}; }
 Cell Missing() { return Cell{}; }
 Cell Opt(const std::optional<double>& v) { return v ? Cell{*v} : Cell{}; }
 
-std::size_t MaxCorrections(const LunarReturnResults& r) {
-  std::size_t n = 0;
-  for (const CaseResult& cr : r.cases) {
-    n = std::max({n, cr.fta.corrections_rms_mps.size(), cr.fls.corrections_rms_mps.size()});
-  }
-  return n;
-}
-
 std::string Ordinal(std::size_t n) {
   switch (n) {
     case 1:
@@ -168,13 +165,6 @@ const CaseResult* FindCase(const LunarReturnResults& r, const std::string& id) {
     if (cr.config.id == id) return &cr;
   }
   return nullptr;
-}
-
-double PositionRms(const Matrix6d& m) {
-  return std::sqrt(std::max(m.topLeftCorner<3, 3>().trace(), 0.0));
-}
-double VelocityRms(const Matrix6d& m) {
-  return std::sqrt(std::max(m.bottomRightCorner<3, 3>().trace(), 0.0));
 }
 
 /// Times (h after TEI) and labels of the corrections of the first case.
@@ -757,6 +747,9 @@ std::vector<Table> LunarReturnTables(const LunarReturnResults& r,
   std::vector<Table> tables = {
       TableII(r), TableIISeedComparison(r), TableIII(r), TableIV(r), TableV(r), TableVI(r),
       TableVII(r)};
+  // A run on the augmented state (error_states, a mistuned filter): its budget and claims.
+  for (Table& t : ErrorBudgetTables(r)) tables.push_back(std::move(t));
+  for (Table& t : FilterClaimTables(r)) tables.push_back(std::move(t));
   if (comparison) tables.push_back(ScheduleComparisonTable(r, *comparison));
   if (seed_fit) tables.push_back(SeedFitTable(r, *seed_fit, comparison));
   if (r.geometry) tables.push_back(GeometryTable(*r.geometry));

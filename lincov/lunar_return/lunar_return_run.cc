@@ -3,10 +3,13 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <functional>
 
 #include <fmt/format.h>
 
+#include "lincov/engine/augmented_engine.h"
 #include "lincov/engine/error_budget.h"
+#include "lincov/lunar_return/augmented_setup.h"
 #include "lincov/lunar_return/entry_phase.h"
 #include "lincov/sampling/parallel_for.h"
 #include "lincov/sampling/psd_check.h"
@@ -18,8 +21,13 @@ namespace {
 
 constexpr double kKmsToMps = c::kMetersPerKm;
 
-LawResult Summarize(const LunarReturnScenario& /*sc*/, const GuidanceLaw& law,
-                    const EngineSetup& setup, EngineResult engine) {
+/// The exact share of correction n's mechanization error S_n in a later correction m
+/// (0-based indices into the run's corrections), m/s, or nullopt: by linear superposition.
+/// `run` is the law's result as Summarize holds it.
+using PreviousShare =
+    std::function<std::optional<double>(const EngineResult& run, std::size_t n, std::size_t m)>;
+
+LawResult Summarize(const GuidanceLaw& law, EngineResult engine, const PreviousShare& share) {
   LawResult r;
   r.law = law.id();
   r.engine = std::move(engine);
@@ -37,15 +45,8 @@ LawResult Summarize(const LunarReturnScenario& /*sc*/, const GuidanceLaw& law,
   // Exact share of the previous correction's mechanization error (linear superposition: the
   // source S_{n-1} of the error budget alone).
   for (std::size_t n = 0; n < r.engine.corrections.size(); ++n) {
-    std::optional<double> exact;
-    if (n > 0 && setup.mechanization_errors) {
-      const BudgetSource src =
-          MechanizationSource(setup, r.engine, r.engine.corrections[n - 1].number);
-      exact = std::sqrt(std::max(src.C[n].trace(), 0.0)) * kKmsToMps;
-    } else if (n > 0) {
-      exact = 0.0;
-    }
-    r.previous_correction_error_exact_rms_mps.push_back(exact);
+    r.previous_correction_error_exact_rms_mps.push_back(n > 0 ? share(r.engine, n - 1, n)
+                                                              : std::nullopt);
   }
   if (law.id() == "fls" && !r.engine.corrections.empty()) {
     const Matrix4d& z = r.engine.zeta_total;
@@ -106,6 +107,47 @@ void AddEntryTables(const LunarReturnScenario& sc, int threads, const std::atomi
   }
 }
 
+/// One case with one law on the 6-state engine (the seed's model: every error white and known).
+LawResult RunSeedLaw(const LunarReturnScenario& sc, const CaseConfig& cs, const GuidanceLaw& law,
+                     WUpdate w_update) {
+  const EngineSetup setup = MakeEngineSetup(sc, cs, w_update);
+  const PreviousShare share = [&setup](const EngineResult& run, std::size_t n, std::size_t m) {
+    if (!setup.mechanization_errors) return std::optional<double>(0.0);
+    const BudgetSource src = MechanizationSource(setup, run, run.corrections[n].number);
+    return std::optional<double>(std::sqrt(std::max(src.C[m].trace(), 0.0)) * kKmsToMps);
+  };
+  return Summarize(law, RunLinearCovariance(setup, law), share);
+}
+
+/// One case with one law on the augmented state (config error_states:, filter:).
+LawResult RunAugmentedLaw(const LunarReturnScenario& sc, const CaseConfig& cs,
+                          const GuidanceLaw& law, WUpdate w_update) {
+  const AugmentedSetup setup =
+      BuildAugmentedSetup(sc, cs, w_update, sc.config.augmentation, *sc.augmented_transition);
+  AugmentedResult run = RunAugmentedCovariance(setup, law);
+  const PreviousShare share = [&setup, &run](const EngineResult& engine, std::size_t n,
+                                             std::size_t m) {
+    if (!setup.mechanization_errors) return std::optional<double>(0.0);
+    const std::string name = "S_" + std::to_string(engine.corrections[n].number);
+    for (const AugmentedBudgetSource& s : run.budget) {
+      if (s.name == name) {
+        return std::optional<double>(std::sqrt(std::max(s.C[m].trace(), 0.0)) * kKmsToMps);
+      }
+    }
+    return std::optional<double>();
+  };
+  LawResult r = Summarize(law, run.engine, share);
+  r.augmented = AugmentedLawResult{std::move(run.budget), std::move(run.claims), run.claim_end,
+                                   setup.model.error_states};
+  return r;
+}
+
+LawResult RunLaw(const LunarReturnScenario& sc, const CaseConfig& cs, const GuidanceLaw& law,
+                 WUpdate w_update) {
+  return sc.config.augmentation.active() ? RunAugmentedLaw(sc, cs, law, w_update)
+                                         : RunSeedLaw(sc, cs, law, w_update);
+}
+
 }  // namespace
 
 EngineSetup MakeEngineSetup(const LunarReturnScenario& sc, const CaseConfig& cs, WUpdate w_update) {
@@ -124,6 +166,16 @@ EngineSetup MakeEngineSetup(const LunarReturnScenario& sc, const CaseConfig& cs,
   s.correction_measurement = sc.config.guidance.correction_measurement;
   s.label = "case " + cs.id;
   return s;
+}
+
+EngineResult RunCaseEngine(const LunarReturnScenario& sc, const CaseConfig& cs,
+                           const GuidanceLaw& law, WUpdate w_update) {
+  if (!sc.config.augmentation.active()) {
+    return RunLinearCovariance(MakeEngineSetup(sc, cs, w_update), law);
+  }
+  const AugmentedSetup setup =
+      BuildAugmentedSetup(sc, cs, w_update, sc.config.augmentation, *sc.augmented_transition);
+  return RunAugmentedCovariance(setup, law).engine;
 }
 
 LunarReturnResults RunLunarReturn(const LunarReturnScenario& sc, int threads) {
@@ -155,12 +207,10 @@ LunarReturnResults RunLunarReturn(const LunarReturnScenario& sc, const RunContex
     cr.config = cs;
     CheckCancel(cancel);
     try {
-      const EngineSetup fta_setup = MakeEngineSetup(sc, cs, WUpdate::kC4);
-      cr.fta = Summarize(sc, fta, fta_setup, RunLinearCovariance(fta_setup, fta));
+      cr.fta = RunLaw(sc, cs, fta, WUpdate::kC4);
       finished();
       CheckCancel(cancel);
-      const EngineSetup fls_setup = MakeEngineSetup(sc, cs, sc.config.guidance.fls_w_update);
-      cr.fls = Summarize(sc, fls, fls_setup, RunLinearCovariance(fls_setup, fls));
+      cr.fls = RunLaw(sc, cs, fls, sc.config.guidance.fls_w_update);
       finished();
     } catch (const ModelLimitError& err) {
       // The engine does not know the config: name this case's own keys (its k_sigma and

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "lincov/engine/augmented_engine.h"
 #include "lincov/engine/engine.h"
 #include "lincov/lunar_return/entry_phase.h"
 #include "lincov/lunar_return/geometry_study.h"
@@ -13,6 +14,14 @@
 #include "lincov/scenario/scenario.h"  // RunContext
 
 namespace lincov {
+
+/// What a run on the augmented state adds to a law's result (lincov/engine/augmented_engine.h).
+struct AugmentedLawResult {
+  std::vector<AugmentedBudgetSource> budget;  ///< every source's exact share, fixed order
+  std::vector<FilterClaim> claims;            ///< the filter's claim vs the truth, by correction
+  FilterClaim claim_end;                      ///< the same at entry
+  std::vector<ErrorStateInfo> error_states;   ///< the run's p, in order
+};
 
 struct LawResult {
   std::string law;  ///< "fta" | "fls"
@@ -42,6 +51,9 @@ struct LawResult {
   /// includes the accepted part W1 (the adjusted arrival parameters), so its deviations are
   /// already totals: *_total equals *_deviation (no adjustment added a second time).
   std::optional<EntryTables> entry_c4;
+  /// Set when the config has an augmented state (error_states, or a mistuned filter): `engine` is
+  /// then AugmentedResult::engine (P the TRUE estimation error) and this holds the rest.
+  std::optional<AugmentedLawResult> augmented;
 };
 
 struct CaseResult {
@@ -84,6 +96,14 @@ struct LunarReturnRunOptions {
 /// bits whatever the options.
 LunarReturnResults RunLunarReturn(const LunarReturnScenario& scenario, const RunContext& context,
                                   const LunarReturnRunOptions& options);
+
+/// The linear analysis of one case with one law, without the report's derived figures: the
+/// 6-state engine (RunLinearCovariance of MakeEngineSetup) or, when the config has an augmented
+/// state (error_states:, filter:), the augmented engine's 6x6 view (AugmentedResult::engine, P the
+/// true estimation error). For the studies that need W, P and the corrections only (geometry
+/// study, optimizer).
+EngineResult RunCaseEngine(const LunarReturnScenario& scenario, const CaseConfig& c,
+                           const GuidanceLaw& law, WUpdate w_update);
 
 /// The engine setup of one case (W0 = P0 = k_sigma x injection, seed 001 App. C).
 EngineSetup MakeEngineSetup(const LunarReturnScenario& scenario, const CaseConfig& c,

@@ -367,8 +367,7 @@ Evaluation ScheduleEvaluator::Evaluate(const ScheduleConfig& schedule, double pe
       for (const CaseConfig& x : sc.config.cases) {
         if (x.id == wc.id) cs = &x;
       }
-      const EngineSetup setup = MakeEngineSetup(sc, *cs, w_update);
-      const EngineResult r = RunLinearCovariance(setup, law);
+      const EngineResult r = RunCaseEngine(sc, *cs, law, w_update);
       CaseEvaluation ce;
       ce.id = wc.id;
       for (const CorrectionRecord& cr : r.corrections) ce.total_rms_mps += cr.rms_kms * kKmsToMps;

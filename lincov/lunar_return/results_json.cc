@@ -47,6 +47,48 @@ void EntryJson(const EntryTables& e, const std::string& suffix, nlohmann::json* 
       e.entry_samples_failed > 0 ? nlohmann::json(e.entry_first_failure) : nlohmann::json(nullptr);
 }
 
+std::vector<double> Flat(const Matrix6d& m) { return std::vector<double>(m.data(), m.data() + 36); }
+
+/// The augmented state's additions (lincov/engine/augmented_engine.h): error states, the budget
+/// by source (mean squares, so that they add: km^2/s^2 -> (m/s)^2 per correction; the terminal
+/// 6x6 shares column-major in km^2 .. km^2/s^2) and the filter's claims vs the truth.
+nlohmann::json AugmentedJson(const AugmentedLawResult& a) {
+  nlohmann::json j;
+  nlohmann::json states = nlohmann::json::array();
+  for (const ErrorStateInfo& e : a.error_states) {
+    const char* treatment = e.treatment == FilterTreatment::kEstimated    ? "estimated"
+                            : e.treatment == FilterTreatment::kConsidered ? "considered"
+                                                                          : "ignored";
+    states.push_back(
+        {{"name", e.name}, {"source", e.source}, {"unit", e.unit}, {"filter", treatment}});
+  }
+  j["error_states"] = states;
+  nlohmann::json budget = nlohmann::json::array();
+  const double mps2 = c::kMetersPerKm * c::kMetersPerKm;
+  for (const AugmentedBudgetSource& b : a.budget) {
+    std::vector<double> ms;
+    for (const Matrix3d& cn : b.C) ms.push_back(cn.trace() * mps2);
+    budget.push_back({{"source", b.name},
+                      {"correction_mean_square_mps2", ms},
+                      {"w_after_final_correction", Flat(b.W_after_last)},
+                      {"w_end", Flat(b.W_end)},
+                      {"w_c4_end", Flat(b.W_c4_end)},
+                      {"p_end", Flat(b.P_end)}});
+  }
+  j["budget"] = budget;
+  nlohmann::json claims = nlohmann::json::array();
+  auto claim = [](const FilterClaim& f) {
+    return nlohmann::json{{"correction", f.number},
+                          {"t_h", f.t_h},
+                          {"p_claimed", Flat(f.P_claimed)},
+                          {"p_true", Flat(f.P_true)}};
+  };
+  for (const FilterClaim& f : a.claims) claims.push_back(claim(f));
+  j["claims"] = claims;
+  j["claim_entry"] = claim(a.claim_end);
+  return j;
+}
+
 nlohmann::json LawJson(const LawResult& r) {
   nlohmann::json j;
   j["corrections_rms_mps"] = r.corrections_rms_mps;
@@ -84,6 +126,7 @@ nlohmann::json LawJson(const LawResult& r) {
   }
   j["history"] = history;
   j["psd_warnings"] = r.engine.psd_warnings;
+  if (r.augmented) j["augmented"] = AugmentedJson(*r.augmented);
   return j;
 }
 

@@ -7,7 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "lincov/engine/covariance_events.h"    // WUpdate, CorrectionMeasurement
+#include "lincov/engine/covariance_events.h"  // WUpdate, CorrectionMeasurement
+#include "lincov/engine/error_state_config.h"
 #include "lincov/engine/schedule.h"             // ScheduleConfig, ObservationBlock
 #include "lincov/lunar_return/oem_reference.h"  // OemReference
 #include "models/types.h"
@@ -130,6 +131,8 @@ struct ScenarioConfig {
   std::vector<CaseConfig> cases;
   EntryConfig entry;
   ReportConfig report;
+  /// error_states: and filter: (lincov/engine/error_state_config.h); inactive by default.
+  AugmentationConfig augmentation;
   std::string source_path;  ///< file it was read from (for messages)
 };
 

@@ -13,6 +13,7 @@ add_library(lincov_lunar_return STATIC
   oem_reference.cc
   results_json.cc
   lunar_return_report.cc
+  lunar_return_tables.cc
   augmented_report.cc
   lunar_return_kind.cc
   optimize_config.cc

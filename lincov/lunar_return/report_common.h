@@ -1,9 +1,10 @@
 #pragma once
-// What the lunar-return report's table files share: the law group names and the RMS of a
-// covariance's position and velocity blocks.
+// What the lunar-return report's files share (tables, augmented tables, figures and page): the
+// law group names, the RMS of a covariance's position and velocity blocks, case lookup.
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <string>
 
 #include "lincov/lunar_return/lunar_return_run.h"
 
@@ -29,6 +30,14 @@ inline std::size_t MaxCorrections(const LunarReturnResults& r) {
     n = std::max({n, cr.fta.corrections_rms_mps.size(), cr.fls.corrections_rms_mps.size()});
   }
   return n;
+}
+
+/// The case of `r` with id `id`, or null.
+inline const CaseResult* FindCase(const LunarReturnResults& r, const std::string& id) {
+  for (const CaseResult& cr : r.cases) {
+    if (cr.config.id == id) return &cr;
+  }
+  return nullptr;
 }
 
 }  // namespace lincov::report_common

@@ -53,17 +53,31 @@ struct AugmentedSetup {
   WUpdate w_update{WUpdate::kC4};
   std::string label;
   CovarianceFrame frame{CovarianceFrame::kGcrs};
+  /// Whether the run also computes AugmentedResult::budget (one more propagation of the joint
+  /// covariance per budget row, two with the (C5) law); false leaves it empty, for callers that
+  /// need only the totals (a sweep, an optimizer, a benchmark of the run itself).
+  bool error_budget{true};
 };
 
 /// One row of the error budget: a source's exact share (linear superposition with the run's
 /// gains fixed) in every correction and terminal figure. The shares sum to the total.
+/// With the run's K, G and S_n held fixed every event is a linear map of z plus independent noise
+/// (file comment), so cov(z) is the sum over the independent noises of their own cov(z)^(s), each
+/// propagated alone from its own initial covariance. The rows, in this order: each
+/// InitialCovarianceSource, each AugmentedObservation::noise_source (in order of first use), each
+/// AugmentedTransition::ProcessNoiseSources() entry, "S_1" .. "S_n" (the execution error eta of
+/// correction n; only with mechanization errors on), "S_M" (mu of every correction). Parts with
+/// the same name form one row (e.g. a Gauss-Markov bias's initial variance and its driving
+/// noise). C of a row is G cov(x_hat)^(s) G^T of the law's recursion, plus S_n in row "S_n" at
+/// correction n itself (as error_budget.h: the correction made is dv = G x_hat + eta).
 struct AugmentedBudgetSource {
   std::string name;  ///< "injection", "observation noise", an error state's source, "S_1".., "S_M"
-  std::vector<Matrix3d> C;                  ///< share in C_n (3x3, km^2/s^2), by correction
-  Matrix6d W_end{Matrix6d::Zero()};         ///< share in the true W at t_end (law's recursion)
-  Matrix6d W_c4_end{Matrix6d::Zero()};      ///< share in the true W at t_end, (C4) recursion
-  Matrix6d P_end{Matrix6d::Zero()};         ///< share in the true P at t_end
-  Matrix6d W_after_last{Matrix6d::Zero()};  ///< share in W just after the final correction
+  std::vector<Matrix3d> C;              ///< share in C_n (3x3, km^2/s^2), by correction
+  Matrix6d W_end{Matrix6d::Zero()};     ///< share in the true W at t_end (law's recursion)
+  Matrix6d W_c4_end{Matrix6d::Zero()};  ///< share in the true W at t_end, (C4) recursion
+  Matrix6d P_end{Matrix6d::Zero()};     ///< share in the true P at t_end
+  /// Share in W just after the final correction, the law's recursion (zero without corrections).
+  Matrix6d W_after_last{Matrix6d::Zero()};
 };
 
 /// The filter's claim against the truth at one correction (just before it).
@@ -77,7 +91,8 @@ struct FilterClaim {
 struct AugmentedResult {
   /// The 6x6 view every report already reads: corrections (C_d, S, C, rms, W/P/E before and
   /// after with P the TRUE estimation error), history (W and true P), kalman_gains (the x rows of
-  /// K, 6 x m, only for m = 3; empty otherwise), W_end, W_c4_end, P_end, zeta_total.
+  /// K, 6 x m, when every observation has m = 3; empty otherwise), W_end, W_c4_end, P_end,
+  /// zeta_total.
   EngineResult engine;
   std::vector<Eigen::MatrixXd> gains;         ///< K (n_f x m) by observation number - 1
   std::vector<FilterClaim> claims;            ///< by correction

@@ -18,6 +18,7 @@ add_library(lincov_models STATIC
   ground_station.cc
   visibility.cc
   radiometric.cc
+  angle_error_partials.cc
 )
 add_library(lincov::models ALIAS lincov_models)
 target_include_directories(lincov_models PUBLIC ${PROJECT_SOURCE_DIR})

@@ -11,6 +11,7 @@ add_library(lincov_transition STATIC
   imported_reference.cc
   site_crossing.cc
   return_geometry.cc
+  error_state_transition.cc
 )
 add_library(lincov::transition ALIAS lincov_transition)
 target_link_libraries(lincov_transition PUBLIC lincov::models PRIVATE fmt::fmt lincov_warnings)

@@ -1,0 +1,307 @@
+#include "transition/error_state_transition.h"
+
+#include <algorithm>
+#include <boost/numeric/odeint.hpp>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace lincov::transition {
+namespace odeint = boost::numeric::odeint;
+namespace {
+
+using State = std::vector<double>;
+constexpr int kX = 6;                        // trajectory states [r; v]
+constexpr int kAxes = 3;                     // axes of a position or acceleration
+constexpr double kNodeTimeTolerance = 1e-6;  // s, as StmTable's
+
+bool IsConstant(const ErrorStateDynamics& s) { return std::isinf(s.tau_s); }
+
+// exp(-dt/tau), 1 for a constant.
+double Decay(const ErrorStateDynamics& s, double dt) {
+  return IsConstant(s) ? 1.0 : std::exp(-dt / s.tau_s);
+}
+
+// 1 - exp(-2 dt/tau): the unit steady-variance Gauss-Markov state's own variance after dt from 0.
+double GaussMarkovVariance(double tau_s, double dt) { return -std::expm1(-2.0 * dt / tau_s); }
+
+// How one segment's packed ODE state is laid out: the reference [r; v], then the coupled columns
+// of Phi_xp (6 each), then each integrated source's Q_xx (36, column-major) and its Q_xb columns
+// (6 each, one per coupled Gauss-Markov state it drives).
+struct Layout {
+  std::vector<int> coupled;     // indices into p of the states with an effect on x
+  std::vector<int> phi_offset;  // by coupled position
+  struct Source {
+    int s{0};
+    bool white{false};
+    int qxx{0};               // offset of Q_xx
+    std::vector<int> driven;  // coupled driven states (indices into p)
+    std::vector<int> qxb;     // offset of each one's Q_xb column
+  };
+  std::vector<Source> sources;  // only the sources that reach x
+  int size{kX};
+};
+
+}  // namespace
+
+ErrorStateTransition::ErrorStateTransition(const StmTable& table, const Propagator& propagator,
+                                           std::vector<ErrorStateDynamics> states,
+                                           std::vector<ProcessNoiseInput> noises)
+    : times_(table.times()), states_(std::move(states)), noises_(std::move(noises)) {
+  const models::PointMassGravity& gravity = propagator.gravity();
+  int moon = -1;
+  for (std::size_t i = 0; i < gravity.third_bodies().size(); ++i) {
+    if (gravity.third_bodies()[i].body == models::Body::kMoon) moon = static_cast<int>(i);
+  }
+  const int np = static_cast<int>(states_.size());
+  for (int i = 0; i < np; ++i) {
+    const ErrorStateDynamics& s = states_[i];
+    const std::string what = "ErrorStateTransition: error state " + std::to_string(i);
+    if ((s.effect == ErrorStateEffect::kGmMoon || s.effect == ErrorStateEffect::kMoonPosition) &&
+        moon < 0) {
+      throw std::invalid_argument(what + " needs the Moon, which the gravity model does not have");
+    }
+    if ((s.effect == ErrorStateEffect::kMoonPosition ||
+         s.effect == ErrorStateEffect::kAcceleration) &&
+        (s.axis < 0 || s.axis >= kAxes)) {
+      throw std::invalid_argument(what + ": axis " + std::to_string(s.axis) + " not 0, 1 or 2");
+    }
+    if (!(s.tau_s > 0.0)) {
+      throw std::invalid_argument(what + ": time constant " + std::to_string(s.tau_s) +
+                                  " s, expected > 0 (infinity for a constant)");
+    }
+  }
+  std::vector<int> driven_by(np, -1);
+  for (std::size_t k = 0; k < noises_.size(); ++k) {
+    if (noises_[k].kind != ProcessNoiseInput::Kind::kGaussMarkov) continue;
+    for (int i : noises_[k].states) {
+      const std::string what = "ErrorStateTransition: process noise source " + std::to_string(k) +
+                               " state " + std::to_string(i);
+      if (i < 0 || i >= np) throw std::invalid_argument(what + " is not an error state");
+      if (IsConstant(states_[i])) throw std::invalid_argument(what + " is a constant");
+      if (driven_by[i] >= 0) throw std::invalid_argument(what + " is driven by another source");
+      driven_by[i] = static_cast<int>(k);
+    }
+  }
+
+  // The packed layout.
+  Layout lay;
+  std::vector<int> coupled_pos(np, -1);
+  for (int i = 0; i < np; ++i) {
+    if (states_[i].effect == ErrorStateEffect::kNone) continue;
+    coupled_pos[i] = static_cast<int>(lay.coupled.size());
+    lay.coupled.push_back(i);
+    lay.phi_offset.push_back(lay.size);
+    lay.size += kX;
+  }
+  for (std::size_t k = 0; k < noises_.size(); ++k) {
+    Layout::Source src;
+    src.s = static_cast<int>(k);
+    src.white = noises_[k].kind == ProcessNoiseInput::Kind::kWhiteAcceleration;
+    for (int i : noises_[k].states) {
+      if (!src.white && coupled_pos[i] >= 0) src.driven.push_back(i);
+    }
+    if (!src.white && src.driven.empty()) continue;  // closed form only (e.g. a bias)
+    src.qxx = lay.size;
+    lay.size += kX * kX;
+    for (std::size_t j = 0; j < src.driven.size(); ++j) {
+      src.qxb.push_back(lay.size);
+      lay.size += kX;
+    }
+    lay.sources.push_back(src);
+  }
+  const bool integrate = lay.size > kX;
+
+  const int n = size();
+  const PropagatorOptions& opt = propagator.options();
+  const std::size_t segments = times_.size() - 1;
+  segments_.reserve(segments);
+  noise_segments_.assign(noises_.size(), {});
+  for (std::size_t k = 0; k < segments; ++k) {
+    const double t1 = times_[k];
+    const double t2 = times_[k + 1];
+    State y(static_cast<std::size_t>(lay.size), 0.0);
+    if (integrate) {
+      Eigen::Map<Vector6d>(y.data()) = table.State(t1);
+      auto system = [&](const State& s, State& ds, double t) {
+        const models::ThirdBodyPositions bodies = gravity.BodiesAt(t);
+        const Eigen::Map<const Vector3d> r(s.data());
+        Vector3d a;
+        Matrix3d grad;
+        gravity.AccelerationAndGradient(bodies, r, &a, &grad);
+        for (int i = 0; i < kAxes; ++i) {
+          ds[i] = s[kAxes + i];
+          ds[kAxes + i] = a(i);
+        }
+        // da/dp_c (3x1) of each coupled state c, at the reference.
+        std::vector<Vector3d> acol(lay.coupled.size());
+        for (std::size_t c = 0; c < lay.coupled.size(); ++c) {
+          const ErrorStateDynamics& e = states_[lay.coupled[c]];
+          switch (e.effect) {
+            case ErrorStateEffect::kGmCentral: {
+              const double r2 = r.squaredNorm();
+              acol[c] = -r / (r2 * std::sqrt(r2));
+              break;
+            }
+            case ErrorStateEffect::kGmMoon: {
+              const Vector3d d = bodies.r[moon] - r;
+              const double d2 = d.squaredNorm();
+              acol[c] = d / (d2 * std::sqrt(d2)) - bodies.indirect[moon];
+              break;
+            }
+            case ErrorStateEffect::kMoonPosition: {
+              const Vector3d& rm = bodies.r[moon];
+              const Vector3d d = rm - r;
+              const double d2 = d.squaredNorm(), d3 = d2 * std::sqrt(d2);
+              const double m2 = rm.squaredNorm(), m3 = m2 * std::sqrt(m2);
+              const double gm = gravity.third_bodies()[moon].gm;
+              acol[c] = gm * ((Vector3d::Unit(e.axis) - 3.0 / d2 * d * d(e.axis)) / d3 -
+                              (Vector3d::Unit(e.axis) - 3.0 / m2 * rm * rm(e.axis)) / m3);
+              break;
+            }
+            case ErrorStateEffect::kAcceleration:
+              acol[c] = Vector3d::Unit(e.axis);
+              break;
+            case ErrorStateEffect::kNone:
+              acol[c].setZero();
+              break;
+          }
+        }
+        // A_xx M for a 6 x k block M: top = M's bottom rows, bottom = grad * M's top rows.
+        const auto apply_a = [&grad](const auto& m, auto& dm) {
+          dm.template topRows<kAxes>() = m.template bottomRows<kAxes>();
+          dm.template bottomRows<kAxes>().noalias() = grad * m.template topRows<kAxes>();
+        };
+        const double dt = t - t1;
+        for (std::size_t c = 0; c < lay.coupled.size(); ++c) {
+          const Eigen::Map<const Vector6d> col(s.data() + lay.phi_offset[c]);
+          Eigen::Map<Vector6d> dcol(ds.data() + lay.phi_offset[c]);
+          apply_a(col, dcol);
+          dcol.tail<kAxes>() += acol[c] * Decay(states_[lay.coupled[c]], dt);
+        }
+        for (const Layout::Source& src : lay.sources) {
+          const Eigen::Map<const Matrix6d> q(s.data() + src.qxx);
+          Eigen::Map<Matrix6d> dq(ds.data() + src.qxx);
+          Matrix6d aq;
+          apply_a(q, aq);
+          dq = aq + aq.transpose();
+          if (src.white) {
+            dq.bottomRightCorner<kAxes, kAxes>() += Matrix3d::Identity();
+            continue;
+          }
+          for (std::size_t j = 0; j < src.driven.size(); ++j) {
+            const int i = src.driven[j];
+            const double tau = states_[i].tau_s;
+            const Eigen::Map<const Vector6d> qxb(s.data() + src.qxb[j]);
+            Eigen::Map<Vector6d> dqxb(ds.data() + src.qxb[j]);
+            apply_a(qxb, dqxb);
+            dqxb.tail<kAxes>() += acol[coupled_pos[i]] * GaussMarkovVariance(tau, dt);
+            dqxb -= qxb / tau;
+            // A_xb Q_bx + Q_xb A_xb^T with A_xb = [0; da/dp_i].
+            Vector6d ax = Vector6d::Zero();
+            ax.tail<kAxes>() = acol[coupled_pos[i]];
+            dq.noalias() += ax * qxb.transpose() + qxb * ax.transpose();
+          }
+        }
+      };
+      auto stepper = odeint::make_controlled(opt.abs_tol, opt.rel_tol,
+                                             odeint::runge_kutta_fehlberg78<State>());
+      double t = t1;
+      double h = std::min(opt.initial_step_s, t2 - t1);
+      long steps = 0;
+      while (t < t2) {
+        if (t + h > t2) h = t2 - t;
+        const double h_before = h;
+        if (stepper.try_step(system, y, t, h) == odeint::success) {
+          ++steps;
+          if (t2 - t < 1e-12 * std::max(1.0, std::abs(t2))) t = t2;
+        } else if (h == 0.0 || std::abs(h) < 1e-9 * std::abs(h_before)) {
+          throw std::runtime_error("ErrorStateTransition: step size underflow at t = " +
+                                   std::to_string(t));
+        }
+        if (steps > opt.max_steps) {
+          throw std::runtime_error(
+              "ErrorStateTransition: more than " + std::to_string(opt.max_steps) +
+              " steps between t = " + std::to_string(t1) + " and " + std::to_string(t2));
+        }
+      }
+      for (double v : y) {
+        if (!std::isfinite(v)) {
+          throw std::runtime_error("ErrorStateTransition: non-finite sensitivity at t = " +
+                                   std::to_string(t2));
+        }
+      }
+      steps_ += steps;
+    }
+    const double dt = t2 - t1;
+    Eigen::MatrixXd phi = Eigen::MatrixXd::Identity(n, n);
+    phi.topLeftCorner<kX, kX>() = table.Segment(k);
+    for (int i = 0; i < np; ++i) phi(kX + i, kX + i) = Decay(states_[i], dt);
+    for (std::size_t c = 0; c < lay.coupled.size(); ++c) {
+      phi.block<kX, 1>(0, kX + lay.coupled[c]) =
+          Eigen::Map<const Vector6d>(y.data() + lay.phi_offset[c]);
+    }
+    segments_.push_back(std::move(phi));
+    for (std::size_t s = 0; s < noises_.size(); ++s) {
+      Eigen::MatrixXd q = Eigen::MatrixXd::Zero(n, n);
+      if (noises_[s].kind == ProcessNoiseInput::Kind::kGaussMarkov) {
+        for (int i : noises_[s].states) {
+          q(kX + i, kX + i) = GaussMarkovVariance(states_[i].tau_s, dt);
+        }
+      }
+      for (const Layout::Source& src : lay.sources) {
+        if (src.s != static_cast<int>(s)) continue;
+        const Matrix6d qxx = Eigen::Map<const Matrix6d>(y.data() + src.qxx);
+        q.topLeftCorner<kX, kX>() = 0.5 * (qxx + qxx.transpose());
+        for (std::size_t j = 0; j < src.driven.size(); ++j) {
+          const Eigen::Map<const Vector6d> qxb(y.data() + src.qxb[j]);
+          q.block<kX, 1>(0, kX + src.driven[j]) = qxb;
+          q.block<1, kX>(kX + src.driven[j], 0) = qxb.transpose();
+        }
+      }
+      noise_segments_[s].push_back(std::move(q));
+    }
+  }
+}
+
+std::pair<std::size_t, std::size_t> ErrorStateTransition::Range(double t2, double t1) const {
+  const auto index = [this](double t) {
+    const auto it = std::lower_bound(times_.begin(), times_.end(), t - kNodeTimeTolerance);
+    if (it == times_.end() || std::abs(*it - t) > kNodeTimeTolerance) {
+      throw std::out_of_range("ErrorStateTransition: t = " + std::to_string(t) +
+                              " s is not a node of the reference's STM table");
+    }
+    return static_cast<std::size_t>(it - times_.begin());
+  };
+  const std::size_t i1 = index(t1), i2 = index(t2);
+  if (i2 < i1) {
+    throw std::invalid_argument("ErrorStateTransition: Phi(t2, t1) needs t1 <= t2, got t1 = " +
+                                std::to_string(t1) + " s, t2 = " + std::to_string(t2) + " s");
+  }
+  return {i1, i2};
+}
+
+Eigen::MatrixXd ErrorStateTransition::Phi(double t2, double t1) const {
+  const auto [i1, i2] = Range(t2, t1);
+  if (i2 == i1 + 1) return segments_[i1];
+  Eigen::MatrixXd phi = Eigen::MatrixXd::Identity(size(), size());
+  for (std::size_t k = i1; k < i2; ++k) phi = segments_[k] * phi;
+  return phi;
+}
+
+Eigen::MatrixXd ErrorStateTransition::UnitProcessNoise(int s, double t2, double t1) const {
+  if (s < 0 || s >= noise_count()) {
+    throw std::out_of_range("ErrorStateTransition: no process noise source " + std::to_string(s));
+  }
+  const auto [i1, i2] = Range(t2, t1);
+  if (i2 == i1 + 1) return noise_segments_[s][i1];
+  Eigen::MatrixXd q = Eigen::MatrixXd::Zero(size(), size());
+  for (std::size_t k = i1; k < i2; ++k) {
+    const Eigen::MatrixXd& phi = segments_[k];
+    q = phi * q * phi.transpose() + noise_segments_[s][k];
+    q = 0.5 * (q + q.transpose()).eval();
+  }
+  return q;
+}
+
+}  // namespace lincov::transition

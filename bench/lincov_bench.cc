@@ -6,6 +6,9 @@
 //   (d) one validation sample (both laws) and RunValidation of 1000 samples (case 1b)
 // and the growth of (a), (b) and (d) with the number of observations (40, 400, 4000);
 //   (e) the circumlunar linear analysis, one Monte Carlo sample, 1000 samples (1 and 2 threads);
+//   (g) the lunar return's augmented transition (transition/error_state_transition.h) with no
+//       error states and with ten (biases, GM of the Earth and Moon, the Moon's position,
+//       Gauss-Markov accelerations) and a white acceleration;
 //   (f) one App. D landing evaluation (analytic two-body step and landing model), its parts (the
 //       Kepler step, the landing model, the site direction) and the seeding of one sample's
 //       random stream.
@@ -23,6 +26,7 @@
 #include "lincov/circumlunar/circumlunar_monte_carlo.h"
 #include "lincov/engine/engine.h"
 #include "lincov/engine/guidance_law.h"
+#include "lincov/lunar_return/augmented_setup.h"
 #include "lincov/lunar_return/config_loader.h"
 #include "lincov/lunar_return/entry_phase.h"
 #include "lincov/lunar_return/lunar_return.h"
@@ -86,6 +90,57 @@ void BM_StmTable(benchmark::State& state) {
   state.counters["observations"] = static_cast<double>(sc.measurements.size());
 }
 BENCHMARK(BM_StmTable)->Arg(0)->Arg(40)->Arg(400)->Arg(4000)->Unit(benchmark::kMillisecond);
+
+// (g) The augmented transition of the shipped schedule: range(0) error states, 0 or 10 (and then a
+// white acceleration as well): angle biases (Gauss-Markov, per angle, 2 states; constant, per
+// instrument, 1), GM of the Earth and of the Moon, the Moon's position (3), a Gauss-Markov
+// acceleration (3).
+AugmentationConfig BenchAugmentation(int states) {
+  AugmentationConfig a;
+  if (states == 0) return a;
+  const auto entry = [&a](const std::string& name, ErrorStateType type, ErrorProcess process) {
+    ErrorStateConfig e;
+    e.name = name;
+    e.type = type;
+    e.process = process;
+    e.sigma = e.sigma_design = 1.0;
+    e.psd = e.psd_design = 1e-14;
+    e.tau_s = 2.0 * constants::kSecondsPerHour;
+    a.error_states.push_back(e);
+    return &a.error_states.back();
+  };
+  entry("angle bias", ErrorStateType::kMeasurementBias, ErrorProcess::kGaussMarkov)
+      ->measurements = {"subtense", "declination"};
+  ErrorStateConfig* sextant =
+      entry("sextant bias", ErrorStateType::kMeasurementBias, ErrorProcess::kConstant);
+  sextant->measurements = {"right_ascension", "declination"};
+  sextant->per_instrument = true;
+  entry("GM of the Earth", ErrorStateType::kConsiderParameter, ErrorProcess::kConstant)->parameter =
+      ConsiderParameter::kGmEarth;
+  entry("GM of the Moon", ErrorStateType::kConsiderParameter, ErrorProcess::kConstant)->parameter =
+      ConsiderParameter::kGmMoon;
+  entry("Moon position", ErrorStateType::kConsiderParameter, ErrorProcess::kConstant)->parameter =
+      ConsiderParameter::kMoonPosition;
+  entry("outgassing", ErrorStateType::kAcceleration, ErrorProcess::kGaussMarkov);
+  entry("unmodeled acceleration", ErrorStateType::kAcceleration, ErrorProcess::kWhite);
+  return a;
+}
+
+void BM_LunarAugmentedTransition(benchmark::State& state) {
+  const LunarReturnScenario& sc = Scenario(0);
+  const AugmentationConfig a = BenchAugmentation(static_cast<int>(state.range(0)));
+  long steps = 0;
+  int n = 0;
+  for (auto _ : state) {
+    const auto t = BuildLunarAugmentedTransition(sc, a);
+    steps = t->dynamics().steps();
+    n = t->size();
+    benchmark::DoNotOptimize(t->dynamics().Segment(0));
+  }
+  state.counters["states"] = n;
+  state.counters["rk_steps"] = static_cast<double>(steps);
+}
+BENCHMARK(BM_LunarAugmentedTransition)->Arg(0)->Arg(10)->Unit(benchmark::kMillisecond);
 
 // (b) The engine for one case (1b) and one law (FTA).
 void BM_Engine(benchmark::State& state) {

@@ -42,6 +42,61 @@ struct Layout {
   int size{kX};
 };
 
+// The step control's error measure: odeint's default, max_k |err_k| / (abs + rel (|x_k| +
+// |dt| |dxdt_k|)), with |x_k| the size of the block x_k belongs to rather than its own, for every
+// component but the reference state's:
+//   Phi_xp column, position (velocity) rows: the largest |entry| of its 3 position (velocity) rows;
+//   Q_ij of a covariance: sqrt(D_i D_j), D_i the largest |Q_kk| of i's kind (position or
+//                        velocity), the Cauchy-Schwarz bound at the block's scale;
+//   Q_xb (x_i with a unit-variance Gauss-Markov state b): sqrt(D_i) (Q_bb <= 1).
+// An entry's own size would ask an entry that only the gravity gradient couples in (e.g. the z
+// axis's share of an x-axis acceleration, ~1e-8 of the block) for 1e-12 of its own size, below
+// the rounding of the large entries it is formed from: the steps shrink chasing that noise (2-7x
+// more steps, measured on the lunar return). The tests compare blocks at their own scale too.
+struct BlockErrorChecker {
+  using value_type = double;
+  using algebra_type = odeint::range_algebra;
+  using operations_type = odeint::default_operations;
+  static constexpr int kOwn = -1;   // group_a: the component's own size
+  static constexpr int kNone = -1;  // group_b: the group's size itself
+  static constexpr int kUnit = -2;  // group_b: a unit-variance partner
+  double abs_tol{0.0};
+  double rel_tol{0.0};
+  std::vector<std::vector<int>> groups;  // packed indices whose largest |value| is a size
+  std::vector<int> group_a;              // per component
+  std::vector<int> group_b;              // per component
+  template <class S, class D, class E, class T>
+  double error(algebra_type& /*algebra*/, const S& x, const D& dxdt, E& err, T dt) const {
+    std::vector<double> gx(groups.size(), 0.0), gd(groups.size(), 0.0);
+    for (std::size_t g = 0; g < groups.size(); ++g) {
+      for (int k : groups[g]) {
+        gx[g] = std::max(gx[g], std::abs(x[static_cast<std::size_t>(k)]));
+        gd[g] = std::max(gd[g], std::abs(dxdt[static_cast<std::size_t>(k)]));
+      }
+    }
+    double worst = 0.0;
+    for (std::size_t k = 0; k < err.size(); ++k) {
+      const int a = group_a[k], b = group_b[k];
+      double sx = 0.0, sd = 0.0;
+      if (a == kOwn) {
+        sx = std::abs(x[k]);
+        sd = std::abs(dxdt[k]);
+      } else if (b == kNone) {
+        sx = gx[static_cast<std::size_t>(a)];
+        sd = gd[static_cast<std::size_t>(a)];
+      } else if (b == kUnit) {
+        sx = std::sqrt(gx[static_cast<std::size_t>(a)]);
+        sd = std::sqrt(gd[static_cast<std::size_t>(a)]);
+      } else {
+        sx = std::sqrt(gx[static_cast<std::size_t>(a)] * gx[static_cast<std::size_t>(b)]);
+        sd = std::sqrt(gd[static_cast<std::size_t>(a)] * gd[static_cast<std::size_t>(b)]);
+      }
+      worst = std::max(worst, std::abs(err[k]) / (abs_tol + rel_tol * (sx + std::abs(dt) * sd)));
+    }
+    return worst;
+  }
+};
+
 }  // namespace
 
 ErrorStateTransition::ErrorStateTransition(const StmTable& table, const Propagator& propagator,
@@ -111,6 +166,37 @@ ErrorStateTransition::ErrorStateTransition(const StmTable& table, const Propagat
     lay.sources.push_back(src);
   }
   const bool integrate = lay.size > kX;
+  BlockErrorChecker checker;
+  checker.abs_tol = propagator.options().abs_tol;
+  checker.rel_tol = propagator.options().rel_tol;
+  checker.group_a.assign(static_cast<std::size_t>(lay.size), BlockErrorChecker::kOwn);
+  checker.group_b.assign(static_cast<std::size_t>(lay.size), BlockErrorChecker::kNone);
+  const auto new_group = [&checker](std::vector<int> members) {
+    checker.groups.push_back(std::move(members));
+    return static_cast<int>(checker.groups.size()) - 1;
+  };
+  for (int offset : lay.phi_offset) {
+    const int pos = new_group({offset, offset + 1, offset + 2});
+    const int vel = new_group({offset + 3, offset + 4, offset + 5});
+    for (int i = 0; i < kX; ++i)
+      checker.group_a[static_cast<std::size_t>(offset + i)] = i < kAxes ? pos : vel;
+  }
+  for (const Layout::Source& src : lay.sources) {
+    const auto entry = [&src](int i, int j) { return src.qxx + i + kX * j; };  // column-major
+    const int pos = new_group({entry(0, 0), entry(1, 1), entry(2, 2)});
+    const int vel = new_group({entry(3, 3), entry(4, 4), entry(5, 5)});
+    const auto kind = [&](int i) { return i < kAxes ? pos : vel; };
+    for (int i = 0; i < kX; ++i) {
+      for (int j = 0; j < kX; ++j) {
+        checker.group_a[static_cast<std::size_t>(entry(i, j))] = kind(i);
+        checker.group_b[static_cast<std::size_t>(entry(i, j))] = kind(j);
+      }
+      for (int col : src.qxb) {
+        checker.group_a[static_cast<std::size_t>(col + i)] = kind(i);
+        checker.group_b[static_cast<std::size_t>(col + i)] = BlockErrorChecker::kUnit;
+      }
+    }
+  }
 
   const int n = size();
   const PropagatorOptions& opt = propagator.options();
@@ -123,8 +209,12 @@ ErrorStateTransition::ErrorStateTransition(const StmTable& table, const Propagat
     State y(static_cast<std::size_t>(lay.size), 0.0);
     if (integrate) {
       Eigen::Map<Vector6d>(y.data()) = table.State(t1);
-      auto system = [&](const State& s, State& ds, double t) {
-        const models::ThirdBodyPositions bodies = gravity.BodiesAt(t);
+      std::vector<Vector3d> acol(lay.coupled.size());  // the RHS's buffer (no allocation)
+      // The integrator's time is the time since the segment's start, dt (s): the closed forms
+      // exp(-dt/tau) then see dt exactly, not t - t1 of two ~1e9 s epochs (rounded to 1e-7 s,
+      // noise the step control of the Gauss-Markov terms would chase with tiny steps).
+      auto system = [&](const State& s, State& ds, double dt) {
+        const models::ThirdBodyPositions bodies = gravity.BodiesAt(t1 + dt);
         const Eigen::Map<const Vector3d> r(s.data());
         Vector3d a;
         Matrix3d grad;
@@ -134,7 +224,6 @@ ErrorStateTransition::ErrorStateTransition(const StmTable& table, const Propagat
           ds[kAxes + i] = a(i);
         }
         // da/dp_c (3x1) of each coupled state c, at the reference.
-        std::vector<Vector3d> acol(lay.coupled.size());
         for (std::size_t c = 0; c < lay.coupled.size(); ++c) {
           const ErrorStateDynamics& e = states_[lay.coupled[c]];
           switch (e.effect) {
@@ -172,7 +261,6 @@ ErrorStateTransition::ErrorStateTransition(const StmTable& table, const Propagat
           dm.template topRows<kAxes>() = m.template bottomRows<kAxes>();
           dm.template bottomRows<kAxes>().noalias() = grad * m.template topRows<kAxes>();
         };
-        const double dt = t - t1;
         for (std::size_t c = 0; c < lay.coupled.size(); ++c) {
           const Eigen::Map<const Vector6d> col(s.data() + lay.phi_offset[c]);
           Eigen::Map<Vector6d> dcol(ds.data() + lay.phi_offset[c]);
@@ -204,20 +292,22 @@ ErrorStateTransition::ErrorStateTransition(const StmTable& table, const Propagat
           }
         }
       };
-      auto stepper = odeint::make_controlled(opt.abs_tol, opt.rel_tol,
-                                             odeint::runge_kutta_fehlberg78<State>());
-      double t = t1;
-      double h = std::min(opt.initial_step_s, t2 - t1);
+      auto stepper =
+          odeint::controlled_runge_kutta<odeint::runge_kutta_fehlberg78<State>, BlockErrorChecker>(
+              checker);
+      const double span = t2 - t1;
+      double t = 0.0;  // since t1
+      double h = std::min(opt.initial_step_s, span);
       long steps = 0;
-      while (t < t2) {
-        if (t + h > t2) h = t2 - t;
+      while (t < span) {
+        if (t + h > span) h = span - t;
         const double h_before = h;
         if (stepper.try_step(system, y, t, h) == odeint::success) {
           ++steps;
-          if (t2 - t < 1e-12 * std::max(1.0, std::abs(t2))) t = t2;
+          if (span - t < 1e-12 * std::max(1.0, span)) t = span;
         } else if (h == 0.0 || std::abs(h) < 1e-9 * std::abs(h_before)) {
           throw std::runtime_error("ErrorStateTransition: step size underflow at t = " +
-                                   std::to_string(t));
+                                   std::to_string(t1 + t));
         }
         if (steps > opt.max_steps) {
           throw std::runtime_error(

@@ -58,16 +58,20 @@ class ThreeBody : public ::testing::Test {
 };
 
 // The oracle of the parameter sensitivities: the nonlinear state at t1 re-propagated with GM of
-// the Earth, GM of the Moon and the Moon's position shifted by p = [dmu_E, dmu_M, dr_M] (km^3/s^2,
-// km^3/s^2, km), its own acceleration formula (not PointMassGravity's) and a FIXED-step RKF78
-// (60 s): the step sequence does not change with p, so a difference of two propagations has only
-// rounding noise (~1e-12 km), not the adaptive controller's ~1e-7 km jitter.
+// the Earth, GM of the Moon and the Moon's position shifted by p = [dmu_E, dmu_M, dr_M, b0]
+// (km^3/s^2, km^3/s^2, km, km/s^2; b0 an added acceleration b0 exp(-(t - t0)/tau_b), the
+// Gauss-Markov acceleration's mean response), its own acceleration formula (not PointMassGravity's)
+// and a FIXED-step RKF78 (60 s): the step sequence does not change with p, so a difference of two
+// propagations has only rounding noise (~1e-12 km), not the adaptive controller's ~1e-7 km jitter.
+constexpr double kTauAccel = 3.0 * kHour;
+
 Vector6d PropagatePerturbed(const models::EphemerisTable& eph, double t0, const Vector6d& x0,
                             double t1, const Eigen::VectorXd& p) {
   using S = std::array<double, 6>;
   const double mu_e = c::kGmEarth + p(0);
   const double mu_m = c::kGmMoon + p(1);
   const Vector3d dr_m = p.segment<3>(2);
+  const Vector3d b0 = p.segment<3>(5);
   auto rhs = [&](const S& s, S& ds, double t) {
     Vector3d rm, rs;
     eph.Positions(t, &rm, &rs);
@@ -77,7 +81,8 @@ Vector6d PropagatePerturbed(const models::EphemerisTable& eph, double t0, const 
       const Vector3d d = rb - r;
       return mu * (d / std::pow(d.norm(), 3) - rb / std::pow(rb.norm(), 3));
     };
-    const Vector3d a = -mu_e * r / std::pow(r.norm(), 3) + third(rm, mu_m) + third(rs, c::kGmSun);
+    const Vector3d a = -mu_e * r / std::pow(r.norm(), 3) + third(rm, mu_m) + third(rs, c::kGmSun) +
+                       b0 * std::exp(-(t - t0) / kTauAccel);
     for (int i = 0; i < 3; ++i) {
       ds[i] = s[3 + i];
       ds[3 + i] = a(i);
@@ -101,34 +106,46 @@ std::vector<ErrorStateDynamics> ConsiderParameters() {
           {ErrorStateEffect::kMoonPosition, 2, kInf}};
 }
 
+// The consider parameters and a Gauss-Markov acceleration on each axis.
+std::vector<ErrorStateDynamics> ParametersAndAcceleration() {
+  std::vector<ErrorStateDynamics> s = ConsiderParameters();
+  for (int axis = 0; axis < 3; ++axis) {
+    s.push_back({ErrorStateEffect::kAcceleration, axis, kTauAccel});
+  }
+  return s;
+}
+
 // d x(t1)/d p over 24 h (two segments: the product is part of what is tested) against the
 // nonlinear re-propagation: the Taylor remainder |x(p0 + eps dp) - x(p0) - eps J dp| must fall as
 // eps^2. Steps: dp = 40 km^3/s^2 (1e-4 of GM), 500 km^3/s^2 (1e-1 of GM: the Moon's pull on this
 // arc is nearly linear in its GM, a smaller step leaves the curvature term below the oracle's
-// first-order mismatch) and 500 km per axis, eps from 1 to 1/8. Measured remainders 1e-4 .. 1e-7
+// first-order mismatch), 500 km per axis and 1e-8 km/s^2 per axis (~30 km over the arc), eps
+// from 1 to 1/8. Measured remainders 1e-4 .. 1e-7
 // km, far above the oracle's rounding (~1e-11 km) and the first-order mismatch between the
 // adaptive sensitivities and the fixed-step oracle (~1e-10 relative of |J dp| ~ 10 km: ~1e-9 km).
 // A wrong sign or a dropped indirect term in da/dp gives order 1.
 TEST_F(ThreeBody, ParameterSensitivitiesPassTheTaylorTest) {
   const double t1 = t0_ + 24.0 * kHour;
   const StmTable table(*prop_, t0_, x0_, {t0_ + 10.0 * kHour, t1});
-  const ErrorStateTransition tr(table, *prop_, ConsiderParameters(), {});
-  ASSERT_EQ(tr.size(), 11);
+  const ErrorStateTransition tr(table, *prop_, ParametersAndAcceleration(), {});
+  ASSERT_EQ(tr.size(), 14);
   const Eigen::MatrixXd phi = tr.Phi(t1, t0_);
-  const Eigen::MatrixXd jac = phi.block(0, 6, 6, 5);
+  const Eigen::MatrixXd jac = phi.block(0, 6, 6, 8);
   const auto f = [&](const Eigen::VectorXd& p) -> Eigen::VectorXd {
     return PropagatePerturbed(*eph_, t0_, x0_, t1, p);
   };
-  const Eigen::VectorXd p0 = Eigen::VectorXd::Zero(5);
-  Eigen::VectorXd scale(5);
-  scale << 40.0, 500.0, 500.0, 500.0, 500.0;
+  constexpr int kP = 8;
+  const Eigen::VectorXd p0 = Eigen::VectorXd::Zero(kP);
+  Eigen::VectorXd scale(kP);
+  scale << 40.0, 500.0, 500.0, 500.0, 500.0, 1e-8, 1e-8, 1e-8;
   // Position (km) and velocity (km/s) in one norm: velocity weighted by 1e4 s.
   Eigen::VectorXd w(6);
   w << 1, 1, 1, 1e4, 1e4, 1e4;
   const std::vector<double> eps = {1.0, 0.5, 0.25, 0.125};
-  const char* names[] = {"GM Earth", "GM Moon", "Moon x", "Moon y", "Moon z"};
-  for (int k = 0; k < 5; ++k) {
-    Eigen::VectorXd dp = Eigen::VectorXd::Zero(5);
+  const char* names[] = {"GM Earth", "GM Moon", "Moon x",  "Moon y",
+                         "Moon z",   "accel x", "accel y", "accel z"};
+  for (int k = 0; k < kP; ++k) {
+    Eigen::VectorXd dp = Eigen::VectorXd::Zero(kP);
     dp(k) = scale(k);
     const auto r = TaylorRemainders(f, p0, jac, dp, w, eps);
     EXPECT_TRUE(ExpectSecondOrder(r, eps, 1.8, 2.2)) << names[k];
@@ -138,14 +155,17 @@ TEST_F(ThreeBody, ParameterSensitivitiesPassTheTaylorTest) {
   // Central differences as well (steps 1/100 of the above: truncation ~1e-4 relative of the
   // curvature term, rounding ~1e-12 km / step): the columns to 1e-6 of each column's size.
   const Eigen::MatrixXd fd = lincov::testing::CentralDifferenceJacobian(f, p0, 0.01 * scale);
-  for (int k = 0; k < 5; ++k) {
+  for (int k = 0; k < kP; ++k) {
     EXPECT_TRUE(CompareMatrices(jac.col(k), fd.col(k), 1e-6, Tolerance::kRelative)) << names[k];
   }
   // The x block is the table's, products included, and the p block is the identity.
   EXPECT_TRUE(
       CompareMatrices(phi.topLeftCorner(6, 6), table.Phi(t1, t0_), 1e-14, Tolerance::kRelative));
-  EXPECT_TRUE(phi.bottomRightCorner(5, 5).isIdentity(0.0));
-  EXPECT_TRUE(phi.bottomLeftCorner(5, 6).isZero(0.0));
+  EXPECT_TRUE(phi.block(6, 6, 5, 5).isIdentity(0.0));
+  EXPECT_TRUE(phi.bottomLeftCorner(8, 6).isZero(0.0));
+  const double decay = std::exp(-(t1 - t0_) / kTauAccel);
+  EXPECT_NEAR(phi(11, 11), decay, 1e-15);  // exp(-dt1/tau) exp(-dt2/tau) = exp(-dt/tau) to 1 ulp
+  EXPECT_EQ(phi(12, 11), 0.0);
 }
 
 // Each segment's 6x6 block is the StmTable's segment bit for bit (the same matrix: the engine's

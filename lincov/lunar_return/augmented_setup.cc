@@ -292,6 +292,25 @@ AugmentedSetup BuildAugmentedSetup(const LunarReturnScenario& sc, const CaseConf
         "build it from the same error_states (BuildLunarAugmentedTransition)",
         transition.size(), n));
   }
+  // A lunar transition must be the one of these error states on this schedule.
+  if (const auto* lunar = dynamic_cast<const LunarAugmentedTransition*>(&transition)) {
+    const std::vector<transition::ErrorStateDynamics>& built = lunar->dynamics().states();
+    for (std::size_t k = 0; k < lay.slots.size(); ++k) {
+      const transition::ErrorStateDynamics& want = lay.slots[k].dynamics;
+      if (built[k].effect != want.effect || built[k].axis != want.axis ||
+          built[k].tau_s != want.tau_s) {
+        throw std::invalid_argument(fmt::format(
+            "BuildAugmentedSetup: the transition's error state {} is not the config's '{}': build "
+            "it from the same error_states (BuildLunarAugmentedTransition)",
+            k, lay.slots[k].info.name));
+      }
+    }
+    if (lunar->dynamics().times() != sc.table->times()) {
+      throw std::invalid_argument(
+          "BuildAugmentedSetup: the transition's nodes are not the scenario's (built before "
+          "ApplySchedule?): build it again on this schedule");
+    }
+  }
   s.transition = &transition;
 
   // Initial covariance by source, and the filter's design P0.

@@ -237,9 +237,22 @@ TEST(AugmentedSetup, TenStatesLayout) {
   EXPECT_GT(qb(6, 6), 0.0);
   EXPECT_EQ(qb.cwiseAbs().sum(), qb(6, 6) + qb(7, 7));
   EXPECT_GT(tr.ProcessNoise(1, t2, t1, ModelValues::kTruth)(0, 0), 0.0);
+  // The trajectory block of every segment is the table's, bit for bit, with ten error states too.
+  const std::vector<double>& nodes = sc.table->times();
+  for (std::size_t k = 0; k + 1 < nodes.size(); ++k) {
+    EXPECT_TRUE(tr.Phi(nodes[k + 1], nodes[k]).topLeftCorner(6, 6) ==
+                Eigen::MatrixXd(sc.table->Segment(k)))
+        << k;
+  }
   // A transition of another size is refused.
   const auto six = BuildLunarAugmentedTransition(sc, AugmentationConfig{});
   EXPECT_THROW(BuildAugmentedSetup(sc, Case1b(), WUpdate::kC4, aug, *six), std::invalid_argument);
+  // So is one of the same size from other error states (the accelerations' tau changed).
+  AugmentationConfig other = aug;
+  other.error_states[5].tau_s *= 2.0;
+  const auto wrong = BuildLunarAugmentedTransition(sc, other);
+  ASSERT_EQ(wrong->size(), tr.size());
+  EXPECT_THROW(BuildAugmentedSetup(sc, Case1b(), WUpdate::kC4, aug, *wrong), std::invalid_argument);
 }
 
 // Bad input names its key: each refusal carries "error_states[i].KEY" or "filter.KEY".

@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "lincov/config/schema.h"
+#include "lincov/scenario/error_states_schema.h"
 #include "models/constants.h"
 
 namespace lincov {
@@ -82,7 +83,7 @@ constexpr std::size_t kAxes = 3;
 
 // --- The schema's keys, one table shared by the readers and the override walker ---
 const KeyTable& KnownKeys() {
-  static const KeyTable keys = {
+  static const KeyTable keys = WithAugmentationKeys({
       {"",
        {"scenario", "name", "reference", "points", "guidance", "initial_errors", "navigation",
         "monte_carlo", "report", "dynamics"}},
@@ -108,7 +109,7 @@ const KeyTable& KnownKeys() {
       {"monte_carlo", {"samples", "seed"}},
       {"report", {"units", "geometry_points", "geometry_mc_samples"}},
       {"dynamics", {"rel_tol", "abs_tol"}},
-  };
+  });
   return keys;
 }
 
@@ -319,6 +320,10 @@ CircumlunarConfig Validate(const Context& ctx, const YAML::Node& root) {
     ReadNumber(ctx, dyn, "abs_tol", Closed(kMinTolerance, kMaxAbsoluteTolerance, "", why), false,
                &cfg.abs_tol);
   }
+  // error_states: and filter: are read as in every scenario, then refused while this
+  // analysis does not run on the augmented engine.
+  RefuseAugmentation(ctx, top, ReadAugmentation(ctx, top, CircumlunarMeasurementNames()),
+                     "circumlunar");
   // Last, so that a file's other mistakes are named first.
   CheckSiteGeometry(ctx, top, ref, ref_present, cfg.reference);
   return cfg;

@@ -12,6 +12,7 @@
 #include <map>
 
 #include "lincov/config/schema.h"
+#include "lincov/scenario/error_states_schema.h"
 #include "models/constants.h"
 #include "models/time_scales.h"
 
@@ -71,7 +72,7 @@ constexpr long long kMaxGeometryStudyPoints = 100;
 // --- The schema's keys, one table shared by the validator and the override walker ---
 // Patterns: dotted paths with "[]" for "any list entry"; "" is the top level.
 const KeyTable& KnownKeys() {
-  static const KeyTable keys = {
+  static const KeyTable keys = WithAugmentationKeys({
       {"",
        {"scenario", "name", "reference", "dynamics", "injection", "errors", "schedule", "guidance",
         "cases", "entry", "report"}},
@@ -93,7 +94,7 @@ const KeyTable& KnownKeys() {
       {"cases[]", {"id", "k_sigma", "mechanization_errors", "injection"}},
       {"entry", {"samples", "seed"}},
       {"report", {"geometry_points", "seed_fit_baseline"}},
-  };
+  });
   return keys;
 }
 
@@ -475,6 +476,12 @@ ScenarioConfig Validate(const Context& c, const YAML::Node& root) {
   if (present) cfg.errors = ReadErrors(c, err);
   const Section sch = SubSection(c, top, "schedule", true, &present);
   cfg.schedule = ReadSchedule(c, sch, cfg.reference.tei_to_entry_h);
+  cfg.augmentation = ReadAugmentation(c, top, LunarReturnMeasurementNames());
+  // With error states or a mistuned filter the run is the augmented engine's, whose one
+  // treatment of the correction's measurement is the exact one: "correlated" is the default
+  // there, and "seed" is refused (lincov/engine/augmented_engine.h).
+  const bool augmented = cfg.augmentation.active();
+  if (augmented) cfg.guidance.correction_measurement = CorrectionMeasurement::kCorrelated;
   const Section gui = SubSection(c, top, "guidance", false, &present);
   if (present) {
     const YAML::Node w = Child(c, gui, "fls_w_update", false);
@@ -487,6 +494,14 @@ ScenarioConfig Validate(const Context& c, const YAML::Node& root) {
       cfg.guidance.correction_measurement =
           Enum(c, cm, "guidance.correction_measurement", kCorrectionMeasurementNames,
                "a correction-measurement model, one of");
+      if (augmented && cfg.guidance.correction_measurement == CorrectionMeasurement::kSeed) {
+        c.Fail("guidance.correction_measurement", cm.Mark(),
+               fmt::format(
+                   "expected correlated with {} (the augmented engine's exact "
+                   "treatment; the seed's (C3)-(C5) pair is not a linear map of the "
+                   "augmented state), found seed",
+                   cfg.augmentation.error_states.empty() ? "a filter: section" : "error_states:"));
+      }
     }
   }
   cfg.cases = ReadCases(c, top);
@@ -636,6 +651,7 @@ std::string DumpScenarioConfig(const ScenarioConfig& cfg) {
         << cfg.report.seed_fit_baseline;
   }
   out << YAML::EndMap;
+  EmitAugmentation(out, cfg.augmentation);
   out << YAML::EndMap;
   return std::string(out.c_str()) + "\n";
 }
@@ -694,7 +710,7 @@ bool operator==(const ScenarioConfig& a, const ScenarioConfig& b) {
   return a.scenario == b.scenario && a.name == b.name && a.reference == b.reference &&
          a.dynamics == b.dynamics && a.injection == b.injection && a.errors == b.errors &&
          a.schedule == b.schedule && a.guidance == b.guidance && a.cases == b.cases &&
-         a.entry == b.entry && a.report == b.report;
+         a.entry == b.entry && a.report == b.report && a.augmentation == b.augmentation;
 }
 
 }  // namespace lincov

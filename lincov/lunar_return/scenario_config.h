@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "lincov/engine/covariance_events.h"    // WUpdate, CorrectionMeasurement
+#include "lincov/engine/error_state_config.h"   // AugmentationConfig
 #include "lincov/engine/schedule.h"             // ScheduleConfig, ObservationBlock
 #include "lincov/lunar_return/oem_reference.h"  // OemReference
 #include "models/types.h"
@@ -79,7 +80,10 @@ struct ErrorConfig {
 struct GuidanceConfig {
   WUpdate fls_w_update{WUpdate::kC5};
   /// How the error in measuring a correction enters the estimate's statistics (engine.h):
-  /// "seed" ((C3)-(C5) as printed) or "correlated" (exact).
+  /// "seed" ((C3)-(C5) as printed) or "correlated" (exact). Default "seed"; with an active
+  /// `error_states:` / `filter:` (ScenarioConfig::augmentation) the default is "correlated", the
+  /// augmented engine's one treatment, and an explicit "seed" is refused (the seed's pair is not a
+  /// linear map of the augmented state: lincov/engine/augmented_engine.h).
   CorrectionMeasurement correction_measurement{CorrectionMeasurement::kSeed};
 };
 
@@ -130,6 +134,9 @@ struct ScenarioConfig {
   std::vector<CaseConfig> cases;
   EntryConfig entry;
   ReportConfig report;
+  /// `error_states:` and `filter:` (lincov/engine/error_state_config.h, read by
+  /// lincov/scenario/error_states_schema.h); inactive by default (today's run).
+  AugmentationConfig augmentation;
   std::string source_path;  ///< file it was read from (for messages)
 };
 

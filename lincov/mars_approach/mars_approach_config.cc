@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "lincov/config/schema.h"
+#include "lincov/scenario/error_states_schema.h"
 #include "models/time_scales.h"
 
 namespace lincov {
@@ -37,7 +38,7 @@ constexpr char kUtcExpected[] = "a UTC date YYYY-MM-DDTHH:MM:SS within ERFA's ep
 
 // --- The schema's keys, one table shared by the readers and the override walker ---
 const KeyTable& KnownKeys() {
-  static const KeyTable keys = {
+  static const KeyTable keys = WithAugmentationKeys({
       {"",
        {"scenario", "name", "mars", "approach", "orientation", "midcourse", "guidance", "sweep",
         "monte_carlo", "range_determination", "dynamics"}},
@@ -58,7 +59,7 @@ const KeyTable& KnownKeys() {
       {"monte_carlo", {"samples", "seed"}},
       {"range_determination", {"days_from_earth", "sigma_a_arcsec", "sigma_bc_arcsec"}},
       {"dynamics", {"rel_tol", "abs_tol", "sun_third_body"}},
-  };
+  });
   return keys;
 }
 
@@ -232,6 +233,10 @@ MarsApproachConfig Validate(const Context& c, const YAML::Node& root) {
   const Section sweep = SubSection(c, top, "sweep", false, &present);
   if (present) ReadSweep(c, sweep, &x);
   ReadMonteCarloAndRange(c, top, &x);
+  // error_states: and filter: are read as in every scenario, then refused while this
+  // analysis does not run on the augmented engine.
+  RefuseAugmentation(c, top, ReadAugmentation(c, top, MarsApproachMeasurementNames()),
+                     "mars_approach");
   CheckCrossFields(c, top, x);
   return x;
 }

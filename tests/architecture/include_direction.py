@@ -7,6 +7,7 @@ layers, bottom to top:
   models  <-  transition  <-  lincov/sampling  <-  lincov/engine  <-  lincov/<scenario>
   reports (a leaf: never models/ or transition/)
   lincov/config  <-  lincov/scenario  <-  lincov/<scenario>  <-  lincov/registry  <-  lincov/cli
+  (lincov/scenario also includes lincov/engine and models: the shared error_states: reader)
 
 A scenario folder (lunar_return, circumlunar, mars_approach) never includes another; nothing
 includes lincov/cli. Usage: include_direction.py SOURCE_ROOT [--self-test]
@@ -25,7 +26,9 @@ ALLOWED = {
     "lincov/sampling": ["models"],
     "lincov/config": [],
     "lincov/engine": ["models", "transition", "lincov/sampling"],
-    "lincov/scenario": ["reports", "lincov/sampling", "lincov/config"],
+    # lincov/engine and models: the error_states:/filter: reader shared by every scenario's schema
+    # reads into the engine's AugmentationConfig (plain structs) in internal units (constants).
+    "lincov/scenario": ["reports", "lincov/sampling", "lincov/config", "lincov/engine", "models"],
     "lincov/registry": BELOW_SCENARIOS + SCENARIOS,
     "lincov/cli": BELOW_SCENARIOS + SCENARIOS + ["lincov/registry"],
     "lincov/python": BELOW_SCENARIOS + SCENARIOS + ["lincov/registry"],

@@ -120,6 +120,98 @@ ValidationLawSample Fly(const LunarReturnScenario& sc, const ValidationSetup& se
   return out;
 }
 
+/// One augmented flight of one law (the file comment's augmented flights), from the true initial
+/// state x with the truth's error states `p` (n_obs x n_p, SampleTruthErrorStates) and the true
+/// propagator `prop` (the sampled GMs).
+ValidationLawSample FlyAugmented(const LunarReturnScenario& sc, const AugmentedValidationSetup& as,
+                                 const std::vector<Matrix36d>& gains, bool fls, Vector6d x,
+                                 const Eigen::MatrixXd& p, const transition::Propagator& prop,
+                                 SampleStream rng) {
+  const ValidationSetup& setup = as.base;
+  ValidationLawSample out;
+  double t = sc.t_tei();
+  const Eigen::Index nf = static_cast<Eigen::Index>(as.filter_states.size());
+  Eigen::VectorXd xhat = Eigen::VectorXd::Zero(nf);  // the filter's X_f estimate
+  Vector6d x_sat = Vector6d::Zero();
+  try {
+    for (int k = 0; k <= setup.final_event; ++k) {
+      const Event& e = sc.events[k];
+      x = prop.Propagate(t, x, e.t);
+      t = e.t;
+      xhat = as.phi_f_from_previous[k] * xhat;
+      if (e.kind == EventKind::kObservation) {
+        const int j = e.number - 1;
+        const Vector3d w = Normal3(rng);
+        const Vector3d z = AugmentedMeasuredAngles(sc, as, j, x.head<3>(), p.row(j).transpose(), w);
+        const Vector3d innovation =
+            models::MeasurementResidual(z, sc.measurements[j].z) - as.H_f[k] * xhat;
+        xhat += as.kalman_gain[k] * innovation;
+      } else {
+        const Matrix36d& G = gains[e.number - 1];
+        const Vector6d xh = xhat.head<6>();
+        const Vector3d v_d = G * xh;
+        const Vector3d v_a = setup.case_config.mechanization_errors
+                                 ? models::ExecutedCorrection(v_d, sc.mechanization, rng.Engine())
+                                 : v_d;
+        out.correction_kms.push_back(v_a.norm());
+        if (k == setup.final_event) {
+          x_sat = sc.table->State(t) + xh;
+          x_sat.tail<3>() += v_d;
+        }
+        x.tail<3>() += v_a;
+        xhat.segment<3>(3) += v_a + setup.S_M_factor * Normal3(rng);
+      }
+    }
+  } catch (const std::exception& ex) {
+    out.failure =
+        fmt::format("flight at t = {:.3f} h after TEI: {}", sc.HoursAfterTei(t), ex.what());
+    return out;
+  }
+  const models::EarthRotation& earth = *sc.dynamics.earth;
+  const models::LandingSite& site = sc.spec.site;
+  const EntryLanding ref = LandingFromState(t, sc.table->State(t), earth, site);
+  const EntryLanding truth = LandingFromState(t, x, earth, site);
+  out.total = DeviationBetween(truth, ref);
+  if (fls) {
+    const EntryLanding sat = LandingFromState(t, x_sat, earth, site);
+    out.deviation = DeviationBetween(truth, sat);
+    out.adjustment = DeviationBetween(sat, ref);
+    if (!sat.ok) out.deviation.failure = out.adjustment.failure = "satisfactory: " + sat.failure;
+  } else {
+    out.deviation = out.total;
+    out.adjustment.ok = true;
+  }
+  out.ok = out.total.ok && out.deviation.ok && out.adjustment.ok;
+  if (!out.ok) {
+    out.failure = "entry: " + (!out.total.ok ? out.total.failure
+                                             : (!out.deviation.ok ? out.deviation.failure
+                                                                  : out.adjustment.failure));
+  }
+  return out;
+}
+
+/// S (n_f x n): the selection of the filter states `idx` from X (n states).
+Eigen::MatrixXd Selection(const std::vector<int>& idx, int n) {
+  Eigen::MatrixXd S = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(idx.size()), n);
+  for (std::size_t r = 0; r < idx.size(); ++r) S(static_cast<Eigen::Index>(r), idx[r]) = 1.0;
+  return S;
+}
+
+/// Number of states of p a config entry adds (the augmented model's convention: a bias per listed
+/// measurement or one per instrument; GM one; Moon position and non-white accelerations three;
+/// white accelerations none).
+int StatesOf(const ErrorStateConfig& e) {
+  switch (e.type) {
+    case ErrorStateType::kMeasurementBias:
+      return e.per_instrument ? 1 : static_cast<int>(e.measurements.size());
+    case ErrorStateType::kAcceleration:
+      return e.process == ErrorProcess::kWhite ? 0 : 3;
+    case ErrorStateType::kConsiderParameter:
+      break;
+  }
+  return e.parameter == ConsiderParameter::kMoonPosition ? 3 : 1;
+}
+
 /// nu = N nu_1 with nu_1 = 2 ms^2 / var(d^2) (Satterthwaite's effective degrees of freedom of
 /// the mean square); a constant |d| (var 0) has no sampling error: a huge nu.
 double DegreesOfFreedom(const RmsStatistic& s) {
@@ -407,6 +499,218 @@ ValidationSample RunValidationSample(const LunarReturnScenario& sc, const Valida
   return out;
 }
 
+AugmentedValidationSetup BuildAugmentedValidationSetup(const LunarReturnScenario& sc,
+                                                       const std::string& case_id,
+                                                       const AugmentedSetup& aug) {
+  AugmentedValidationSetup s;
+  s.base = BuildValidationSetup(sc, case_id);
+  const AugmentationConfig& cfg = sc.config.augmentation;
+  const AugmentedModel& model = aug.model;
+  const int n = model.size();
+  const int np = n - 6;
+  if (aug.transition == nullptr || aug.transition->size() != n) {
+    throw std::invalid_argument(
+        fmt::format("validation: the augmented setup's transition is {} (the model has {} states)",
+                    aug.transition == nullptr ? std::string("missing")
+                                              : fmt::format("of size {}", aug.transition->size()),
+                    n));
+  }
+  if (aug.t_start != sc.t_tei()) {
+    throw std::invalid_argument("validation: the augmented setup does not start at TEI");
+  }
+  if (aug.events.size() != sc.events.size()) {
+    throw std::invalid_argument(
+        fmt::format("validation: the augmented setup has {} events, the scenario {}",
+                    aug.events.size(), sc.events.size()));
+  }
+  for (std::size_t k = 0; k < sc.events.size(); ++k) {
+    if (aug.events[k].t != sc.events[k].t || aug.events[k].kind != sc.events[k].kind) {
+      throw std::invalid_argument(
+          fmt::format("validation: the augmented setup's event {} is not the scenario's", k));
+    }
+  }
+  // The truth's sampling of each state, entry by entry (states of one entry share its source).
+  int next = 0;
+  for (const ErrorStateConfig& e : cfg.error_states) {
+    const int count = StatesOf(e);
+    if (e.type == ErrorStateType::kAcceleration ||
+        e.parameter == ConsiderParameter::kMoonPosition) {
+      throw std::invalid_argument(fmt::format(
+          "validation: error state '{}' (config line {}): the whole-flight Monte Carlo does not "
+          "sample {} yet (measurement biases and GM of the Earth / Moon only)",
+          e.name, e.line,
+          e.type == ErrorStateType::kAcceleration ? "unmodeled accelerations"
+                                                  : "the Moon's position error"));
+    }
+    for (int c = 0; c < count; ++c, ++next) {
+      if (next >= np || model.error_states[next].source != e.name) {
+        throw std::invalid_argument(fmt::format(
+            "validation: the augmented model's error state {} is {} (source '{}'), expected a "
+            "state of config entry '{}'",
+            6 + next, next < np ? "'" + model.error_states[next].name + "'" : "missing",
+            next < np ? model.error_states[next].source : "", e.name));
+      }
+      TruthErrorState ts;
+      ts.sigma = e.sigma;
+      ts.tau_s = e.tau_s;
+      if (e.type == ErrorStateType::kMeasurementBias) {
+        ts.kind = e.process == ErrorProcess::kGaussMarkov ? TruthErrorKind::kGaussMarkovBias
+                                                          : TruthErrorKind::kConstantBias;
+      } else {
+        ts.kind = e.parameter == ConsiderParameter::kGmEarth ? TruthErrorKind::kGmEarth
+                                                             : TruthErrorKind::kGmMoon;
+      }
+      s.truth.push_back(ts);
+    }
+  }
+  if (next != np) {
+    throw std::invalid_argument(fmt::format(
+        "validation: the augmented model has {} error states, the config's entries {}", np, next));
+  }
+
+  // The onboard filter (independent of the data, so computed once): its design recursion.
+  s.filter_states = model.FilterStates();
+  const Eigen::MatrixXd S = Selection(s.filter_states, n);
+  const Eigen::Index nf = S.rows();
+  if (model.P0_design.rows() != nf || model.P0_design.cols() != nf) {
+    throw std::invalid_argument(
+        fmt::format("validation: P0_design is {}x{}, the filter has {} states",
+                    model.P0_design.rows(), model.P0_design.cols(), nf));
+  }
+  std::vector<char> considered(static_cast<std::size_t>(nf), 0);
+  for (Eigen::Index r = 6; r < nf; ++r) {
+    considered[r] =
+        model.error_states[s.filter_states[r] - 6].treatment == FilterTreatment::kConsidered;
+  }
+  const int nsources = static_cast<int>(aug.transition->ProcessNoiseSources().size());
+  Eigen::MatrixXd Pf = model.P0_design;
+  double t = aug.t_start;
+  for (std::size_t k = 0; k < sc.events.size(); ++k) {
+    const Event& e = sc.events[k];
+    const Eigen::MatrixXd phi = aug.transition->Phi(e.t, t);
+    const Eigen::MatrixXd phi_f = S * phi * S.transpose();
+    Eigen::MatrixXd Qf = Eigen::MatrixXd::Zero(nf, nf);
+    for (int src = 0; src < nsources; ++src) {
+      Qf += S * aug.transition->ProcessNoise(src, e.t, t, ModelValues::kDesign) * S.transpose();
+    }
+    s.phi_f_from_previous.push_back(phi_f);
+    t = e.t;
+    Pf = phi_f * Pf * phi_f.transpose() + Qf;
+    if (e.kind == EventKind::kObservation) {
+      const AugmentedObservation& o = aug.observations.at(static_cast<std::size_t>(e.number - 1));
+      if (o.H.rows() != 3 || o.H.cols() != n) {
+        throw std::invalid_argument(
+            fmt::format("validation: observation {}: H is {}x{}, expected 3x{}", e.number,
+                        o.H.rows(), o.H.cols(), n));
+      }
+      const Eigen::MatrixXd Hf = o.H * S.transpose();
+      Eigen::MatrixXd Hb = Eigen::MatrixXd::Zero(3, np);
+      for (int i = 0; i < np; ++i) {
+        const TruthErrorKind kind = s.truth[static_cast<std::size_t>(i)].kind;
+        if (kind == TruthErrorKind::kConstantBias || kind == TruthErrorKind::kGaussMarkovBias) {
+          Hb.col(i) = o.H.col(6 + i);
+        }
+      }
+      // Schmidt-Kalman: K = Pf Hf^T (Hf Pf Hf^T + R_design)^-1 with the considered rows zero;
+      // Joseph update (valid for any gain).
+      const Eigen::MatrixXd innovation_cov = Hf * Pf * Hf.transpose() + o.R_design;
+      Eigen::MatrixXd K = innovation_cov.ldlt().solve(Hf * Pf).transpose();
+      for (Eigen::Index r = 0; r < nf; ++r) {
+        if (considered[r]) K.row(r).setZero();
+      }
+      const Eigen::MatrixXd I_KH = Eigen::MatrixXd::Identity(nf, nf) - K * Hf;
+      Pf = I_KH * Pf * I_KH.transpose() + K * o.R_design * K.transpose();
+      s.kalman_gain.push_back(K);
+      s.H_f.push_back(Hf);
+      s.H_bias.push_back(Hb);
+      s.observation_times.push_back(e.t);
+    } else {
+      Pf.block<3, 3>(3, 3) += aug.S_M;
+      s.kalman_gain.emplace_back();
+      s.H_f.emplace_back();
+      s.H_bias.emplace_back();
+    }
+    Pf = 0.5 * (Pf + Pf.transpose());
+  }
+  s.P_f_end = Pf;
+  return s;
+}
+
+Eigen::MatrixXd SampleTruthErrorStates(const AugmentedValidationSetup& setup, SampleStream& rng) {
+  const Eigen::Index nobs = static_cast<Eigen::Index>(setup.observation_times.size());
+  const Eigen::Index np = static_cast<Eigen::Index>(setup.truth.size());
+  Eigen::MatrixXd p = Eigen::MatrixXd::Zero(std::max<Eigen::Index>(nobs, 1), np);
+  for (Eigen::Index i = 0; i < np; ++i) {
+    const TruthErrorState& ts = setup.truth[static_cast<std::size_t>(i)];
+    if (ts.kind != TruthErrorKind::kGaussMarkovBias) {
+      p.col(i).setConstant(ts.sigma * rng.Normal());
+      continue;
+    }
+    // Exact discrete first-order Gauss-Markov at the observation times, stationary start.
+    double b = ts.sigma * rng.Normal();
+    for (Eigen::Index k = 0; k < nobs; ++k) {
+      if (k > 0) {
+        const double dt = setup.observation_times[k] - setup.observation_times[k - 1];
+        const double a = std::exp(-dt / ts.tau_s);
+        b = a * b + std::sqrt(1.0 - a * a) * ts.sigma * rng.Normal();
+      }
+      p(k, i) = b;
+    }
+  }
+  return p;
+}
+
+transition::Propagator TruthPropagator(const LunarReturnScenario& sc, double d_gm_earth,
+                                       double d_gm_moon) {
+  const transition::Propagator& nominal = *sc.dynamics.propagator;
+  const models::PointMassGravity& g = nominal.gravity();
+  std::vector<models::ThirdBody> bodies = g.third_bodies();
+  for (models::ThirdBody& b : bodies) {
+    if (b.body == models::Body::kMoon) b.gm += d_gm_moon;
+  }
+  return transition::Propagator(
+      models::PointMassGravity(g.gm_central() + d_gm_earth, bodies, sc.dynamics.ephemeris),
+      nominal.options());
+}
+
+Vector3d AugmentedMeasuredAngles(const LunarReturnScenario& sc,
+                                 const AugmentedValidationSetup& setup, int j, const Vector3d& r,
+                                 const Eigen::VectorXd& p, const Vector3d& w) {
+  const double t = setup.observation_times.at(static_cast<std::size_t>(j));
+  const Vector3d moon = sc.dynamics.ephemeris->Position(models::Body::kMoon, t);
+  const models::AngleMeasurement truth =
+      models::ObserveChosenBody(sc.observed_bodies[j], r, moon, sc.observation_noise);
+  // The observation's event index: the j-th observation among the events.
+  int k = 0;
+  for (int seen = -1; k < static_cast<int>(sc.events.size()); ++k) {
+    if (sc.events[k].kind == EventKind::kObservation && ++seen == j) break;
+  }
+  // Q_true = sigma^2 I (App. B): the same sigma on the three angles.
+  return truth.z + setup.H_bias[k] * p + std::sqrt(truth.Q(0, 0)) * w;
+}
+
+ValidationSample RunAugmentedValidationSample(const LunarReturnScenario& sc,
+                                              const AugmentedValidationSetup& setup,
+                                              std::uint64_t seed, std::uint64_t i) {
+  SampleStream rng(seed, i, kStreamTag);
+  Vector6d z;
+  for (int k = 0; k < 6; ++k) z(k) = rng.Normal();
+  const Vector6d x0 = sc.reference.tei_state + setup.base.P0_factor * z;
+  const Eigen::MatrixXd p = SampleTruthErrorStates(setup, rng);
+  double d_gm_earth = 0.0;
+  double d_gm_moon = 0.0;
+  for (std::size_t s = 0; s < setup.truth.size(); ++s) {
+    const Eigen::Index col = static_cast<Eigen::Index>(s);
+    if (setup.truth[s].kind == TruthErrorKind::kGmEarth) d_gm_earth += p(0, col);
+    if (setup.truth[s].kind == TruthErrorKind::kGmMoon) d_gm_moon += p(0, col);
+  }
+  const transition::Propagator prop = TruthPropagator(sc, d_gm_earth, d_gm_moon);
+  ValidationSample out;
+  out.fta = FlyAugmented(sc, setup, setup.base.gain_fta, false, x0, p, prop, rng);
+  out.fls = FlyAugmented(sc, setup, setup.base.gain_fls, true, x0, p, prop, rng);
+  return out;
+}
+
 ValidationReport RunValidation(const LunarReturnScenario& sc, const ValidationOptions& opt,
                                const LunarReturnResults* linear) {
   const auto start = std::chrono::steady_clock::now();
@@ -422,7 +726,15 @@ ValidationReport RunValidation(const LunarReturnScenario& sc, const ValidationOp
     throw std::invalid_argument(
         fmt::format("validation: confidence must be in (0, 1), got {}", opt.confidence));
   }
+  const bool augmented = sc.config.augmentation.active();
+  if (augmented && opt.augmented == nullptr) {
+    throw std::invalid_argument(
+        "validation: the config's error_states: / filter: need the case's augmented setup "
+        "(ValidationOptions::augmented)");
+  }
   const ValidationSetup setup = BuildValidationSetup(sc, opt.case_id);
+  std::optional<AugmentedValidationSetup> aug_setup;
+  if (augmented) aug_setup = BuildAugmentedValidationSetup(sc, opt.case_id, *opt.augmented);
 
   // The linear results to compare with.
   std::optional<LunarReturnResults> own;
@@ -447,7 +759,9 @@ ValidationReport RunValidation(const LunarReturnScenario& sc, const ValidationOp
       n, std::max(opt.threads, 1), "sample", false, opt.cancel, [&](int i) -> std::string {
         if (opt.cancel != nullptr && opt.cancel->load()) return "";
         const ValidationSample v =
-            RunValidationSample(sc, setup, opt.seed, static_cast<std::uint64_t>(i));
+            augmented ? RunAugmentedValidationSample(sc, *aug_setup, opt.seed,
+                                                     static_cast<std::uint64_t>(i))
+                      : RunValidationSample(sc, setup, opt.seed, static_cast<std::uint64_t>(i));
         bar.Tick();
         ranks::ByteWriter w;
         EncodeLaw(v.fta, &w);

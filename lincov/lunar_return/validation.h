@@ -60,6 +60,31 @@
 // number of threads (static partition over samples, one result slot per sample, reduction in
 // index order).
 //
+// With error states or a mistuned filter (config.augmentation active: lincov/engine/
+// error_state_config.h) the flights sample the new error sources in the TRUTH while the onboard
+// filter uses its DESIGN values, both from the case's AugmentedSetup (augmented_engine.h; passed
+// in ValidationOptions::augmented):
+//  - measurement biases: a constant bias drawn once per flight, b ~ N(0, sigma^2); a first-order
+//    Gauss-Markov bias as the exact discrete sequence at the observation times, b_1 ~ N(0,
+//    sigma^2) (stationary), b_k+1 = e^-dt/tau b_k + sqrt(1 - e^-2dt/tau) sigma w_k, w ~ N(0, 1);
+//    added to the measured angles through the bias columns of the observation's H (1 where the
+//    bias enters the angle);
+//  - consider parameters GM of the Earth / of the Moon: dmu ~ N(0, sigma^2) drawn once per
+//    flight; the true trajectory is integrated with a models::PointMassGravity whose GM is the
+//    nominal + dmu (TruthPropagator);
+//  - the onboard filter's state is the setup's filter states X_f = S_f X (the six trajectory
+//    states, then every estimated or considered error state): it is propagated with Phi_f =
+//    S_f Phi S_f^T of the setup's transition (plus the design process noise S_f Q S_f^T in its
+//    covariance), predicts z_ref + H S_f^T X_hat, and updates with the Schmidt gain of its design
+//    covariance (P0_design, R_design; considered rows of K zero), Joseph form; an estimated bias
+//    is thus estimated and removed from its prediction.
+// The Moon's ephemeris position error and unmodeled accelerations are not sampled yet: a config
+// with them is refused (std::invalid_argument, naming the entry).
+// Draws: after the six of the initial state, one per error state in the order of p (a constant:
+// its value; a Gauss-Markov bias: its sequence, one deviate per observation), before the flights,
+// so that both laws fly the same truth errors (common random numbers); then, per law, the
+// measurement noise and correction errors as without error states.
+//
 // Intervals: for an RMS from N values d_i, the Monte Carlo mean square ms = mean(d_i^2) and
 // sigma^2 = E[d^2]. The interval is chi-square on the mean square, nu ms / sigma^2 ~ chi2(nu),
 // with nu = N nu_1, nu_1 = 2 ms^2 / var(d_i^2) the effective degrees of freedom per sample
@@ -83,11 +108,14 @@
 
 #include <nlohmann/json.hpp>
 
+#include "lincov/engine/augmented_engine.h"
 #include "lincov/lunar_return/entry_phase.h"
 #include "lincov/lunar_return/lunar_return.h"
 #include "lincov/lunar_return/lunar_return_run.h"
+#include "lincov/sampling/sample_stream.h"
 #include "lincov/sampling/statistics.h"
 #include "models/types.h"
+#include "transition/propagator.h"
 
 namespace lincov {
 
@@ -100,7 +128,11 @@ struct ValidationOptions {
   double confidence{0.95};  ///< level of ci_lo, ci_hi, in (0, 1)
   /// Checked before each sample; when it becomes true the run stops and the report covers the
   /// samples completed so far (cancelled = true).
-  const std::atomic<bool>* cancel{nullptr};
+  const std::atomic<bool>* cancel{nullptr};  /// The case's augmented setup (BuildAugmentedSetup of
+                                             /// lincov/lunar_return/augmented_setup.h
+  /// for options.case_id), required when the scenario's config.augmentation is active, ignored
+  /// otherwise; `linear` must then hold the augmented engine's results of that case.
+  const AugmentedSetup* augmented{nullptr};
 };
 
 /// One figure of Tables II, IV-VII for one law.
@@ -186,11 +218,73 @@ ValidationSample RunValidationSample(const LunarReturnScenario& scenario,
                                      const ValidationSetup& setup, std::uint64_t seed,
                                      std::uint64_t i);
 
+/// How the truth samples one error state p_i of the augmented state (from the config entry and
+/// the setup's state of the same source).
+enum class TruthErrorKind { kConstantBias, kGaussMarkovBias, kGmEarth, kGmMoon };
+struct TruthErrorState {
+  TruthErrorKind kind{TruthErrorKind::kConstantBias};
+  double sigma{0.0};  ///< truth sigma, internal unit (rad; km^3/s^2)
+  double tau_s{0.0};  ///< Gauss-Markov time constant, s
+};
+
+/// The per-case quantities of the augmented Monte Carlo: the 6-state ones (gains, P0's factor,
+/// S_M's, the final event) and the onboard filter of the setup's filter states.
+struct AugmentedValidationSetup {
+  ValidationSetup base;  ///< P0, factors, laws' gains, final_event (its kalman_gain unused)
+  std::vector<TruthErrorState> truth;  ///< by error state, in the order of p (n_p entries)
+  std::vector<int> filter_states;      ///< S_f as indices into X (AugmentedModel::FilterStates)
+  /// Phi_f(t_event_k, t_previous) = S_f Phi S_f^T, n_f x n_f, previous = t_start for k = 0.
+  std::vector<Eigen::MatrixXd> phi_f_from_previous;
+  /// The filter's Schmidt gain at each event (n_f x m; empty for corrections).
+  std::vector<Eigen::MatrixXd> kalman_gain;
+  /// H_f = H S_f^T (m x n_f) and the bias columns of H (m x n_p: H's column 6 + i for a bias
+  /// state i, zero for the others) at each event (empty for corrections).
+  std::vector<Eigen::MatrixXd> H_f, H_bias;
+  /// The filter's design covariance of X_f at t_end (its own recursion), n_f x n_f.
+  Eigen::MatrixXd P_f_end;
+  /// Observation times, s (the Gauss-Markov sequences' nodes).
+  std::vector<double> observation_times;
+};
+
+/// The augmented Monte Carlo's setup of case `case_id` from its AugmentedSetup `aug` (whose
+/// events must be the scenario's and whose error states the config's, source by source: each
+/// config entry's states carry the entry's name as ErrorStateInfo::source, in config order).
+/// @throws std::invalid_argument if they do not match, or for an error state the Monte Carlo
+/// does not sample (Moon position, accelerations); as BuildValidationSetup otherwise.
+AugmentedValidationSetup BuildAugmentedValidationSetup(const LunarReturnScenario& scenario,
+                                                       const std::string& case_id,
+                                                       const AugmentedSetup& aug);
+
+/// The truth's error-state values of one flight: p at each observation (n_obs x n_p; a constant's
+/// column is its one value), drawn from `rng` in the order of the file comment.
+Eigen::MatrixXd SampleTruthErrorStates(const AugmentedValidationSetup& setup, SampleStream& rng);
+
+/// The true trajectory's propagator with the GMs moved by d_gm_earth, d_gm_moon (km^3/s^2): the
+/// scenario's PointMassGravity (central body, third bodies, ephemeris) and integrator options
+/// with those GMs (no Moon among the third bodies: d_gm_moon has nothing to move).
+transition::Propagator TruthPropagator(const LunarReturnScenario& scenario, double d_gm_earth,
+                                       double d_gm_moon);
+
+/// The measured angles of observation j (0-based) from true position r (km, GCRS) with bias
+/// values p (n_p, at that observation) and unit normal deviates `w` (3, the noise's): the body's
+/// angles seen from r (models::ObserveChosenBody, App. B sigma of the true geometry) + H_bias p
+/// + sigma w.
+Vector3d AugmentedMeasuredAngles(const LunarReturnScenario& scenario,
+                                 const AugmentedValidationSetup& setup, int j, const Vector3d& r,
+                                 const Eigen::VectorXd& p, const Vector3d& w);
+
+/// Simulates sample i (both laws) of the augmented Monte Carlo.
+ValidationSample RunAugmentedValidationSample(const LunarReturnScenario& scenario,
+                                              const AugmentedValidationSetup& setup,
+                                              std::uint64_t seed, std::uint64_t i);
+
 // RmsChiSquareInterval (the interval of every figure here, with nu degrees of freedom as in the
 // file comment) is in lincov/sampling/statistics.h.
 
 /// The Monte Carlo of case options.case_id against `linear` (RunLunarReturn of the same scenario;
-/// if null, RunLunarReturn(scenario) is run here). @throws std::invalid_argument on bad options.
+/// if null, RunLunarReturn(scenario) is run here). With config.augmentation active the flights
+/// are the augmented ones (options.augmented required). @throws std::invalid_argument on bad
+/// options.
 ValidationReport RunValidation(const LunarReturnScenario& scenario,
                                const ValidationOptions& options,
                                const LunarReturnResults* linear = nullptr);

@@ -1,5 +1,7 @@
 #include "lincov/lunar_return/lunar_return.h"
 
+#include "lincov/lunar_return/augmented_setup.h"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -184,6 +186,13 @@ void ApplySchedule(const ScheduleConfig& schedule, LunarReturnScenario* scenario
   s.observation_noise = noise;
   s.observed_bodies = std::move(bodies);
   s.measurements = std::move(measurements);
+  // The error states' transition along this table (error_states:, filter:): built last, from the
+  // committed table and events; a failure here leaves the scenario without one, so a caller that
+  // catches it cannot run the augmented state on a stale transition.
+  s.augmented_transition.reset();
+  if (s.config.augmentation.active()) {
+    s.augmented_transition = BuildLunarAugmentedTransition(s, s.config.augmentation);
+  }
 }
 
 std::string UnreachableConfigText(const ScenarioConfig& config,

@@ -78,7 +78,10 @@ LunarReturnScenario BuildLunarReturn(const ScenarioConfig& config,
 /// Re-times the events of `scenario` to `schedule` on its reference (no re-targeting): sets
 /// config.schedule, events, the STM table (rebuilt: nodes TEI, every event, entry, perigee) and the
 /// observation geometry, as BuildLunarReturn does. The optimizer (lincov/lunar_return/optimize.h)
-/// calls it once per evaluated schedule. On a throw the scenario is unchanged.
+/// calls it once per evaluated schedule. With config.augmentation active it then builds the
+/// augmented transition on the new table (BuildLunarAugmentedTransition). On a throw before that
+/// the scenario is unchanged; if that build throws, the scenario has the new schedule and no
+/// augmented transition.
 /// @throws std::invalid_argument (an event at or after reference perigee, duplicate times).
 void ApplySchedule(const ScheduleConfig& schedule, LunarReturnScenario* scenario);
 

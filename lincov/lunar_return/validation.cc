@@ -1,5 +1,7 @@
 #include "lincov/lunar_return/validation.h"
 
+#include "lincov/lunar_return/augmented_setup.h"
+
 #include <fmt/format.h>
 #include <unistd.h>
 
@@ -727,14 +729,26 @@ ValidationReport RunValidation(const LunarReturnScenario& sc, const ValidationOp
         fmt::format("validation: confidence must be in (0, 1), got {}", opt.confidence));
   }
   const bool augmented = sc.config.augmentation.active();
-  if (augmented && opt.augmented == nullptr) {
-    throw std::invalid_argument(
-        "validation: the config's error_states: / filter: need the case's augmented setup "
-        "(ValidationOptions::augmented)");
-  }
   const ValidationSetup setup = BuildValidationSetup(sc, opt.case_id);
   std::optional<AugmentedValidationSetup> aug_setup;
-  if (augmented) aug_setup = BuildAugmentedValidationSetup(sc, opt.case_id, *opt.augmented);
+  if (augmented) {
+    // The onboard filter does not depend on the guidance law (its gains come from its design
+    // covariance): the case's setup of either law serves both.
+    std::optional<AugmentedSetup> own_setup;
+    const AugmentedSetup* a = opt.augmented;
+    if (a == nullptr) {
+      if (!sc.augmented_transition) {
+        throw std::invalid_argument(
+            "validation: the scenario has error_states: / filter: but no augmented transition");
+      }
+      const auto it = std::find_if(sc.config.cases.begin(), sc.config.cases.end(),
+                                   [&](const CaseConfig& cs) { return cs.id == opt.case_id; });
+      own_setup = BuildAugmentedSetup(sc, *it, WUpdate::kC4, sc.config.augmentation,
+                                      *sc.augmented_transition);
+      a = &*own_setup;
+    }
+    aug_setup = BuildAugmentedValidationSetup(sc, opt.case_id, *a);
+  }
 
   // The linear results to compare with.
   std::optional<LunarReturnResults> own;

@@ -128,10 +128,11 @@ struct ValidationOptions {
   double confidence{0.95};  ///< level of ci_lo, ci_hi, in (0, 1)
   /// Checked before each sample; when it becomes true the run stops and the report covers the
   /// samples completed so far (cancelled = true).
-  const std::atomic<bool>* cancel{nullptr};  /// The case's augmented setup (BuildAugmentedSetup of
-                                             /// lincov/lunar_return/augmented_setup.h
-  /// for options.case_id), required when the scenario's config.augmentation is active, ignored
-  /// otherwise; `linear` must then hold the augmented engine's results of that case.
+  const std::atomic<bool>* cancel{nullptr};
+  /// The case's augmented setup (BuildAugmentedSetup of lincov/lunar_return/augmented_setup.h
+  /// for options.case_id) when the scenario's config.augmentation is active; null: built from the
+  /// scenario's augmented transition. Ignored otherwise. `linear`, if given, must then hold the
+  /// augmented engine's results of that case.
   const AugmentedSetup* augmented{nullptr};
 };
 

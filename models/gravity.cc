@@ -12,14 +12,18 @@ PointMassGravity::PointMassGravity(double gm_central, std::vector<ThirdBody> thi
     : gm_central_(gm_central),
       third_bodies_(std::move(third_bodies)),
       ephemeris_(std::move(ephemeris)) {
-  if (!third_bodies_.empty() && !ephemeris_) {
-    throw std::invalid_argument("PointMassGravity: third bodies need an ephemeris");
+  for (const ThirdBody& b : third_bodies_) {
+    if (!b.position && !ephemeris_) {
+      throw std::invalid_argument(
+          "PointMassGravity: a third body without a position source needs an ephemeris");
+    }
   }
   if (third_bodies_.size() > static_cast<std::size_t>(ThirdBodyPositions::kMax)) {
     throw std::invalid_argument("PointMassGravity: at most the Moon and the Sun as third bodies");
   }
   moon_then_sun_ = third_bodies_.size() == 2 && third_bodies_[0].body == Body::kMoon &&
-                   third_bodies_[1].body == Body::kSun;
+                   third_bodies_[1].body == Body::kSun && !third_bodies_[0].position &&
+                   !third_bodies_[1].position;
 }
 
 PointMassGravity PointMassGravity::EarthMoonSun(std::shared_ptr<const EphemerisTable> ephemeris) {
@@ -38,7 +42,10 @@ ThirdBodyPositions PointMassGravity::BodiesAt(double t) const {
   if (moon_then_sun_) {
     ephemeris_->Positions(t, &b.r[0], &b.r[1]);
   } else {
-    for (int i = 0; i < b.count; ++i) b.r[i] = ephemeris_->Position(third_bodies_[i].body, t);
+    for (int i = 0; i < b.count; ++i) {
+      const ThirdBody& body = third_bodies_[i];
+      b.r[i] = body.position ? body.position->Position(t) : ephemeris_->Position(body.body, t);
+    }
   }
   for (int i = 0; i < b.count; ++i) {
     const double rb2 = b.r[i].squaredNorm();

@@ -5,6 +5,9 @@
 //   a = -mu_c r/|r|^3 + sum_B mu_B [ (r_B - r)/|r_B - r|^3 - r_B/|r_B|^3 ]
 // and its gradient (3x3, 1/s^2), symmetric:
 //   da/dr = -mu_c (I/|r|^3 - 3 r r^T/|r|^5) + sum_B mu_B (-I/d^3 + 3 d d^T/d^5),  d = r_B - r.
+// The central body is the Earth (third bodies from the geocentric EphemerisTable) or any body
+// whose third bodies come with positions of their own (BodyPositionSource: the Sun seen from
+// Mars, models/mars_dynamics.h).
 #include <array>
 #include <memory>
 #include <vector>
@@ -14,9 +17,21 @@
 
 namespace lincov::models {
 
+/// A third body's position relative to the central body (km, the central body's inertial axes)
+/// at TDB seconds past J2000, for a central body other than the Earth, whose third bodies the
+/// geocentric EphemerisTable does not give.
+class BodyPositionSource {
+ public:
+  virtual ~BodyPositionSource() = default;
+  virtual Vector3d Position(double t_tdb) const = 0;
+};
+
 struct ThirdBody {
   Body body;
   double gm;  ///< km^3/s^2
+  /// Null: the body's geocentric position from the EphemerisTable (the Earth is the central
+  /// body); else the body's position from this source (any central body).
+  std::shared_ptr<const BodyPositionSource> position{};
 };
 
 /// The third bodies' positions at one time, in PointMassGravity::third_bodies() order: r (km,
@@ -32,7 +47,8 @@ struct ThirdBodyPositions {
 
 class PointMassGravity {
  public:
-  /// gm_central: km^3/s^2. ephemeris may be null only when third_bodies is empty.
+  /// gm_central: km^3/s^2. ephemeris may be null only when every third body has a position
+  /// source of its own (none: two-body).
   PointMassGravity(double gm_central, std::vector<ThirdBody> third_bodies,
                    std::shared_ptr<const EphemerisTable> ephemeris);
 

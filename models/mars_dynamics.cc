@@ -1,7 +1,5 @@
 #include "models/mars_dynamics.h"
 
-#include <array>
-#include <boost/numeric/odeint.hpp>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -13,8 +11,6 @@ namespace lincov::models {
 namespace {
 /// ERFA planet number of Mars (eraPlan94).
 constexpr int kErfaMars = 4;
-/// First trial step of the integration, s (the controller adapts it at once).
-constexpr double kInitialStepS = 60.0;
 /// Half-step of the central difference that gives the table's node velocities, s: truncation
 /// |r'''| h^2 / 6 ~ |r_s| n^3 h^2 / 6 ~ 2e-10 km/s, rounding 1e-16 |r_s| / (2 h) ~ 2e-10 km/s.
 /// (eraPlan94's own velocity is not the derivative of its position series: the two differ by
@@ -59,46 +55,10 @@ Vector3d SunFromMarsTable::Position(double t) const {
   return h00 * a.r + h10 * step_s_ * a.v + h01 * b.r + h11 * step_s_ * b.v;
 }
 
-Vector3d ThirdBodyAcceleration(const Vector3d& r, const Vector3d& r_body, double gm) {
-  const Vector3d d = r_body - r;
-  const double dn = d.norm(), bn = r_body.norm();
-  return gm * (d / (dn * dn * dn) - r_body / (bn * bn * bn));
-}
-
-MarsApproachDynamics::MarsApproachDynamics(double mu_mars,
-                                           std::shared_ptr<const SunFromMarsTable> sun)
-    : mu_(mu_mars), sun_(std::move(sun)) {}
-
-Vector3d MarsApproachDynamics::Acceleration(double t, const Vector3d& r) const {
-  const double rn = r.norm();
-  Vector3d a = -mu_ / (rn * rn * rn) * r;
-  if (sun_) a += ThirdBodyAcceleration(r, sun_->Position(t), constants::kGmSun);
-  return a;
-}
-
-Vector6d MarsApproachDynamics::Propagate(double t0, const Vector6d& x0, double t1, double rel_tol,
-                                         double abs_tol) const {
-  namespace odeint = boost::numeric::odeint;
-  using State = std::array<double, 6>;
-  State x;
-  Eigen::Map<Vector6d>(x.data()) = x0;
-  if (t1 == t0) return x0;
-  auto system = [this](const State& s, State& ds, double t) {
-    const Vector3d a = Acceleration(t, Eigen::Map<const Vector3d>(s.data()));
-    for (int i = 0; i < 3; ++i) {
-      ds[i] = s[3 + i];
-      ds[3 + i] = a(i);
-    }
-  };
-  const double dt0 = (t1 > t0 ? 1.0 : -1.0) * std::min(kInitialStepS, std::abs(t1 - t0));
-  odeint::integrate_adaptive(
-      odeint::make_controlled(abs_tol, rel_tol, odeint::runge_kutta_fehlberg78<State>()), system, x,
-      t0, t1, dt0);
-  const Vector6d out = Eigen::Map<Vector6d>(x.data());
-  if (!out.allFinite()) {
-    throw std::runtime_error("MarsApproachDynamics: non-finite state at t = " + std::to_string(t1));
-  }
-  return out;
+PointMassGravity MarsApproachGravity(std::shared_ptr<const SunFromMarsTable> sun) {
+  std::vector<ThirdBody> bodies;
+  if (sun) bodies.push_back({Body::kSun, constants::kGmSun, std::move(sun)});
+  return PointMassGravity(constants::kGmMars, std::move(bodies), nullptr);
 }
 
 }  // namespace lincov::models

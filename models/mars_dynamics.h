@@ -8,10 +8,13 @@
 // (non-rotating, accelerated) Mars-centred frame is
 //   a = -mu_M r/|r|^3 + mu_S [ (r_s - r)/|r_s - r|^3 - r_s/|r_s|^3 ],
 // the second term in brackets being the indirect term (the Sun's pull on Mars itself).
-// The Sun's position comes from ERFA: r_s = -(heliocentric Mars), eraPlan94.
+// The Sun's position comes from ERFA: r_s = -(heliocentric Mars), eraPlan94. The acceleration
+// and its gradient are models::PointMassGravity's (MarsApproachGravity below), the integration of
+// the state and of its STM transition::Propagator's.
 #include <memory>
 #include <vector>
 
+#include "models/gravity.h"
 #include "models/types.h"
 
 namespace lincov::models {
@@ -29,10 +32,10 @@ SunFromMarsState SunFromMarsErfa(double t_tdb);
 /// (positions and their central-difference derivatives at the nodes). Queries outside the span
 /// throw std::out_of_range. With the default step the interpolation error is ~ (h n)^4 |r_s| / 384
 /// ~ 1e-5 km (n ~ 1.06e-7 rad/s, Mars' mean motion); the test measures it against ERFA.
-class SunFromMarsTable {
+class SunFromMarsTable : public BodyPositionSource {
  public:
   SunFromMarsTable(double t_begin, double t_end, double step_s);
-  Vector3d Position(double t_tdb) const;
+  Vector3d Position(double t_tdb) const override;
   double begin() const { return t_begin_; }
   double end() const { return t_end_; }
 
@@ -41,28 +44,9 @@ class SunFromMarsTable {
   std::vector<SunFromMarsState> nodes_;
 };
 
-/// Third-body acceleration with the indirect term, km/s^2: gm [ (r_b - r)/|r_b - r|^3 -
-/// r_b/|r_b|^3 ] for the vehicle at r and the body at r_b (both km, from the central body).
-Vector3d ThirdBodyAcceleration(const Vector3d& r, const Vector3d& r_body, double gm);
-
-/// Mars point mass, plus the Sun when a table is given.
-class MarsApproachDynamics {
- public:
-  /// mu_mars km^3/s^2; sun null: two-body.
-  MarsApproachDynamics(double mu_mars, std::shared_ptr<const SunFromMarsTable> sun);
-  /// km/s^2 at TDB seconds t, position r (km, Mars-centred).
-  Vector3d Acceleration(double t, const Vector3d& r) const;
-  bool has_sun() const { return sun_ != nullptr; }
-  double mu() const { return mu_; }
-
-  /// The state at t1 from (t0, x0), RKF78 under step-size control (rel_tol, abs_tol per step,
-  /// km and km/s), forward or backward. Throws std::runtime_error on a non-finite state.
-  Vector6d Propagate(double t0, const Vector6d& x0, double t1, double rel_tol,
-                     double abs_tol) const;
-
- private:
-  double mu_;
-  std::shared_ptr<const SunFromMarsTable> sun_;
-};
+/// The gravity of the approach: Mars point mass (constants::kGmMars), plus the Sun (kGmSun, with
+/// the indirect term) at the table's positions when `sun` is given; null: two-body. Propagated
+/// with transition::Propagator (state and variational STM).
+PointMassGravity MarsApproachGravity(std::shared_ptr<const SunFromMarsTable> sun);
 
 }  // namespace lincov::models

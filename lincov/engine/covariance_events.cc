@@ -5,6 +5,7 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 #include "lincov/sampling/psd_check.h"
@@ -91,6 +92,22 @@ template Matrix6d ObserveJoseph<6>(const Matrix6d&, const Matrix6d&, Matrix6d*, 
 
 Vector6d ObserveJosephScalar(const RowVector6d& H, double variance, Matrix6d* P, Matrix6d* gain) {
   return ObserveJoseph<1>(H, Eigen::Matrix<double, 1, 1>::Constant(variance), P, gain);
+}
+
+ScalarObservationMoments ObserveScalarAlong(const Vector6d& a, double q, const Vector6d& g,
+                                            const Matrix6d& P) {
+  const Vector6d pa = P * a;
+  const double innovation = a.dot(pa) + q, cross = g.dot(pa);
+  if (!(innovation > 0.0) || !std::isfinite(innovation)) {
+    throw NumericalError(
+        fmt::format("scalar observation: innovation variance a^T P a + q = {:.6g} is not positive",
+                    innovation));
+  }
+  ScalarObservationMoments m;
+  m.variance_before = g.dot(P * g);
+  m.slope = cross / innovation;
+  m.variance_after = std::max(0.0, m.variance_before - cross * cross / innovation);
+  return m;
 }
 
 void ObserveStandard(const Matrix36d& H, const Matrix3d& Q, Matrix6d* P) {

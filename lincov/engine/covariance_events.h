@@ -124,6 +124,24 @@ inline Matrix63d ObserveJoseph(const Matrix36d& H, const Matrix3d& Q, Matrix6d* 
 Vector6d ObserveJosephScalar(const RowVector6d& H, double variance, Matrix6d* P,
                              Matrix6d* gain = nullptr);
 
+/// What one scalar observation tells of one linear function of the state: (C2) of 001 for
+/// D = a.x + nu, nu ~ (0, q), read along y = g.x without forming the 6x6 update,
+///   slope           = g.K = g^T P a / (a^T P a + q),   K = P a (a^T P a + q)^-1 (6x1),
+///   variance_before = g^T P g,
+///   variance_after  = g^T P g - (g^T P a)^2 / (a^T P a + q)   (= g^T P+ g; clamped at 0).
+/// q = 0 is an exact observation of D: slope and sqrt(variance_after) are then the regression
+/// coefficient of y on D and the conditional sigma of y given D (the Mars approach's dr_p/dD
+/// and scatter, seed 003). Equals g.K and g^T P+ g of ObserveJosephScalar(a^T, q, P) in exact
+/// arithmetic (tested). a, g: 6x1 (units of D, y per unit of x); q: units of D squared; P: 6x6.
+/// @throws NumericalError if a^T P a + q is not positive and finite.
+struct ScalarObservationMoments {
+  double slope{0.0};            ///< units of y per unit of D
+  double variance_before{0.0};  ///< units of y squared
+  double variance_after{0.0};   ///< units of y squared
+};
+ScalarObservationMoments ObserveScalarAlong(const Vector6d& a, double q, const Vector6d& g,
+                                            const Matrix6d& P);
+
 /// (C2) of 001 exactly as printed: P <- P - P H^T (H P H^T + Q)^-1 H P, NOT symmetrised.
 /// Kept as a test oracle for ObserveJoseph and to show why the engine does not use it (on an
 /// ill-conditioned P it loses definiteness). Arguments and throws as ObserveJoseph.

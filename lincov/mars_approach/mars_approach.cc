@@ -14,6 +14,7 @@
 #include <stdexcept>
 #include <tuple>
 
+#include "lincov/engine/covariance_events.h"
 #include "lincov/sampling/parallel_for.h"
 #include "lincov/sampling/progress_bar.h"
 #include "lincov/sampling/psd_check.h"
@@ -27,6 +28,7 @@
 #include "models/mars_dynamics.h"
 #include "models/time_scales.h"
 #include "transition/lambert.h"
+#include "transition/propagator.h"
 
 namespace lincov {
 namespace c = constants;
@@ -62,10 +64,8 @@ constexpr double kPlaneDeltaHalfWidthDeg = 45.0;
 /// models/mars_dynamics.h), and the margin of its span beyond the flight, s.
 constexpr double kSunTableStepS = 0.25 * kDay;
 constexpr double kSunTableMarginS = kDay;
-/// Velocity step of the central-difference STM with the Sun, km/s (1 cm/s): the flow's second
-/// derivative cancels in the central difference; integration noise ~1e-12 x 2.5e6 km / 2e-5 km/s
-/// ~ 1e-1 s on Phi2 entries of ~1e6 s, 1e-7 relative.
-constexpr double kStmVelocityStepKms = 1e-5;
+/// First trial step of the integration, s (the controller adapts it at once).
+constexpr double kInitialStepS = 60.0;
 
 // --- Conic quantities as templates (Jet for exact gradients) ---
 
@@ -185,30 +185,16 @@ std::pair<double, double> FitLine(const std::vector<double>& d, const std::vecto
 }
 
 ConditionalFit ConditionalLinearFit(const Vector6d& a, const Vector6d& g, const Matrix6d& w) {
-  const double var_d = a.dot(w * a), cov = g.dot(w * a), var_y = g.dot(w * g);
+  // An exact (noise-free) observation of D read along g (lincov/engine).
+  const ScalarObservationMoments m = ObserveScalarAlong(a, 0.0, g, w);
   ConditionalFit l;
-  l.slope = cov / var_d;
-  l.scatter = std::sqrt(std::max(0.0, var_y - cov * cov / var_d));
-  l.sigma_y = std::sqrt(var_y);
+  l.slope = m.slope;
+  l.scatter = std::sqrt(m.variance_after);
+  l.sigma_y = std::sqrt(m.variance_before);
   return l;
 }
 
 Vector6d PeriapsisRadiusGradient(const Vector6d& x, double mu) { return RpGradient(x, mu); }
-
-Matrix6d FinalMidcourseDispersion(const MarsApproachNominal& nom, const MarsApproachConfig& cfg,
-                                  MidcoursePattern pattern, double t_before) {
-  const double t_mc = cfg.midcourse_days_before_periapsis * kDay;
-  const Vector6d x_mc = nom.StateBefore(t_mc);
-  Matrix6d w0 = Matrix6d::Zero();
-  w0.bottomRightCorner<3, 3>() = MidcourseVelocityCovariance(
-      x_mc, pattern, cfg.dv_sigma_mps / kMpsPerKms, cfg.pointing_in_plane_sigma_deg * c::kDegToRad,
-      cfg.pointing_out_of_plane_sigma_deg * c::kDegToRad);
-  const Matrix6d phi = models::KeplerStm(x_mc, t_mc - t_before, nom.mu);
-  Matrix6d w = Symmetrize(phi * w0 * phi.transpose());
-  RequirePsd(
-      w, fmt::format("W at T_p = {:.3f} days (pattern {})", t_before / kDay, PatternName(pattern)));
-  return w;
-}
 
 const char* PatternName(MidcoursePattern p) { return p == MidcoursePattern::kAlongV ? "A" : "B"; }
 
@@ -325,8 +311,12 @@ struct ApproachSetup {
 
   /// State at tb1 (s before periapsis) from x0 at tb0 (6x1, km, km/s, Mars-centred GCRS).
   Vector6d Flow(double tb0, const Vector6d& x0, double tb1) const {
-    return dyn.Propagate(nom.t_periapsis - tb0, x0, nom.t_periapsis - tb1, cfg.rel_tol,
-                         cfg.abs_tol);
+    return propagator.Propagate(nom.t_periapsis - tb0, x0, nom.t_periapsis - tb1);
+  }
+  /// Phi(tb, t_mc) (6x6, [r; v], km, km/s) along the flow from the final midcourse state: the
+  /// variational equations integrated with the state (transition::Propagator).
+  Matrix6d StmFromMidcourse(double tb) const {
+    return propagator.PropagateWithStm(nom.t_periapsis - t_mc, x_mc, nom.t_periapsis - tb).phi;
   }
   /// The nominal state tb seconds before periapsis.
   Vector6d NominalAt(double tb) const {
@@ -343,9 +333,9 @@ struct ApproachSetup {
   const MarsApproachConfig& cfg;
   const MarsApproachNominal& nom;
   double mu;
-  double t_mc;  ///< final midcourse, s before periapsis
-  models::MarsApproachDynamics dyn;
-  Vector6d x_mc;     ///< nominal state at the final midcourse
+  double t_mc;                        ///< final midcourse, s before periapsis
+  transition::Propagator propagator;  ///< Mars (and the Sun): state and STM
+  Vector6d x_mc;                      ///< nominal state at the final midcourse
   Vector6d x_frame;  ///< a state whose V and orbit normal give the midcourse error frame
   double sigma_theta, sigma_alpha, lambda, sigma_c;  ///< rad, rad, rad, km/s
   std::vector<double> eval;  ///< evaluation times, s before periapsis, decreasing
@@ -359,13 +349,15 @@ ApproachSetup::ApproachSetup(const MarsApproachConfig& config, const MarsApproac
       // Dynamics: Mars two-body, or with the Sun as a third body (dynamics.sun_third_body).
       // With the Sun the nominal is the seed's periapsis state propagated back with the Sun (so
       // its periapsis is the seed's), the Monte Carlo runs with the Sun, and W uses the STM of
-      // that flow (central differences); r_p, eq. (3) and D stay the two-body (osculating)
+      // that flow (its variational equations); r_p, eq. (3) and D stay the two-body (osculating)
       // quantities at T_p as in the seed's procedure.
-      dyn(nominal.mu, config.sun_third_body
-                          ? std::make_shared<const models::SunFromMarsTable>(
-                                nominal.t_periapsis - t_mc - kSunTableMarginS,
-                                nominal.t_periapsis + kSunTableMarginS, kSunTableStepS)
-                          : nullptr),
+      propagator(
+          models::MarsApproachGravity(
+              config.sun_third_body ? std::make_shared<const models::SunFromMarsTable>(
+                                          nominal.t_periapsis - t_mc - kSunTableMarginS,
+                                          nominal.t_periapsis + kSunTableMarginS, kSunTableStepS)
+                                    : nullptr),
+          transition::PropagatorOptions{config.rel_tol, config.abs_tol, kInitialStepS}),
       sigma_theta(config.sigma_theta_arcsec * c::kArcsecToRad),
       sigma_alpha(config.sigma_alpha_arcsec * c::kArcsecToRad),
       lambda(config.lambda_deg * c::kDegToRad),
@@ -449,26 +441,19 @@ ApproachMonteCarlo RunApproachMonteCarlo(const ApproachSetup& s, const RunContex
 }
 
 /// Linear W at t_before (s before periapsis) for pattern index pi (6x6, km, km/s, Mars-centred
-/// GCRS axes): two-body FinalMidcourseDispersion, or with the Sun W = Phi_v W_v Phi_v^T with
-/// Phi_v (6x3) the central-difference velocity columns of the flow's STM.
+/// GCRS axes): W = Phi W0 Phi^T, W0 = diag(0, W_v) the final midcourse velocity covariance,
+/// Phi = Phi(t_before, t_mc) of the flow (two-body, or with the Sun), by the engine's
+/// PropagateCovariance.
 Matrix6d LinearW(const ApproachSetup& s, int pi, double t_before) {
   const MarsApproachConfig& cfg = s.cfg;
-  if (!cfg.sun_third_body) return FinalMidcourseDispersion(s.nom, cfg, kPatterns[pi], t_before);
-  // W = Phi W0 Phi^T with W0 = diag(0, W_v): only Phi's velocity columns (Phi2; Phi4) matter.
-  Eigen::Matrix<double, 6, 3> phi_v;
-  for (int i = 0; i < 3; ++i) {
-    Vector6d dx = Vector6d::Zero();
-    dx(3 + i) = kStmVelocityStepKms;
-    phi_v.col(i) = (s.Flow(s.t_mc, s.x_mc + dx, t_before) - s.Flow(s.t_mc, s.x_mc - dx, t_before)) /
-                   (2.0 * kStmVelocityStepKms);
-  }
-  const Matrix3d wv =
+  Matrix6d w = EmbedVelocityCovariance(
       MidcourseVelocityCovariance(s.x_frame, kPatterns[pi], cfg.dv_sigma_mps / kMpsPerKms,
                                   cfg.pointing_in_plane_sigma_deg * c::kDegToRad,
-                                  cfg.pointing_out_of_plane_sigma_deg * c::kDegToRad);
-  Matrix6d w = Symmetrize(phi_v * wv * phi_v.transpose());
-  RequirePsd(w, fmt::format("W at T_p = {:.3f} days (pattern {}, with the Sun)", t_before / kDay,
-                            PatternName(kPatterns[pi])));
+                                  cfg.pointing_out_of_plane_sigma_deg * c::kDegToRad));
+  PropagateCovariance(s.StmFromMidcourse(t_before), &w);
+  RequirePsd(w,
+             fmt::format("W at T_p = {:.3f} days (pattern {}{})", t_before / kDay,
+                         PatternName(kPatterns[pi]), cfg.sun_third_body ? ", with the Sun" : ""));
   return w;
 }
 
@@ -867,6 +852,12 @@ double EscapeRangeKm(const MarsApproachConfig& cfg, const MarsApproachNominal& n
 }
 
 }  // namespace
+
+Matrix6d FinalMidcourseDispersion(const MarsApproachNominal& nominal,
+                                  const MarsApproachConfig& config, MidcoursePattern pattern,
+                                  double t_before_s) {
+  return LinearW(ApproachSetup(config, nominal), pattern == kPatterns[0] ? 0 : 1, t_before_s);
+}
 
 RangeDetermination MakeRangeDetermination(const MarsApproachConfig& cfg,
                                           const MarsApproachNominal& nom) {

@@ -66,8 +66,9 @@ Matrix3d MidcourseVelocityCovariance(const Vector6d& x_midcourse, MidcoursePatte
                                      double sigma_out_rad);
 
 /// W at t_before_s before periapsis (6x6, km, km/s, Mars-centred GCRS axes): the final
-/// midcourse velocity covariance (above) at midcourse.days_before_periapsis carried by the
-/// two-body STM, W = Phi W0 Phi^T, W0 = diag(0, W_v).
+/// midcourse velocity covariance (above) at midcourse.days_before_periapsis carried by the STM of
+/// the config's dynamics (Mars two-body, or with the Sun: dynamics.sun_third_body),
+/// W = Phi W0 Phi^T, W0 = diag(0, W_v), Phi from transition::Propagator's variational equations.
 Matrix6d FinalMidcourseDispersion(const MarsApproachNominal& nominal,
                                   const MarsApproachConfig& config, MidcoursePattern pattern,
                                   double t_before_s);

@@ -11,6 +11,7 @@
 #include "models/constants.h"
 #include "models/kepler.h"
 #include "models/time_scales.h"
+#include "transition/propagator.h"
 
 namespace lincov::models {
 namespace {
@@ -62,15 +63,35 @@ TEST(MarsDynamicsTest, SunTableMatchesErfaBetweenNodes) {
   EXPECT_THROW(table.Position(t1 + 1.0), std::out_of_range);
 }
 
-// The third-body acceleration against the gradient of the tidal potential
+/// A body fixed at one position (km from Mars), for the acceleration tests.
+class FixedBody : public BodyPositionSource {
+ public:
+  explicit FixedBody(const Vector3d& r) : r_(r) {}
+  Vector3d Position(double /*t_tdb*/) const override { return r_; }
+
+ private:
+  Vector3d r_;
+};
+
+/// The approach's propagator (Mars, and the Sun when a table is given) at the scenario's
+/// tolerances (configs/hamer1972.yaml: rel 1e-12, abs 1e-9 km, km/s).
+transition::Propagator MarsPropagator(std::shared_ptr<const SunFromMarsTable> sun) {
+  return transition::Propagator(MarsApproachGravity(std::move(sun)),
+                                transition::PropagatorOptions{1e-12, 1e-9});
+}
+
+// The Sun's acceleration in the Mars-centred gravity (PointMassGravity with the Sun from a
+// position source, less the Mars term) against the gradient of the tidal potential
 // U = gm (1/|r_b - r| - r . r_b / |r_b|^3) by central differences (independent formula).
-TEST(MarsDynamicsTest, ThirdBodyAccelerationIsTheGradientOfTheTidalPotential) {
+TEST(MarsDynamicsTest, SunAccelerationIsTheGradientOfTheTidalPotential) {
   const Vector3d rb(1.5e8, -1.2e8, 4.0e7);
+  const PointMassGravity gravity(
+      c::kGmMars, {{Body::kSun, c::kGmSun, std::make_shared<const FixedBody>(rb)}}, nullptr);
   auto u = [&](const Vector3d& r) {
     return c::kGmSun * (1.0 / (rb - r).norm() - r.dot(rb) / std::pow(rb.norm(), 3));
   };
   for (const Vector3d& r : {Vector3d(5.7e5, 1e4, -2e3), Vector3d(-2e6, 3e5, 1e6)}) {
-    const Vector3d a = ThirdBodyAcceleration(r, rb, c::kGmSun);
+    const Vector3d a = gravity.Acceleration(0.0, r) + c::kGmMars / std::pow(r.norm(), 3) * r;
     Vector3d fd;
     const double h = 10.0;  // km: U'''h^2/6 ~ gm h^2/d^4 ~ 5e-17 km/s^2, far below |a| ~ 1e-8
     for (int i = 0; i < 3; ++i) {
@@ -87,13 +108,23 @@ TEST(MarsDynamicsTest, ThirdBodyAccelerationIsTheGradientOfTheTidalPotential) {
     const Vector3d tidal = c::kGmSun / d3 * (3 * r.dot(uh) * uh - r);
     EXPECT_LT((a - tidal).norm(), 0.05 * tidal.norm());  // next order ~ 1.5 |r|/d < 2 %
   }
+  // Two-body without a table: the Mars term alone; the Sun from the table at its positions.
+  const Vector3d r(5.7e5, 1e4, -2e3);
+  EXPECT_EQ(MarsApproachGravity(nullptr).third_bodies().size(), 0u);
+  const double t = ArrivalTdb();
+  const auto table = std::make_shared<const SunFromMarsTable>(t - c::kSecondsPerDay,
+                                                              t + c::kSecondsPerDay, 3600.0);
+  const PointMassGravity fixed(
+      c::kGmMars, {{Body::kSun, c::kGmSun, std::make_shared<const FixedBody>(table->Position(t))}},
+      nullptr);
+  EXPECT_EQ(MarsApproachGravity(table).Acceleration(t, r), fixed.Acceleration(t, r));
 }
 
 TEST(MarsDynamicsTest, TwoBodyPropagationMatchesKepler) {
-  const MarsApproachDynamics dyn(c::kGmMars, nullptr);
+  const transition::Propagator dyn = MarsPropagator(nullptr);
   const Vector6d xp = Periapsis();
   const double t10 = 10 * c::kSecondsPerDay;
-  const Vector6d x = dyn.Propagate(0.0, xp, -t10, 1e-12, 1e-9);
+  const Vector6d x = dyn.Propagate(0.0, xp, -t10);
   const Vector6d xk = PropagateKepler(xp, -t10, c::kGmMars);
   // 1e-12 relative per step over ~1e2 steps at 2.5e6 km: ~1e-3 km; 0.1 km is generous.
   EXPECT_LT((x - xk).head<3>().norm(), 0.1);
@@ -141,10 +172,10 @@ TEST(MarsDynamicsTest, SunChangesThePeriapsisRadiusAsFirstOrderTheoryPredicts) {
   const double tp = ArrivalTdb(), t10 = 10 * c::kSecondsPerDay;
   const auto table = std::make_shared<const SunFromMarsTable>(
       tp - t10 - c::kSecondsPerDay, tp + c::kSecondsPerDay, 0.25 * c::kSecondsPerDay);
-  const MarsApproachDynamics two(c::kGmMars, nullptr), sun(c::kGmMars, table);
-  const Vector6d x_mc = two.Propagate(tp, Periapsis(), tp - t10, 1e-12, 1e-9);
-  const Vector6d xa = sun.Propagate(tp - t10, x_mc, tp, 1e-12, 1e-9);
-  const Vector6d xb = two.Propagate(tp - t10, x_mc, tp, 1e-12, 1e-9);
+  const transition::Propagator two = MarsPropagator(nullptr), sun = MarsPropagator(table);
+  const Vector6d x_mc = two.Propagate(tp, Periapsis(), tp - t10);
+  const Vector6d xa = sun.Propagate(tp - t10, x_mc, tp);
+  const Vector6d xb = two.Propagate(tp - t10, x_mc, tp);
   const double drp = PeriapsisRadius(xa) - PeriapsisRadius(xb);
   RecordProperty("drp_km", std::to_string(drp));
   EXPECT_NEAR(PeriapsisRadius(xb), 4388.0, 1e-3);

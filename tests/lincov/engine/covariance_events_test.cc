@@ -136,6 +136,33 @@ TEST(CovarianceEventsTest, ScalarMeasurementGivesPqOverPPlusQ) {
   EXPECT_TRUE(CompareMatrices(P, expected, 1e-14, Tolerance::kRelative));
 }
 
+// ObserveScalarAlong against the full Joseph update it reads out (its own code path: gain by
+// triangular solves, P+ as a Gram matrix): slope = g.K and variance_after = g^T P+ g, for a
+// noisy and for an exact observation (q = 0, the Mars approach's regression of r_p on D), on a
+// covariance with eigenvalues over six decades. 1e-12 relative: a few roundings of sums over six
+// terms whose size is at most the largest eigenvalue (1e2), against results >= 1e-4 of it.
+TEST(CovarianceEventsTest, ScalarObservationAlongEqualsTheJosephUpdateReadAlongG) {
+  SeedTestRandom(23);
+  Vector6d lambda;
+  lambda << 1e2, 30.0, 5.0, 1.0, 0.2, 1e-4;
+  const Matrix6d P = CovarianceWithEigenvalues(lambda);
+  const Vector6d a = RandomMatrix<Vector6d>(), g = RandomMatrix<Vector6d>();
+  for (const double q : {0.7, 0.0}) {
+    Matrix6d joseph = P;
+    const Vector6d k = ObserveJosephScalar(a.transpose(), q, &joseph);
+    const ScalarObservationMoments m = ObserveScalarAlong(a, q, g, P);
+    EXPECT_NEAR(m.slope, g.dot(k), 1e-12 * std::abs(g.dot(k))) << "q = " << q;
+    EXPECT_NEAR(m.variance_after, g.dot(joseph * g), 1e-12 * g.dot(P * g)) << "q = " << q;
+    EXPECT_EQ(m.variance_before, g.dot(P * g));
+    EXPECT_LT(m.variance_after, m.variance_before);
+  }
+  // y = D itself, observed exactly: nothing left; y orthogonal in P's metric: nothing learnt.
+  EXPECT_NEAR(ObserveScalarAlong(a, 0.0, a, P).variance_after, 0.0, 1e-13 * a.dot(P * a));
+  EXPECT_NEAR(ObserveScalarAlong(a, 0.0, a, P).slope, 1.0, 1e-15);
+  // An observation with no variance at all cannot be conditioned on.
+  EXPECT_THROW(ObserveScalarAlong(Vector6d::Zero(), 0.0, g, P), NumericalError);
+}
+
 TEST(CovarianceEventsTest, JosephStaysPsdWhereStandardFormFails) {
   // P with eigenvalues 1e2 ... 1e-12; three precise angle-like measurements (Q = 1e-16 I) of
   // exactly the three most uncertain directions. P+ keeps the three small eigenvalues

@@ -341,7 +341,7 @@ TEST(MarsApproachTest, PatternAAtHalfDaySeesTheAlongTrackDispersion) {
 }
 
 // Sun as a third body (dynamics.sun_third_body): the nominal is the periapsis state propagated
-// back with the Sun, W uses that flow's STM (central differences), the Monte Carlo the same
+// back with the Sun, W uses that flow's STM (variational equations), the Monte Carlo the same
 // dynamics. Oracles: the Monte Carlo slope (no STM) for pattern B, where the regression is tight
 // (scatter / sigma r_p < 0.06, standard error < 0.5 % with 100 samples; nonlinearity gave 1.2 %
 // two-body): 5 %; and the two-body rows, which the Sun changes little over the 10 days (the
@@ -523,11 +523,11 @@ constexpr double kGammaBiasDeg = 2e-4;
 // Figs. 7 and 8 (pattern A, T_p = 1 day): gamma against D perpendicular to r_n and rotated 2 deg.
 // Oracles: (1) the drawn line is the least-squares line of the drawn points (fit written here;
 // 1e-9: rounding); (2) its slope and the points' scatter against the linear theory (W from the
-// Kepler STM, gamma's gradient by central differences), where the Monte Carlo propagates each
-// trajectory numerically: the slope within 4 of its standard errors (from the points) plus 1 %
-// for second-order terms (D / r ~ 2e-3: D up to 400 km at r = 2.5e5 km), the scatter within 4
-// standard errors plus 3 % (the quadratic terms ~1.5e-4 deg add in quadrature to ~1e-3 deg:
-// ~1.5 %, doubled); (3) the line at D = 0 is the nominal gamma of the two-body relation
+// flow's variational STM, gamma's gradient by central differences), where the Monte Carlo
+// propagates each trajectory numerically: the slope within 4 of its standard errors (from the
+// points) plus 1 % for second-order terms (D / r ~ 2e-3: D up to 400 km at r = 2.5e5 km), the
+// scatter within 4 standard errors plus 3 % (the quadratic terms ~1.5e-4 deg add in quadrature to
+// ~1e-3 deg: ~1.5 %, doubled); (3) the line at D = 0 is the nominal gamma of the two-body relation
 // cos(gamma) = r_p v_p / (r V), V^2 = V_inf^2 + 2 mu / r, within 4 standard errors plus the
 // second-order mean kGammaBiasDeg; (4) the seed's finding: Fig. 7 is the "good", Fig. 8 the
 // "poor" correlation (scatter ratio > 5; the linear theory gives 13).

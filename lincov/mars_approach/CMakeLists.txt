@@ -3,6 +3,12 @@
 add_library(lincov_mars_approach STATIC
   mars_approach_config.cc
   mars_approach.cc
+  mars_approach_dispersion.cc
+  mars_approach_fits.cc
+  mars_approach_monte_carlo.cc
+  mars_approach_range.cc
+  mars_approach_reference.cc
+  mars_approach_tables.cc
   mars_approach_report.cc
   mars_approach_kind.cc
 )

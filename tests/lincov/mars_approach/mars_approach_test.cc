@@ -22,6 +22,7 @@
 #include "models/kepler.h"
 #include "models/time_scales.h"
 #include "reports/figure.h"
+#include "tests/lincov/mars_approach/mars_approach_test_util.h"
 #include "tests/models/low_precision_ephemeris.h"
 #include "tests/test_util.h"
 
@@ -29,31 +30,14 @@ namespace lincov {
 namespace {
 
 namespace c = constants;
-constexpr char kConfig[] = "configs/hamer1972.yaml";
-
-/// The seed's config with fewer Monte Carlo samples (the linear rows do not depend on them).
-MarsApproachConfig SmallConfig(int samples = 300) {
-  MarsApproachConfig cfg = LoadMarsApproachConfig(kConfig);
-  cfg.samples = samples;
-  return cfg;
-}
-
-const MarsApproachResults& Results() {
-  static const MarsApproachResults res = RunMarsApproach(SmallConfig());
-  return res;
-}
-
-const Table1Row& Row(double tp, MidcoursePattern p) {
-  for (const auto& r : Results().table1) {
-    if (std::abs(r.t_p_days - tp) < 1e-9 && r.pattern == p) return r;
-  }
-  throw std::logic_error("no row");
-}
+using testing::SmallMarsConfig;
+using testing::SmallMarsResults;
+using testing::SmallMarsRow;
 
 // --- Configuration ---
 
 TEST(MarsApproachConfigTest, LoadsTheSeedFileWithItsValues) {
-  const MarsApproachConfig cfg = LoadMarsApproachConfig(kConfig);
+  const MarsApproachConfig cfg = LoadMarsApproachConfig(testing::kMarsConfig);
   EXPECT_EQ(cfg.mars_radius_km, 3388.0);
   EXPECT_EQ(cfg.periapsis_altitude_km, 1000.0);
   EXPECT_EQ(cfg.t_p_days, (std::vector<double>{2.2, 0.5}));
@@ -93,325 +77,11 @@ TEST(MarsApproachConfigTest, OneLineErrorsWithPositions) {
   EXPECT_EQ(cfg.t_p_days, (std::vector<double>{1, 2}));
 }
 
-// --- Ephemeris addition ---
-
-// Independent oracles (no ERFA): the heliocentric Earth is minus Meeus's low-accuracy geometric
-// Sun (tests/models/low_precision_ephemeris.h: 24 arcsec and 6e-5 au at worst over 1965-1971;
-// bounds 1 arcmin and 1e-4 au as in ephemeris_test); Mars from Standish's approximate Keplerian
-// elements for 1800-2050 (JPL "Approximate Positions of the Planets", Table 1, J2000 ecliptic;
-// errors for Mars up to ~1 arcmin heliocentric), bound 3 arcmin; and Mars between perihelion 1.381
-// and aphelion 1.666 AU. (The former check, eraEpv00 against -SunStateErfa, compared one ERFA call
-// with itself.) A frame error in PlanetHeliocentricErfa (ecliptic axes, as eraPlan94 is not) moves
-// Mars by degrees.
-TEST(MarsApproachTest, PlanetHeliocentricErfa) {
-  const double t = models::UtcIsoToTdbSeconds("1971-11-14T00:00:00");
-  const auto angle_arcmin = [](const Vector3d& a, const Vector3d& b) {
-    return std::atan2(a.cross(b).norm(), a.dot(b)) / c::kDegToRad * 60.0;
-  };
-  const models::BodyState earth = models::PlanetHeliocentricErfa(3, t);
-  const Vector3d earth_meeus = -lincov::testing::LowPrecisionSun(t);
-  EXPECT_LT(angle_arcmin(earth.r, earth_meeus), 1.0);
-  EXPECT_NEAR(earth.r.norm() / c::kAuKm, earth_meeus.norm() / c::kAuKm, 1e-4);
-
-  // Standish's elements: a (au), e, I, L, long. perihelion, long. node (deg), and rates per
-  // Julian century.
-  const double T = lincov::testing::meeus::Centuries(t);
-  const double a = 1.52371034 + 0.00001847 * T;
-  const double e = 0.09339410 + 0.00007882 * T;
-  const double inc = (1.84969142 - 0.00813131 * T) * c::kDegToRad;
-  const double mean_lon = (-4.55343205 + 19140.30268499 * T) * c::kDegToRad;
-  const double peri = (-23.94362959 + 0.44441088 * T) * c::kDegToRad;
-  const double node = (49.55953891 - 0.29257343 * T) * c::kDegToRad;
-  const double m_anom = std::remainder(mean_lon - peri, 2.0 * c::kPi);
-  double big_e = m_anom + e * std::sin(m_anom);
-  for (int i = 0; i < 30; ++i) {  // Newton on Kepler's equation: converged to 1e-16 in < 6
-    big_e -= (big_e - e * std::sin(big_e) - m_anom) / (1.0 - e * std::cos(big_e));
-  }
-  const Vector3d orbital(a * (std::cos(big_e) - e), a * std::sqrt(1 - e * e) * std::sin(big_e),
-                         0.0);
-  const Eigen::Matrix3d to_ecliptic =
-      (Eigen::AngleAxisd(node, Vector3d::UnitZ()) * Eigen::AngleAxisd(inc, Vector3d::UnitX()) *
-       Eigen::AngleAxisd(peri - node, Vector3d::UnitZ()))
-          .toRotationMatrix();
-  constexpr double kObliquityJ2000Arcsec = 84381.448;  // IAU 1976, J2000 (Standish's frame)
-  const Vector3d mars_standish =
-      Eigen::AngleAxisd(kObliquityJ2000Arcsec * lincov::testing::meeus::kArcsec,
-                        Vector3d::UnitX()) *
-      (to_ecliptic * orbital);
-  const Vector3d mars = models::PlanetHeliocentricErfa(4, t).r;
-  std::printf("Earth vs Meeus %.2f arcmin, Mars vs Standish %.2f arcmin\n",
-              angle_arcmin(earth.r, earth_meeus), angle_arcmin(mars, mars_standish));
-  EXPECT_LT(angle_arcmin(mars, mars_standish), 3.0);
-  const double r_mars = mars.norm() / c::kAuKm;
-  EXPECT_NEAR(r_mars, mars_standish.norm(), 1e-3);
-  EXPECT_GT(r_mars, 1.38);
-  EXPECT_LT(r_mars, 1.67);
-  EXPECT_THROW(models::PlanetHeliocentricErfa(9, t), std::invalid_argument);
-}
-
-// --- The nominal approach ---
-
-// V_inf is such that the hyperbola is at the SOI radius 2.2 days before periapsis: checked with
-// the conic utilities of models/kepler.h (independent of the closed-form time used to solve).
-// 1e-6 relative: the V_inf root is closed to 1e-15, the propagator to ~1e-12.
-TEST(MarsApproachTest, NominalHyperbolaMeetsTheSeedsGeometry) {
-  const MarsApproachConfig cfg = SmallConfig();
-  const MarsApproachNominal n = BuildMarsApproachNominal(cfg);
-  const Vector6d x_soi = n.StateBefore(2.2 * c::kSecondsPerDay);
-  EXPECT_NEAR(x_soi.head<3>().norm(), 570000.0, 1e-6 * 570000.0);
-  EXPECT_NEAR(models::TimeToPeriapsis(x_soi, n.mu), 2.2 * c::kSecondsPerDay, 1e-3);
-  EXPECT_NEAR(models::PerigeeRadius(x_soi, n.mu), 4388.0, 1e-6);
-  // The Sun 54.73 deg out of the orbit plane (Fig. 12), the asymptote along the incoming V.
-  const Vector3d h = x_soi.head<3>().cross(x_soi.tail<3>()).normalized();
-  EXPECT_NEAR(std::asin(h.dot(n.sun_hat)) * c::kRadToDeg, 54.73, 1e-9);
-  const Vector6d x_far = n.StateBefore(300.0 * c::kSecondsPerDay);
-  EXPECT_GT(x_far.tail<3>().normalized().dot(n.asymptote_hat), std::cos(0.5 * c::kDegToRad));
-  EXPECT_NEAR(n.v_inf_kms, 2.9, 0.1);  // the SOI is ~190 000 s from periapsis at ~3 km/s
-}
-
-// The vehicle-Earth range of eqs. (1)-(2) at days_from_earth after departure, on the escape
-// hyperbola from the parking orbit's periapsis, against an independent two-body propagation
-// (models::PropagateLagrange, Kepler's equation by its own solver) from that periapsis: from the
-// seed's 5 days down to a second and to 1e-9 days (86 us, where the old bracket above the
-// periapsis no longer bracketed the root and Boost's solver stopped the run). Tolerance: the
-// root is closed to 1e-12 relative, the oracle's Kepler solve to ~1e-12.
-TEST(MarsApproachTest, RangeDeterminationRangeHoldsDownToMomentsAfterDeparture) {
-  MarsApproachConfig cfg = SmallConfig();
-  const MarsApproachNominal n = BuildMarsApproachNominal(cfg);
-  const double rp = c::kRadiusEarth + cfg.parking_altitude_km;
-  const double vp =
-      std::sqrt(n.v_inf_departure_kms * n.v_inf_departure_kms + 2.0 * c::kGmEarth / rp);
-  Vector6d x_p;
-  x_p << rp, 0.0, 0.0, 0.0, vp, 0.0;
-  for (const double days : {5.0, 0.5, 1.0 / c::kSecondsPerDay, 1e-9}) {
-    cfg.days_from_earth = days;
-    const RangeDetermination rd = MakeRangeDetermination(cfg, n);
-    const double want =
-        models::PropagateLagrange(x_p, days * c::kSecondsPerDay, c::kGmEarth).head<3>().norm();
-    EXPECT_NEAR(rd.r_e_km, want, 1e-11 * want) << days << " days";
-    EXPECT_TRUE(std::isfinite(rd.sigma_b_moon_km)) << days << " days";
-  }
-}
-
-// --- Linear statistics ---
-
-// The r_p gradient (Jet) against central differences of models::PerigeeRadius (steps 1e-3 km,
-// 1e-6 km/s: truncation ~1e-9 relative).
-TEST(MarsApproachTest, PeriapsisGradientMatchesFiniteDifferences) {
-  const MarsApproachNominal n = BuildMarsApproachNominal(SmallConfig());
-  const Vector6d x = n.StateBefore(c::kSecondsPerDay);
-  Eigen::VectorXd h(6);
-  h << 1e-3, 1e-3, 1e-3, 1e-6, 1e-6, 1e-6;
-  const Eigen::MatrixXd fd = lincov::testing::CentralDifferenceJacobian(
-      [&](const Eigen::VectorXd& y) {
-        Eigen::VectorXd out(1);
-        out(0) = models::PerigeeRadius(Vector6d(y), n.mu);
-        return out;
-      },
-      Eigen::VectorXd(x), h);
-  EXPECT_TRUE(lincov::testing::CompareMatrices(PeriapsisRadiusGradient(x, n.mu).transpose(), fd,
-                                               1e-6, lincov::testing::Tolerance::kRelative));
-}
-
-// The linear scatter is the conditional sigma of dr_p given D: compare with the residual of a
-// least-squares line through N samples drawn from N(0, W) (independent: eigen-decomposition
-// square root, std::normal_distribution). Sampling bound: the residual variance's relative
-// standard error is sqrt(2 / N) = 0.45 % for N = 100000, so 5 sigma = 2.2 % on the variance,
-// 1.2 % on the sigma.
-TEST(MarsApproachTest, LinearScatterEqualsSampledConditionalSigma) {
-  const MarsApproachConfig cfg = SmallConfig();
-  const MarsApproachNominal n = BuildMarsApproachNominal(cfg);
-  for (MidcoursePattern p : {MidcoursePattern::kAlongV, MidcoursePattern::kNormalV}) {
-    const double tb = c::kSecondsPerDay;
-    const Matrix6d w = FinalMidcourseDispersion(n, cfg, p, tb);
-    const Vector6d x = n.StateBefore(tb);
-    Vector6d a = Vector6d::Zero();
-    a.head<3>() = models::DeviationDirection(x, c::kPi / 2, 10.0 * c::kDegToRad);
-    const Vector6d g = PeriapsisRadiusGradient(x, n.mu);
-    const ConditionalFit fit = ConditionalLinearFit(a, g, w);
-
-    Eigen::SelfAdjointEigenSolver<Matrix6d> es(w);
-    const Matrix6d root =
-        es.eigenvectors() * es.eigenvalues().cwiseMax(0.0).cwiseSqrt().asDiagonal();
-    std::mt19937_64 rng(7);
-    std::normal_distribution<double> normal;
-    constexpr int kN = 100000;
-    double sdd = 0, sdy = 0, syy = 0;
-    for (int i = 0; i < kN; ++i) {
-      Vector6d z;
-      for (int k = 0; k < 6; ++k) z(k) = normal(rng);
-      const Vector6d dx = root * z;
-      const double d = a.dot(dx), y = g.dot(dx);
-      sdd += d * d, sdy += d * y, syy += y * y;  // zero-mean model: no intercept
-    }
-    const double resid = std::sqrt((syy - sdy * sdy / sdd) / (kN - 1));
-    EXPECT_NEAR(fit.scatter, resid, 0.012 * resid) << PatternName(p);
-    EXPECT_NEAR(fit.slope, sdy / sdd, 0.02 * std::abs(fit.slope)) << PatternName(p);
-  }
-}
-
-// The midcourse velocity covariance's exact moments against samples of e u(eps_in, eps_out)
-// drawn here (N = 200000: relative standard error of a second moment ~ sqrt(2/N) ~ 0.3 %; the
-// small out-of-plane term has a kurtosis ~ 9 from the product e sin(eps), so 4 % there).
-TEST(MarsApproachTest, MidcourseCovarianceMatchesSamples) {
-  const MarsApproachNominal n = BuildMarsApproachNominal(SmallConfig());
-  const Vector6d x = n.StateBefore(10.0 * c::kSecondsPerDay);
-  const Vector3d v = x.tail<3>().normalized();
-  const Vector3d h = x.head<3>().cross(x.tail<3>()).normalized();
-  const Vector3d nn = v.cross(h);
-  const double s_dv = 2e-3, s_in = 1.8 * c::kDegToRad, s_out = 0.7 * c::kDegToRad;
-  const Matrix3d w = MidcourseVelocityCovariance(x, MidcoursePattern::kAlongV, s_dv, s_in, s_out);
-  std::mt19937_64 rng(11);
-  std::normal_distribution<double> normal;
-  Matrix3d sample = Matrix3d::Zero();
-  constexpr int kN = 200000;
-  for (int i = 0; i < kN; ++i) {
-    const double e = s_dv * normal(rng), ei = s_in * normal(rng), eo = s_out * normal(rng);
-    const Vector3d u = std::cos(eo) * (std::cos(ei) * v + std::sin(ei) * nn) + std::sin(eo) * h;
-    sample += e * e * u * u.transpose() / kN;
-  }
-  EXPECT_NEAR(v.dot(w * v), v.dot(sample * v), 0.015 * v.dot(w * v));
-  EXPECT_NEAR(nn.dot(w * nn), nn.dot(sample * nn), 0.04 * nn.dot(w * nn));
-  EXPECT_NEAR(h.dot(w * h), h.dot(sample * h), 0.04 * h.dot(w * h));
-}
-
-// --- Table I against the seed ---
-
-// Issue 9 acceptance: the measurement and cut-off rows within 10 % of the seed's Table I where
-// the physics is the same (sigma_D = r sigma_theta with the seed's own range, and the eq. (3)
-// sensitivity). The pattern A measurement at 0.5 day is NOT within 10 % (1.6 vs 6.2 km): the
-// sigma_D agrees (below) but our regression slope dr_p/dD is 0.23, not the seed's 0.93, because
-// the 2 m/s error along V gives a ~600 s arrival-time error whose projection on D is
-// uncorrelated with r_p (see the report notes); that row is checked for its mechanism instead.
-TEST(MarsApproachTest, TableIMeasurementAndCutoffRows) {
-  using P = MidcoursePattern;
-  EXPECT_NEAR(Row(2.2, P::kAlongV).measurement_km, 26.0, 2.6);
-  EXPECT_NEAR(Row(2.2, P::kNormalV).measurement_km, 29.5, 2.95);
-  EXPECT_NEAR(Row(0.5, P::kNormalV).measurement_km, 6.0, 0.6);
-  EXPECT_NEAR(Row(2.2, P::kAlongV).cutoff_km, 17.0, 1.7);
-  EXPECT_NEAR(Row(0.5, P::kAlongV).cutoff_km, 4.0, 0.4);
-  // sigma_D at 0.5 day against the seed's own (6.2 km / 0.93): the range 0.5 day out agrees.
-  EXPECT_NEAR(Row(0.5, P::kAlongV).sigma_d_km, 6.2 / 0.93, 0.1 * 6.2 / 0.93);
-  // Eq. (7): sigma_D = r sigma_theta at theta_n = 90 deg.
-  EXPECT_NEAR(Row(2.2, P::kAlongV).sigma_d_km, 570000.0 * 10.0 * c::kArcsecToRad, 1e-6);
-  // The mechanism of the 0.5-day pattern-A difference: a large along-track (range) dispersion
-  // for A (> 1000 km), small for B (the seed: < 100 km at the SOI).
-  EXPECT_GT(Row(0.5, P::kAlongV).sigma_r_along_km, 1000.0);
-  EXPECT_LT(Row(2.2, P::kNormalV).sigma_r_along_km, 100.0);
-  // Pattern B's slope matches the seed's 1.06 ... 0.90 within 10 %.
-  EXPECT_NEAR(Row(2.2, P::kNormalV).slope, 1.06, 0.106);
-  EXPECT_NEAR(Row(0.5, P::kNormalV).slope, 0.90, 0.09);
-  // Linear and Monte Carlo agree where the dispersions are small (pattern A, 2.2 days): the MC
-  // sigma of 300 samples has ~4 % standard error and the dynamics are nearly linear there: 20 %.
-  EXPECT_NEAR(Row(2.2, P::kAlongV).scatter_mc_km, Row(2.2, P::kAlongV).scatter_km,
-              0.2 * Row(2.2, P::kAlongV).scatter_km);
-  // Totals are root sums of squares of the rows.
-  const Table1Row& r = Row(0.5, P::kNormalV);
-  EXPECT_NEAR(r.total_km,
-              std::sqrt(r.measurement_km * r.measurement_km + r.scatter_km * r.scatter_km +
-                        r.cutoff_km * r.cutoff_km),
-              1e-9);
-}
-
-// Why pattern A's 0.5-day measurement row is ~1.6 km, not the seed's 6.2 km (= 0.93 r
-// sigma_theta): with D perpendicular to r_n (the seed's theta_n = 90 deg) the along-track
-// dispersion enters D through cos(gamma) = h / (r V). The oracles: the Monte Carlo slope through
-// trajectories propagated numerically (not through W), and the geometry of the nominal state.
-TEST(MarsApproachTest, PatternAAtHalfDaySeesTheAlongTrackDispersion) {
-  using P = MidcoursePattern;
-  const Table1Row& a = Row(0.5, P::kAlongV);
-  // The slope with theta_n = 90 deg is far below the seed's 0.93 ...
-  EXPECT_LT(a.slope, 0.3);
-  // ... and the Monte Carlo agrees: its slope's standard error with 300 samples is about
-  // scatter / (sigma_D sqrt(n)) = 39 / (107 x 17) = 0.02; 0.07 is 3.3 of them.
-  EXPECT_NEAR(a.slope_mc, a.slope, 0.07);
-  // D perpendicular to V recovers the seed's 0.93 within 10 % ...
-  EXPECT_NEAR(a.slope_perp_v, 0.93, 0.093);
-  // ... at theta = 90 deg + cos(delta_n) asin(h / (r V)) (the angle between r and -V), ...
-  const MarsApproachConfig cfg = SmallConfig();
-  const Vector6d x = BuildMarsApproachNominal(cfg).StateBefore(0.5 * c::kSecondsPerDay);
-  const double h = x.head<3>().cross(x.tail<3>()).norm();
-  const double off = std::asin(h / (x.head<3>().norm() * x.tail<3>().norm()));
-  EXPECT_NEAR(std::cos((a.theta_perp_v_deg) * c::kDegToRad),
-              -std::cos(cfg.delta_n_deg * c::kDegToRad) * std::sin(off), 1e-9);
-  // ... where eq. (5) needs the range: the subtended-angle sigma_r makes the row > 2 x 6.2 km.
-  EXPECT_GT(a.measurement_perp_v_km, 2.0 * 6.2);
-  // At 2.2 days cos(gamma) is 4x smaller and theta_n = 90 deg gives the seed's 0.93 (10 %).
-  EXPECT_NEAR(Row(2.2, P::kAlongV).slope, 0.93, 0.093);
-}
-
-// Sun as a third body (dynamics.sun_third_body): the nominal is the periapsis state propagated
-// back with the Sun, W uses that flow's STM (variational equations), the Monte Carlo the same
-// dynamics. Oracles: the Monte Carlo slope (no STM) for pattern B, where the regression is tight
-// (scatter / sigma r_p < 0.06, standard error < 0.5 % with 100 samples; nonlinearity gave 1.2 %
-// two-body): 5 %; and the two-body rows, which the Sun changes little over the 10 days (the
-// tidal gradient mu_S / d^3 ~ 1.4e-14 s^-2 times (10 days)^2 ~ 1e-2 of the STM: 10 %).
-TEST(MarsApproachTest, SunAsThirdBody) {
-  MarsApproachConfig cfg = SmallConfig(100);
-  cfg.sun_third_body = true;
-  const MarsApproachResults sun = RunMarsApproach(cfg);
-  ASSERT_EQ(sun.table1.size(), Results().table1.size());
-  for (std::size_t i = 0; i < sun.table1.size(); ++i) {
-    const Table1Row& s = sun.table1[i];
-    const Table1Row& t = Results().table1[i];
-    EXPECT_TRUE(std::isfinite(s.total_km) && std::isfinite(s.scatter_mc_km));
-    EXPECT_NEAR(s.measurement_km, t.measurement_km, 0.1 * t.measurement_km) << i;
-    EXPECT_NEAR(s.sigma_rp_uncorrected_km, t.sigma_rp_uncorrected_km,
-                0.1 * t.sigma_rp_uncorrected_km)
-        << i;
-    if (s.pattern == MidcoursePattern::kNormalV) {
-      EXPECT_NEAR(s.slope_mc, s.slope, 0.05 * s.slope) << i;
-    }
-  }
-}
-
-// The cut-off row's eq. (3) sensitivity against the r_p gradient along the lambda = 90 deg
-// impulse (independent route: dr_p/dDeltaV = grad_v r_p . u). 1e-3 relative: the eq. (3)
-// central difference over +/-1 km carries the curvature of Delta V(r_p) (~1e-4).
-TEST(MarsApproachTest, CutoffSensitivityMatchesGradient) {
-  const MarsApproachNominal n = BuildMarsApproachNominal(SmallConfig());
-  for (double tp : {2.2, 0.5}) {
-    const Vector6d x = n.StateBefore(tp * c::kSecondsPerDay);
-    const Vector3d u = models::ImpulseDirection(x, c::kPi / 2);
-    const double drp_ddv = PeriapsisRadiusGradient(x, n.mu).tail<3>().dot(u);  // km per km/s
-    const double dv_per_km = Row(tp, MidcoursePattern::kAlongV).dv_per_km_mps / 1000.0;
-    EXPECT_NEAR(1.0 / drp_ddv, dv_per_km, 1e-3 * dv_per_km) << tp;
-  }
-}
-
-// --- Qualitative findings of the seed ---
-
-TEST(MarsApproachTest, QualitativeFindings) {
-  const auto& sw = Results().sweeps;
-  ASSERT_EQ(sw.size(), 2u);
-  const PatternSweeps& a = sw[0];
-  const PatternSweeps& b = sw[1];
-  // theta_n ~ 90 deg is best. Pattern A: within 2 deg (ours is the direction perpendicular to
-  // V, ~1.6 deg from perpendicular to r_n at 1 day). Pattern B: the total is flat over 70-110
-  // deg (its minimum is sampling noise), so 90 deg must lie inside the allowable range.
-  EXPECT_NEAR(a.rp_theta_range.best_deg, 90.0, 2.0);
-  EXPECT_LE(b.rp_theta_range.lo_deg, 90.0);
-  EXPECT_GE(b.rp_theta_range.hi_deg, 90.0);
-  // The usable delta_n range is much wider for pattern B.
-  EXPECT_GT(b.rp_delta_range.hi_deg - b.rp_delta_range.lo_deg,
-            1.5 * (a.rp_delta_range.hi_deg - a.rp_delta_range.lo_deg));
-  // ... and so is the usable theta_n range.
-  EXPECT_GT(b.rp_theta_range.hi_deg - b.rp_theta_range.lo_deg,
-            3.0 * (a.rp_theta_range.hi_deg - a.rp_theta_range.lo_deg));
-  // Plane control needs delta_n ~ 90 deg: best within 2 deg for B (where the scatter matters);
-  // for A (almost no plane scatter, error = measurement) 90 deg is inside the allowable range.
-  EXPECT_NEAR(b.i_delta_range.best_deg, 90.0, 2.0);
-  EXPECT_LE(a.i_delta_range.lo_deg, 90.0);
-  EXPECT_GE(a.i_delta_range.hi_deg, 90.0);
-  // Pattern B's plane range is narrow (the seed: 88 to 92 in theta_n, ~90 in delta_n).
-  EXPECT_LT(b.i_delta_range.hi_deg - b.i_delta_range.lo_deg, 10.0);
-}
-
 // --- Figures 7, 8, 13, 18 ---
 
 const std::vector<reports::Figure>& Figures() {
   static const std::vector<reports::Figure> figs =
-      MakeMarsApproachFigures(SmallConfig(), Results());
+      MakeMarsApproachFigures(SmallMarsConfig(), SmallMarsResults());
   return figs;
 }
 
@@ -491,7 +161,7 @@ double LineSlope(const reports::Series& s) {
 /// Linear theory (independent of the Monte Carlo's numerical propagation): Cov(y, D) / Var(D)
 /// and the conditional sigma from W (Kepler STM) for y = g . dx, D = l . dr at t_before.
 ConditionalFit LinearAt(MidcoursePattern p, double t_before, const Vector3d& l, const Vector6d& g) {
-  const MarsApproachConfig cfg = SmallConfig();
+  const MarsApproachConfig cfg = SmallMarsConfig();
   const MarsApproachNominal n = BuildMarsApproachNominal(cfg);
   Vector6d a = Vector6d::Zero();
   a.head<3>() = l;
@@ -532,7 +202,7 @@ constexpr double kGammaBiasDeg = 2e-4;
 // second-order mean kGammaBiasDeg; (4) the seed's finding: Fig. 7 is the "good", Fig. 8 the
 // "poor" correlation (scatter ratio > 5; the linear theory gives 13).
 TEST(MarsApproachFiguresTest, Fig7And8GammaVsD) {
-  const MarsApproachConfig cfg = SmallConfig();
+  const MarsApproachConfig cfg = SmallMarsConfig();
   const MarsApproachNominal n = BuildMarsApproachNominal(cfg);
   const double tb = cfg.sweep_t_p_days * c::kSecondsPerDay;
   const Vector6d x = n.StateBefore(tb);
@@ -569,7 +239,7 @@ TEST(MarsApproachFiguresTest, Fig7And8GammaVsD) {
 // found 1.2 %). For pattern B the slopes are the seed's "about 1.06 to 0.90" (10 %) at the
 // Table I times 2.2 and 0.5 days.
 TEST(MarsApproachFiguresTest, Fig13DeviationAtSeveralTimes) {
-  const MarsApproachConfig cfg = SmallConfig();
+  const MarsApproachConfig cfg = SmallMarsConfig();
   const MarsApproachNominal n = BuildMarsApproachNominal(cfg);
   const std::vector<double> times = {2.2, 1.0, 0.5};  // t_p_days and sweep.t_p_days, decreasing
   for (MidcoursePattern p : {MidcoursePattern::kAlongV, MidcoursePattern::kNormalV}) {
@@ -626,9 +296,9 @@ double RangeBeforePeriapsis(double t_before, double rp, double v_inf, double mu)
 constexpr double kPlaneTiltRelTol = 1e-8;
 
 TEST(MarsApproachFiguresTest, Fig18PlaneChangeDeltaV) {
-  const MarsApproachConfig cfg = SmallConfig();
+  const MarsApproachConfig cfg = SmallMarsConfig();
   const MarsApproachNominal n = BuildMarsApproachNominal(cfg);
-  const MarsApproachResults& res = Results();
+  const MarsApproachResults& res = SmallMarsResults();
   const std::size_t n_phi = res.fig18_phi_deg.size();
   const std::size_t n_t = res.fig6_t_days.size();
   ASSERT_GE(n_phi, 1u);
@@ -687,7 +357,7 @@ TEST(MarsApproachFiguresTest, Fig18PlaneChangeDeltaV) {
 
 // The figures are a function of the config alone: two runs give byte-identical plot data.
 TEST(MarsApproachFiguresTest, FiguresAreDeterministic) {
-  const MarsApproachConfig cfg = SmallConfig(50);
+  const MarsApproachConfig cfg = SmallMarsConfig(50);
   const std::vector<reports::Figure> a = MakeMarsApproachFigures(cfg, RunMarsApproach(cfg));
   const std::vector<reports::Figure> b = MakeMarsApproachFigures(cfg, RunMarsApproach(cfg));
   ASSERT_EQ(a.size(), b.size());
@@ -704,12 +374,12 @@ TEST(MarsApproachTest, CommandWritesReportAndJson) {
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   const std::string json_path = (dir / "out.json").string();
-  const int status = testing::RunScenario(kConfig, {"monte_carlo.samples=50"},
+  const int status = testing::RunScenario(testing::kMarsConfig, {"monte_carlo.samples=50"},
                                           (dir / "report").string(), 1, json_path);
   ASSERT_EQ(status, 0);
   std::ifstream in(json_path);
   const nlohmann::json j = nlohmann::json::parse(in);
-  EXPECT_NEAR(j.at("v_inf_kms").get<double>(), Results().nominal.v_inf_kms, 1e-12);
+  EXPECT_NEAR(j.at("v_inf_kms").get<double>(), SmallMarsResults().nominal.v_inf_kms, 1e-12);
   ASSERT_EQ(j.at("table1").size(), 4u);
   for (const auto& row : j.at("table1")) {
     for (const char* key : {"t_p_days", "pattern", "measurement_km", "scatter_km", "scatter_mc_km",
@@ -720,7 +390,7 @@ TEST(MarsApproachTest, CommandWritesReportAndJson) {
     const MidcoursePattern p = row.at("pattern").get<std::string>() == "A"
                                    ? MidcoursePattern::kAlongV
                                    : MidcoursePattern::kNormalV;
-    const Table1Row& r = Row(row.at("t_p_days").get<double>(), p);
+    const Table1Row& r = SmallMarsRow(row.at("t_p_days").get<double>(), p);
     EXPECT_EQ(row.at("measurement_km").get<double>(), r.measurement_km);
     EXPECT_EQ(row.at("cutoff_km").get<double>(), r.cutoff_km);
     EXPECT_EQ(row.at("total_km").get<double>(), r.total_km);
@@ -736,9 +406,8 @@ TEST(MarsApproachTest, CommandWritesReportAndJson) {
           << name;
     }
   }
-  EXPECT_EQ(testing::RunScenario(kConfig, {"guidance.theta_n_deg=200"}, ""), 2);
+  EXPECT_EQ(testing::RunScenario(testing::kMarsConfig, {"guidance.theta_n_deg=200"}, ""), 2);
   std::filesystem::remove_all(dir);
 }
-
 }  // namespace
 }  // namespace lincov

@@ -6,6 +6,7 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "lincov/sampling/psd_check.h"
@@ -98,13 +99,13 @@ ScalarObservationMoments ObserveScalarAlong(const Vector6d& a, double q, const V
                                             const Matrix6d& P) {
   const Vector6d pa = P * a;
   const double innovation = a.dot(pa) + q, cross = g.dot(pa);
-  if (!(innovation > 0.0) || !std::isfinite(innovation)) {
-    throw NumericalError(
-        fmt::format("scalar observation: innovation variance a^T P a + q = {:.6g} is not positive",
-                    innovation));
-  }
   ScalarObservationMoments m;
   m.variance_before = g.dot(P * g);
+  if (!(innovation > 0.0)) {  // nothing to condition on (header)
+    m.slope = std::numeric_limits<double>::quiet_NaN();
+    m.variance_after = m.variance_before;
+    return m;
+  }
   m.slope = cross / innovation;
   m.variance_after = std::max(0.0, m.variance_before - cross * cross / innovation);
   return m;

@@ -133,7 +133,10 @@ Vector6d ObserveJosephScalar(const RowVector6d& H, double variance, Matrix6d* P,
 /// coefficient of y on D and the conditional sigma of y given D (the Mars approach's dr_p/dD
 /// and scatter, seed 003). Equals g.K and g^T P+ g of ObserveJosephScalar(a^T, q, P) in exact
 /// arithmetic (tested). a, g: 6x1 (units of D, y per unit of x); q: units of D squared; P: 6x6.
-/// @throws NumericalError if a^T P a + q is not positive and finite.
+/// Where a^T P a + q is not positive (an exact observation of a quantity P says has no
+/// variance, e.g. no dispersion at all, or one rounded to a tiny negative value), nothing can be
+/// conditioned on it: slope is NaN and variance_after = variance_before (no throw: a sweep over
+/// directions or a zero-error config reports the point as undefined rather than stopping).
 struct ScalarObservationMoments {
   double slope{0.0};            ///< units of y per unit of D
   double variance_before{0.0};  ///< units of y squared

@@ -59,6 +59,8 @@ MarsApproachNominal BuildMarsApproachNominal(const MarsApproachConfig& config);
 /// mu km^3/s^2): sqrt(-a^3/mu) (e sinh F - F) with cosh F = (1 - r/a)/e, a = -mu/v_inf^2.
 double HyperbolaTimeToPeriapsis(double r, double rp, double v_inf, double mu);
 
+/// The stages of the run and what they share (this folder's files and their tests; not the
+/// scenario's interface, which is mars_approach.h and mars_approach_kind.h).
 namespace mars {
 
 /// Seconds per day; metres per second in a km/s.

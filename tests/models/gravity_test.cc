@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 #include <memory>
+#include <stdexcept>
+#include <utility>
 #include <vector>
 
 #include "models/constants.h"
@@ -106,6 +108,39 @@ TEST_F(GravityTest, BodiesGivenOnceGiveTheSameBits) {
       constants::kGmMoon * (d / std::pow(d.norm(), 3) - rm / std::pow(rm.norm(), 3));
   EXPECT_TRUE(
       CompareMatrices(moon_only.Acceleration(t0_, r), expected, 1e-14, Tolerance::kRelative));
+}
+
+/// The Sun where the ephemeris has it, from a source of its own (as a non-geocentric scenario
+/// gives its third bodies).
+class SunFromTable : public BodyPositionSource {
+ public:
+  explicit SunFromTable(std::shared_ptr<const EphemerisTable> e) : e_(std::move(e)) {}
+  Vector3d Position(double t) const override { return e_->Position(Body::kSun, t); }
+
+ private:
+  std::shared_ptr<const EphemerisTable> e_;
+};
+
+// A third body with a position source of its own gives the same acceleration and gradient bits
+// as the same body from the ephemeris (the source replaces only where the position comes from),
+// needs no ephemeris, and a body with neither is refused.
+TEST_F(GravityTest, ThirdBodyFromItsOwnPositionSource) {
+  const PointMassGravity from_ephemeris(constants::kGmEarth, {{Body::kSun, constants::kGmSun}},
+                                        ephemeris_);
+  const PointMassGravity from_source(
+      constants::kGmEarth,
+      {{Body::kSun, constants::kGmSun, std::make_shared<const SunFromTable>(ephemeris_)}}, nullptr);
+  const Vector3d r(3.0e5, -1.2e5, 4.0e4);
+  const double t = t0_ + 3600.0;
+  EXPECT_EQ(from_source.Acceleration(t, r), from_ephemeris.Acceleration(t, r));
+  Vector3d a1, a2;
+  Matrix3d g1, g2;
+  from_source.AccelerationAndGradient(t, r, &a1, &g1);
+  from_ephemeris.AccelerationAndGradient(t, r, &a2, &g2);
+  EXPECT_EQ(a1, a2);
+  EXPECT_EQ(g1, g2);
+  EXPECT_THROW(PointMassGravity(constants::kGmEarth, {{Body::kSun, constants::kGmSun}}, nullptr),
+               std::invalid_argument);
 }
 
 }  // namespace

@@ -159,8 +159,10 @@ TEST(CovarianceEventsTest, ScalarObservationAlongEqualsTheJosephUpdateReadAlongG
   // y = D itself, observed exactly: nothing left; y orthogonal in P's metric: nothing learnt.
   EXPECT_NEAR(ObserveScalarAlong(a, 0.0, a, P).variance_after, 0.0, 1e-13 * a.dot(P * a));
   EXPECT_NEAR(ObserveScalarAlong(a, 0.0, a, P).slope, 1.0, 1e-15);
-  // An observation with no variance at all cannot be conditioned on.
-  EXPECT_THROW(ObserveScalarAlong(Vector6d::Zero(), 0.0, g, P), NumericalError);
+  // An observation with no variance at all tells nothing: slope undefined, variance kept.
+  const ScalarObservationMoments none = ObserveScalarAlong(Vector6d::Zero(), 0.0, g, P);
+  EXPECT_TRUE(std::isnan(none.slope));
+  EXPECT_EQ(none.variance_after, g.dot(P * g));
 }
 
 TEST(CovarianceEventsTest, JosephStaysPsdWhereStandardFormFails) {

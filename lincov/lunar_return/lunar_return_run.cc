@@ -86,6 +86,22 @@ LawResult Summarize(const GuidanceLaw& law, EngineResult engine, const PreviousS
   return r;
 }
 
+/// On the augmented state the FLS totals of Tables VI-VII are the full (C4) W's: the seed's root
+/// sum square of the deviation and the (C13) adjustment takes the two as independent, which
+/// measurement biases and a mistuned filter break (the estimation errors behind successive
+/// adjustments are correlated). On configs/mclean1966_biases.yaml, case 1b, the root sum square
+/// is 5.3 % (entry range) and 6.6 % (landing time) from the whole-flight Monte Carlo's total;
+/// the (C4) W's are 3.4 % and 1.7 % (lincov validate, 2000 samples). The 6-state run keeps the
+/// seed's.
+void UseExactTotals(const EntryTables& c4, EntryTables* e) {
+  e->entry_range_total_rms_km = c4.entry_range_deviation_rms_km;
+  e->entry_range_total_rms_km_linear = c4.entry_range_deviation_rms_km_linear;
+  e->entry_range_total_rms_km_ci95 = c4.entry_range_deviation_rms_km_ci95;
+  e->landing_time_total_rms_s = c4.landing_time_deviation_rms_s;
+  e->landing_time_total_rms_s_linear = c4.landing_time_deviation_rms_s_linear;
+  e->landing_time_total_rms_s_ci95 = c4.landing_time_deviation_rms_s_ci95;
+}
+
 /// Tables IV-VII: entry-phase Monte Carlo (App. D) from W just after the final correction. Run
 /// after the cases' parallel loop, one Monte Carlo at a time on the calling thread, so that
 /// each is distributed over the ranks of an MPI run (DistributedFor: its collectives must come
@@ -104,6 +120,7 @@ void AddEntryTables(const LunarReturnScenario& sc, int threads, const std::atomi
     r->entry_c4 = MakeEntryTables(RunEntryMonteCarlo(sc, last.t, last.W_c4_after.matrix, ec.samples,
                                                      ec.seed, threads, false, cancel),
                                   std::nullopt, std::nullopt);
+    if (r->augmented) UseExactTotals(*r->entry_c4, &r->entry);
   }
 }
 

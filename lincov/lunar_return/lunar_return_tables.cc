@@ -356,6 +356,13 @@ Table DeviationAdjustmentTable(const LunarReturnResults& r, const std::string& i
       "total: root sum square of deviation and adjustment (001, 'Downrange'). FTA makes no "
       "adjustment, so its total is its deviation. Seed: 001 Table " +
       number + ", same case and column.");
+  if (std::any_of(r.cases.begin(), r.cases.end(),
+                  [](const CaseResult& cr) { return cr.fls.augmented && cr.fls.entry_c4; })) {
+    t.notes.push_back(
+        "With error_states: or filter: (an augmented state) the FLS total is that of the full "
+        "(C4) W, deviation and accepted adjustment together: the root sum square takes them as "
+        "independent, which biases and a mistuned filter break.");
+  }
   t.notes.push_back(EntrySamplesNote(r));
   return t;
 }

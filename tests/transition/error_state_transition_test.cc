@@ -311,6 +311,68 @@ TEST(ErrorStateTransition, TwoBodyWhiteAccelerationMatchesQuadratureOfKeplerStm)
   EXPECT_FALSE(CompareMatrices(free, q, 1e-3, Tolerance::kRelativePerBlock));
 }
 
+// Two-body (A time-varying), a Gauss-Markov acceleration on every axis (tau 3 h, unit sigma):
+// Phi_xb and Q against their definitions with the exact Kepler STM (no shared code),
+//   Phi_xb(t1, s) = int_s^t1 Phi(t1, u) [0; I] exp(-(u - s)/tau) du                 (6x3)
+//   Q(t1, t0) = int_t0^t1 M(s) (2/tau) M(s)^T ds,  M(s) = [Phi_xb(t1, s); exp(-(t1 - s)/tau) I]
+// by nested 20-point Gauss-Legendre quadrature on 4 pieces each (the integrands are smooth on
+// the 3 h scale of tau and the ~40 h period: exact to rounding). 1e-8 per block relative covers
+// the integrator's ~1e-10 over 12 h. A Lyapunov equation without the gravity gradient, a Q_xb
+// without its -Q_xb/tau term or a wrong PSD (sigma^2/tau) fails by >= 1e-2.
+TEST(ErrorStateTransition, TwoBodyGaussMarkovAccelerationMatchesNestedQuadrature) {
+  const Propagator prop(models::PointMassGravity::EarthOnly(), PropagatorOptions{});
+  const Vector6d x0 = ReturnLikeState();
+  const double t1 = 12.0 * kHour, tau = 3.0 * kHour;
+  const StmTable table(prop, 0.0, x0, {5.0 * kHour, t1});
+  std::vector<ErrorStateDynamics> states;
+  for (int axis = 0; axis < 3; ++axis)
+    states.push_back({ErrorStateEffect::kAcceleration, axis, tau});
+  const ErrorStateTransition tr(table, prop, states,
+                                {{ProcessNoiseInput::Kind::kGaussMarkov, {0, 1, 2}}});
+  const Vector6d x1 = models::PropagateLagrange(x0, t1, c::kGmEarth);
+  using Gauss = boost::math::quadrature::gauss<double, 20>;
+  constexpr int kPieces = 4;
+  // int_a^b f (f: a matrix-valued function of time) on kPieces pieces.
+  const auto integrate = [](const auto& f, double a, double b) {
+    using M = decltype(f(a));
+    M sum = M::Zero();
+    for (int k = 0; k < kPieces; ++k) {
+      const double lo = a + (b - a) * k / kPieces, hi = a + (b - a) * (k + 1) / kPieces;
+      const double half = 0.5 * (hi - lo), mid = 0.5 * (hi + lo);
+      for (std::size_t i = 0; i < Gauss::abscissa().size(); ++i) {
+        const double xi = Gauss::abscissa()[i], wi = Gauss::weights()[i];
+        sum += wi * half * f(mid + half * xi);
+        if (xi != 0.0) sum += wi * half * f(mid - half * xi);
+      }
+    }
+    return sum;
+  };
+  // Phi(t1, u).rightCols<3>() by the Kepler STM from x(u) (one conic, backward from t1).
+  const auto phi_v = [&](double u) -> Eigen::Matrix<double, 6, 3> {
+    const Vector6d xu = models::PropagateLagrange(x1, u - t1, c::kGmEarth);
+    return models::KeplerStm(xu, t1 - u, c::kGmEarth).rightCols<3>();
+  };
+  const auto phi_xb = [&](double s) -> Eigen::Matrix<double, 6, 3> {
+    return integrate(
+        [&](double u) -> Eigen::Matrix<double, 6, 3> {
+          return phi_v(u) * std::exp(-(u - s) / tau);
+        },
+        s, t1);
+  };
+  const Eigen::Matrix<double, 9, 9> q = integrate(
+      [&](double s) -> Eigen::Matrix<double, 9, 9> {
+        Eigen::Matrix<double, 9, 3> m;
+        m << phi_xb(s), std::exp(-(t1 - s) / tau) * Matrix3d::Identity();
+        return (2.0 / tau) * m * m.transpose();
+      },
+      0.0, t1);
+  const Eigen::MatrixXd phi = tr.Phi(t1, 0.0);
+  EXPECT_TRUE(CompareMatrices(Eigen::MatrixXd(phi.topRightCorner(6, 3)),
+                              Eigen::MatrixXd(phi_xb(0.0)), 1e-8, Tolerance::kRelativePerBlock));
+  EXPECT_TRUE(
+      CompareMatrices(tr.UnitProcessNoise(0, t1, 0.0), q, 1e-8, Tolerance::kRelativePerBlock));
+}
+
 // The time-varying case with every kind of coupling (the Moon's position, GM, a Gauss-Markov
 // acceleration): a transition over the nodes {t0, t1, t2} composed by products equals one
 // integrated directly over {t0, t2} (the semigroup law the engine relies on; an independent

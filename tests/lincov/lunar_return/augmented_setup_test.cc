@@ -1,9 +1,12 @@
 #include "lincov/lunar_return/augmented_setup.h"
 
+#include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 #include <string>
 
@@ -253,6 +256,56 @@ TEST(AugmentedSetup, TenStatesLayout) {
   const auto wrong = BuildLunarAugmentedTransition(sc, other);
   ASSERT_EQ(wrong->size(), tr.size());
   EXPECT_THROW(BuildAugmentedSetup(sc, Case1b(), WUpdate::kC4, aug, *wrong), std::invalid_argument);
+}
+
+// On the shipped reference, TEI to entry (57 h, 38 products of segments, the lunar departure
+// included): the GM columns of Phi(t_entry, t_TEI) against central differences of the scenario's
+// own propagation with the Earth's or the Moon's GM moved by +-h. The Moon's GM: the departure
+// makes the response curved (the central difference's h^2 error at h = 0.1 km^3/s^2 is 6e-6 of
+// the position column and 2e-5 of the velocity one, measured), so Richardson's (4 D(h/2) - D(h))/3
+// at h = 0.2 removes it; what stays is the adaptive integrator's jitter (~1e-6 relative at these
+// steps; measured agreement 1.5e-6, D(0.02) scatters 7e-6 about it). 1e-5 relative per block
+// (position, velocity rows) covers that; a dropped segment, a wrong product order or a sign
+// error in da/dmu is O(1).
+TEST(AugmentedSetup, LunarGmSensitivitiesMatchRePropagation) {
+  const LunarReturnScenario& sc = ShippedScenario();
+  const LunarAugmentedTransition& tr = TenStateTransition();
+  const double t0 = sc.t_tei(), t1 = sc.reference.entry_time;
+  const Vector6d x0 = sc.table->State(t0);
+  const transition::Propagator& prop = *sc.dynamics.propagator;
+  const models::PointMassGravity& g = prop.gravity();
+  const auto propagate = [&](double d_earth, double d_moon) -> Vector6d {
+    std::vector<models::ThirdBody> bodies = g.third_bodies();
+    for (models::ThirdBody& b : bodies) {
+      if (b.body == models::Body::kMoon) b.gm += d_moon;
+    }
+    const transition::Propagator p(
+        models::PointMassGravity(g.gm_central() + d_earth, bodies, sc.dynamics.ephemeris),
+        prop.options());
+    return p.Propagate(t0, x0, t1);
+  };
+  const Eigen::MatrixXd phi = tr.Phi(t1, t0);
+  const double h_earth = 2.0, h_moon = 0.2;  // km^3/s^2: 5e-6 and 4e-5 of each GM
+  const Vector6d fd_earth = (propagate(h_earth, 0) - propagate(-h_earth, 0)) / (2 * h_earth);
+  const auto central_moon = [&](double h) -> Vector6d {
+    return (propagate(0, h) - propagate(0, -h)) / (2 * h);
+  };
+  const Vector6d fd_moon = (4.0 * central_moon(0.5 * h_moon) - central_moon(h_moon)) / 3.0;
+  const Vector6d col_earth = phi.block(0, 9, 6, 1), col_moon = phi.block(0, 10, 6, 1);
+  std::printf("d x(entry)/d GM_E: %s\nfinite differences: %s\n",
+              fmt::format("{}", fmt::join(col_earth, " ")).c_str(),
+              fmt::format("{}", fmt::join(fd_earth, " ")).c_str());
+  std::printf("d x(entry)/d GM_M: %s\nfinite differences: %s\n",
+              fmt::format("{}", fmt::join(col_moon, " ")).c_str(),
+              fmt::format("{}", fmt::join(fd_moon, " ")).c_str());
+  for (int rows = 0; rows < 6; rows += 3) {
+    EXPECT_TRUE(CompareMatrices(col_earth.segment<3>(rows), fd_earth.segment<3>(rows), 1e-5,
+                                Tolerance::kRelative))
+        << rows;
+    EXPECT_TRUE(CompareMatrices(col_moon.segment<3>(rows), fd_moon.segment<3>(rows), 1e-5,
+                                Tolerance::kRelative))
+        << rows;
+  }
 }
 
 // Bad input names its key: each refusal carries "error_states[i].KEY" or "filter.KEY".

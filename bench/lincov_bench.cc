@@ -1,7 +1,8 @@
 // Wall and CPU time of the linear covariance tool against the whole-flight Monte Carlo that
 // validates it (issue 6 item 2):
 //   (a) one STM table over the reference (state + 36 variational equations, every event a node)
-//   (b) the engine for one case and law (RunLinearCovariance, case 1b)
+//   (b) the engine for one case and law (RunLinearCovariance, case 1b), and the augmented-state
+//       engine on the same case (RunAugmentedCovariance with 6 and 15 states)
 //   (c) RunLunarReturn: 8 cases x 2 laws with the entry phase (App. D, 1000 samples per law)
 //   (d) one validation sample (both laws) and RunValidation of 1000 samples (case 1b)
 // and the growth of (a), (b) and (d) with the number of observations (40, 400, 4000);
@@ -15,14 +16,17 @@
 // docs/performance.md has the measured numbers.
 #include <benchmark/benchmark.h>
 
+#include <cmath>
 #include <map>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "lincov/circumlunar/circumlunar_monte_carlo.h"
+#include "lincov/engine/augmented_engine.h"
 #include "lincov/engine/engine.h"
 #include "lincov/engine/guidance_law.h"
+#include "lincov/engine/stm_table_transition.h"
 #include "lincov/lunar_return/config_loader.h"
 #include "lincov/lunar_return/entry_phase.h"
 #include "lincov/lunar_return/lunar_return.h"
@@ -99,6 +103,84 @@ void BM_Engine(benchmark::State& state) {
   state.counters["observations"] = static_cast<double>(sc.measurements.size());
 }
 BENCHMARK(BM_Engine)->Arg(0)->Arg(40)->Arg(400)->Arg(4000)->Unit(benchmark::kMicrosecond);
+
+// (b') The augmented-state engine (RunAugmentedCovariance) on the same case and law: range(0)
+// the truth's states (6: the lunar return without error states, FromEngineSetup, the numbers of
+// BM_Engine's run with CorrectionMeasurement::kCorrelated; 15: with 9 error states), range(1)
+// 1 to compute the error budget by source as well. The 15-state system: three constant angle
+// biases (considered; H's bias columns I), three constant accelerations (estimated; their effect
+// on the trajectory Phi(t2, t1) [0; I] (t2 - t1), the impulse approximation: a cost model, not a
+// physical one) and three constant parameters without effect (considered): the cost of the size.
+class BenchAugmentedTransition final : public AugmentedTransition {
+ public:
+  explicit BenchAugmentedTransition(const transition::StmTable& t) : t_(t) {}
+  int size() const override { return 15; }
+  Eigen::MatrixXd Phi(double t2, double t1) const override {
+    Eigen::MatrixXd p = Eigen::MatrixXd::Identity(15, 15);
+    const Matrix6d phi = t_.Phi(t2, t1);
+    p.topLeftCorner<6, 6>() = phi;
+    p.block<6, 3>(0, 9) = phi.rightCols<3>() * (t2 - t1);
+    return p;
+  }
+
+ private:
+  const transition::StmTable& t_;
+};
+
+void BM_AugmentedEngine(benchmark::State& state) {
+  const LunarReturnScenario& sc = Scenario(0);
+  const FixedTimeOfArrival fta(*sc.table, sc.t_perigee());
+  EngineSetup six = MakeEngineSetup(sc, Case(sc, "1b"), WUpdate::kC4);
+  six.correction_measurement = CorrectionMeasurement::kCorrelated;
+  const StmTableTransition table_transition(*sc.table);
+  const BenchAugmentedTransition augmented(*sc.table);
+  AugmentedSetup setup = FromEngineSetup(six, table_transition);
+  if (state.range(0) == 15) {
+    setup.transition = &augmented;
+    const FilterTreatment kinds[3] = {FilterTreatment::kConsidered, FilterTreatment::kEstimated,
+                                      FilterTreatment::kConsidered};
+    for (int i = 0; i < 9; ++i) setup.model.error_states.push_back({"p", "p", "-", kinds[i / 3]});
+    Eigen::MatrixXd x0 = Eigen::MatrixXd::Zero(15, 15);
+    x0.topLeftCorner<6, 6>() = six.W0;
+    Eigen::MatrixXd p0 = Eigen::MatrixXd::Zero(15, 15);
+    p0.diagonal().tail<9>() << Eigen::Vector3d::Constant(
+        std::pow(5.0 * constants::kArcsecToRad, 2)),
+        Eigen::Vector3d::Constant(1e-20), Eigen::Vector3d::Constant(1.0);
+    setup.model.initial = {{"injection", x0}, {"parameters", p0}};
+    setup.model.P0_design = x0 + p0;
+    for (AugmentedObservation& o : setup.observations) {
+      o.H.conservativeResize(3, 15);
+      o.H.rightCols<12>().setZero();
+      o.H.block<3, 3>(0, 6).setIdentity();
+    }
+  }
+  setup.error_budget = state.range(1) != 0;
+  for (auto _ : state) {
+    AugmentedResult r = RunAugmentedCovariance(setup, fta);
+    benchmark::DoNotOptimize(r.engine.W_end.matrix);
+  }
+  state.counters["states"] = static_cast<double>(state.range(0));
+}
+BENCHMARK(BM_AugmentedEngine)
+    ->Args({6, 0})
+    ->Args({15, 0})
+    ->Args({6, 1})
+    ->Args({15, 1})
+    ->Unit(benchmark::kMicrosecond);
+
+// BM_Engine with CorrectionMeasurement::kCorrelated (the 12x12 joint), what the 6-state augmented
+// run computes.
+void BM_EngineCorrelated(benchmark::State& state) {
+  const LunarReturnScenario& sc = Scenario(0);
+  const FixedTimeOfArrival fta(*sc.table, sc.t_perigee());
+  EngineSetup setup = MakeEngineSetup(sc, Case(sc, "1b"), WUpdate::kC4);
+  setup.correction_measurement = CorrectionMeasurement::kCorrelated;
+  for (auto _ : state) {
+    EngineResult r = RunLinearCovariance(setup, fta);
+    benchmark::DoNotOptimize(r.W_end.matrix);
+  }
+}
+BENCHMARK(BM_EngineCorrelated)->Unit(benchmark::kMicrosecond);
 
 // (c) The whole run: 8 cases x 2 laws with the entry phase, on 1 and 2 threads.
 void BM_RunLunarReturn(benchmark::State& state) {

@@ -36,9 +36,12 @@ struct Layout {
 
 /// One propagation between two nodes, as the run computes it once and the error budget replays.
 struct Segment {
-  MatrixXd phi;                  ///< Phi(t2, t1), n x n
-  MatrixXd phi_f;                ///< Phi_f = S_f Phi S_f^T, nf x nf
-  MatrixXd T;                    ///< the map of z: [Phi_f 0; Phi S_f^T - S_f^T Phi_f, Phi], N x N
+  MatrixXd phi;    ///< Phi(t2, t1), n x n
+  MatrixXd phi_f;  ///< Phi_f = S_f Phi S_f^T, nf x nf
+  /// Phi S_f^T - S_f^T Phi_f (n x nf): how the estimate's propagation differs from the truth's,
+  /// nonzero only in the rows of ignored states driven by filter states.
+  MatrixXd coupling;
+  bool coupled{false};           ///< coupling != 0
   std::vector<MatrixXd> q_true;  ///< Q_s(t2, t1), truth values, n x n, by process-noise source
   MatrixXd q_design_f;           ///< S_f (sum_s Q_s design) S_f^T, nf x nf
 };
@@ -79,10 +82,26 @@ Matrix6d DispersionBlock(const Layout& l, const MatrixXd& d) {
 
 // ---- the events as linear maps of z plus independent noise (augmented_engine.h) ----
 
-/// Propagation: z <- T z + [0; w], w ~ (0, sum of the switched-on Q_s).
+/// Propagation: z <- T z + [0; w], T = [Phi_f 0; coupling Phi], w ~ (0, sum of the switched-on
+/// Q_s). Block by block (Phi_f D_hh Phi_f^T, Phi_f D_he Phi^T, Phi D_ee Phi^T, the same sums as
+/// the full T D T^T without its zero block), the coupling's terms only where it is nonzero.
 void PropagateJoint(const Layout& l, const Segment& s, const std::vector<char>& process_on,
                     MatrixXd* d) {
-  Congruence(s.T, d);
+  if (s.coupled) {
+    MatrixXd T = MatrixXd::Zero(l.N(), l.N());
+    T.topLeftCorner(l.nf, l.nf) = s.phi_f;
+    T.bottomLeftCorner(l.n, l.nf) = s.coupling;
+    T.bottomRightCorner(l.n, l.n) = s.phi;
+    Congruence(T, d);
+  } else {
+    const MatrixXd hh = s.phi_f * d->topLeftCorner(l.nf, l.nf);
+    const MatrixXd he = s.phi_f * d->topRightCorner(l.nf, l.n);
+    const MatrixXd ee = s.phi * d->bottomRightCorner(l.n, l.n);
+    d->topLeftCorner(l.nf, l.nf).noalias() = hh * s.phi_f.transpose();
+    d->topRightCorner(l.nf, l.n).noalias() = he * s.phi.transpose();
+    d->bottomLeftCorner(l.n, l.nf) = d->topRightCorner(l.nf, l.n).transpose();
+    d->bottomRightCorner(l.n, l.n).noalias() = ee * s.phi.transpose();
+  }
   for (std::size_t k = 0; k < s.q_true.size(); ++k) {
     if (process_on[k]) d->bottomRightCorner(l.n, l.n) += s.q_true[k];
   }
@@ -91,19 +110,20 @@ void PropagateJoint(const Layout& l, const Segment& s, const std::vector<char>& 
 
 /// Observation with gain K (nf x m): X_hat <- X_hat + K (H eps + nu),
 /// eps <- eps - S_f^T K (H eps + nu), nu ~ (0, R) (R null: the noise switched off).
+/// The map is T = I + M H_e with M = [K; -S_f^T K] (N x m) and H_e = [0 H] (m x N), so the
+/// congruence T D T^T is formed as (T D) T^T with each product an identity plus a rank-m term:
+/// the same sums as the dense product (not the expanded D + M H_e D + ..., which would subtract
+/// large terms), at O(m N^2) instead of O(N^3).
 void ObserveJoint(const Layout& l, const MatrixXd& K, const MatrixXd& H, const MatrixXd* R,
                   MatrixXd* d) {
-  const MatrixXd sk = l.Sf.transpose() * K;  // n x m: S_f^T K
-  MatrixXd T = MatrixXd::Identity(l.N(), l.N());
-  T.block(0, l.nf, l.nf, l.n) = K * H;
-  T.bottomRightCorner(l.n, l.n) -= sk * H;
-  Congruence(T, d);
-  if (R != nullptr) {
-    MatrixXd M(l.N(), K.cols());  // [K; -S_f^T K]
-    M.topRows(l.nf) = K;
-    M.bottomRows(l.n) = -sk;
-    d->noalias() += M * (*R) * M.transpose();
-  }
+  MatrixXd M(l.N(), K.cols());  // [K; -S_f^T K]
+  M.topRows(l.nf) = K;
+  M.bottomRows(l.n).noalias() = -(l.Sf.transpose() * K);
+  const MatrixXd y = H * d->bottomRows(l.n);              // H_e D, m x N
+  d->noalias() += M * y;                                  // T D
+  const MatrixXd yt = d->rightCols(l.n) * H.transpose();  // (T D) H_e^T, N x m
+  d->noalias() += yt * M.transpose();                     // (T D) T^T
+  if (R != nullptr) d->noalias() += M * (*R) * M.transpose();
   SymmetrizeInPlace(d);
 }
 
@@ -147,7 +167,21 @@ HistoryRecord Snapshot(double t, double t_h, const char* event, int obs, const M
 
 /// As engine.cc: NaN/Inf always stops the run; a smallest eigenvalue below
 /// -kPsdRelativeTolerance x the largest stops it in debug builds and is counted in release builds.
+/// A sufficient condition for Check()'s criterion, at the cost of a Cholesky factorisation rather
+/// than an eigen-decomposition: if m + shift I is positive definite then m's smallest eigenvalue
+/// is above -shift. With shift = kPsdRelativeTolerance x the largest diagonal entry (at most the
+/// largest eigenvalue) that passes the criterion; a matrix that fails it gets the eigenvalues.
+bool SurelyPsd(const Eigen::Ref<const MatrixXd>& m) {
+  if (!m.allFinite()) return false;
+  const double shift = kPsdRelativeTolerance * m.diagonal().maxCoeff();
+  if (!(shift > 0.0)) return false;
+  MatrixXd shifted = m;
+  shifted.diagonal().array() += shift;
+  return Eigen::LLT<MatrixXd>(shifted).info() == Eigen::Success;
+}
+
 void Check(const Eigen::Ref<const MatrixXd>& m, const std::string& what, int* warnings) {
+  if (SurelyPsd(m)) return;
   const PsdReport r = CheckCovariance(m);
   if (!r.finite) RequirePsd(m, what);  // throws, naming the NaN/Inf
   if (r.min_eigenvalue < -kPsdRelativeTolerance * std::max(r.max_eigenvalue, 0.0)) {
@@ -170,6 +204,7 @@ void CheckScaled(const MatrixXd& m, const std::string& what, int* warnings) {
     s(i) = d > 0.0 ? 1.0 / std::sqrt(d) : 1.0;
   }
   const MatrixXd c = s.asDiagonal() * m * s.asDiagonal();
+  if (SurelyPsd(c)) return;
   const PsdReport r = CheckCovariance(c);
   if (r.min_eigenvalue < -kPsdRelativeTolerance * std::max(r.max_eigenvalue, 0.0)) {
 #ifndef NDEBUG
@@ -271,11 +306,9 @@ Segment MakeSegment(const AugmentedSetup& setup, const Layout& l, double t2, dou
   s.phi = tr.Phi(t2, t1);
   RequireSize(s.phi, l.n, l.n, "Phi " + where, setup.label);
   s.phi_f = l.Sf * s.phi * l.Sf.transpose();
-  s.T = MatrixXd::Zero(l.N(), l.N());
-  s.T.topLeftCorner(l.nf, l.nf) = s.phi_f;
   // Phi S_f^T - S_f^T Phi_f: zero but in the rows of ignored states driven by filter states.
-  s.T.bottomLeftCorner(l.n, l.nf) = s.phi * l.Sf.transpose() - l.Sf.transpose() * s.phi_f;
-  s.T.bottomRightCorner(l.n, l.n) = s.phi;
+  s.coupling = s.phi * l.Sf.transpose() - l.Sf.transpose() * s.phi_f;
+  s.coupled = !s.coupling.isZero(0.0);
   const std::vector<std::string> sources = tr.ProcessNoiseSources();
   s.q_design_f = MatrixXd::Zero(l.nf, l.nf);
   for (std::size_t k = 0; k < sources.size(); ++k) {

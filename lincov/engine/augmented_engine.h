@@ -64,12 +64,13 @@ struct AugmentedSetup {
 /// With the run's K, G and S_n held fixed every event is a linear map of z plus independent noise
 /// (file comment), so cov(z) is the sum over the independent noises of their own cov(z)^(s), each
 /// propagated alone from its own initial covariance. The rows, in this order: each
-/// InitialCovarianceSource, each AugmentedObservation::noise_source (in order of first use), each
-/// AugmentedTransition::ProcessNoiseSources() entry, "S_1" .. "S_n" (the execution error eta of
-/// correction n; only with mechanization errors on), "S_M" (mu of every correction). Parts with
-/// the same name form one row (e.g. a Gauss-Markov bias's initial variance and its driving
-/// noise). C of a row is G cov(x_hat)^(s) G^T of the law's recursion, plus S_n in row "S_n" at
-/// correction n itself (as error_budget.h: the correction made is dv = G x_hat + eta).
+/// InitialCovarianceSource, each AugmentedObservation::noise_source of an observation in the events
+/// (in the observations' order), each AugmentedTransition::ProcessNoiseSources() entry, "S_1" ..
+/// "S_n" (the execution error eta of correction n; only with mechanization errors on), "S_M" (mu of
+/// every correction). Parts with the same name form one row (e.g. a Gauss-Markov bias's initial
+/// variance and its driving noise). C of a row is G cov(x_hat)^(s) G^T of the law's recursion, plus
+/// S_n in row "S_n" at correction n itself (as error_budget.h: the correction made is dv = G x_hat
+/// + eta).
 struct AugmentedBudgetSource {
   std::string name;  ///< "injection", "observation noise", an error state's source, "S_1".., "S_M"
   std::vector<Matrix3d> C;              ///< share in C_n (3x3, km^2/s^2), by correction

@@ -470,6 +470,11 @@ MonteCarloMoments RunMonteCarlo(const AugmentedSetup& s, const AugmentedResult& 
   std::vector<MatrixXd> s_root;
   for (const CorrectionRecord& rec : r.engine.corrections) s_root.push_back(Root(rec.S));
   const MatrixXd sm_root = Root(s.S_M);
+  std::vector<MatrixXd> r_root, h_f;
+  for (const AugmentedObservation& o : s.observations) {
+    r_root.push_back(Root(o.R_true));
+    h_f.push_back(o.H * Sf.transpose());
+  }
 
   MonteCarloMoments m;
   const std::size_t nc = r.engine.corrections.size();
@@ -490,8 +495,8 @@ MonteCarloMoments RunMonteCarlo(const AugmentedSetup& s, const AugmentedResult& 
       xh = phi_f[k] * xh;
       if (e.kind == EventKind::kObservation) {
         const AugmentedObservation& o = s.observations[e.number - 1];
-        const VectorXd y = o.H * x + Draw(Root(o.R_true), &rng);
-        xh += r.gains[e.number - 1] * (y - o.H * Sf.transpose() * xh);
+        const VectorXd y = o.H * x + Draw(r_root[e.number - 1], &rng);
+        xh += r.gains[e.number - 1] * (y - h_f[e.number - 1] * xh);
         continue;
       }
       const CorrectionRecord& rec = r.engine.corrections[corr];

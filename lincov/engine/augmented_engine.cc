@@ -111,9 +111,9 @@ void PropagateJoint(const Layout& l, const Segment& s, const std::vector<char>& 
 /// Observation with gain K (nf x m): X_hat <- X_hat + K (H eps + nu),
 /// eps <- eps - S_f^T K (H eps + nu), nu ~ (0, R) (R null: the noise switched off).
 /// The map is T = I + M H_e with M = [K; -S_f^T K] (N x m) and H_e = [0 H] (m x N), so the
-/// congruence T D T^T is formed as (T D) T^T with each product an identity plus a rank-m term:
-/// the same sums as the dense product (not the expanded D + M H_e D + ..., which would subtract
-/// large terms), at O(m N^2) instead of O(N^3).
+/// congruence T D T^T is formed as (T D) T^T, each product an identity plus a rank-m term: the
+/// terms of the dense products in the same factored order, at O(m N^2) instead of O(N^3) (an
+/// extended-precision replay agrees to 2e-14 on the lunar return, augmented_engine_test.cc).
 void ObserveJoint(const Layout& l, const MatrixXd& K, const MatrixXd& H, const MatrixXd* R,
                   MatrixXd* d) {
   MatrixXd M(l.N(), K.cols());  // [K; -S_f^T K]

@@ -799,6 +799,7 @@ TEST(AugmentedEngine, BudgetRowsSumToTheTotals) {
                                                  "S_2",
                                                  "S_M"};
       EXPECT_EQ(names, expected);
+      EXPECT_EQ(r.engine.psd_warnings, 0);
       ExpectBudgetSums(
           r, 1e-12,
           std::string(wu == WUpdate::kC4 ? "C4 " : "C5 ") + std::to_string(static_cast<int>(bias)));

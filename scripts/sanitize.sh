@@ -31,7 +31,10 @@ cmake --build build-asan -j"$jobs"
 # Chromium is not instrumented anyway. The edge probes (lincov/edges/*, ~380 CLI runs) are not
 # registered in this build at all (tests/CMakeLists.txt, LINCOV_SANITIZE). Measured on
 # 2 cores, ASan ctest -j2: 429 s wall with them.
-export GTEST_FILTER="${GTEST_FILTER:--*DefaultGeometryMeetsTheAcceptanceAtTheSeedsErrors*:*TwoVariableSubproblemMatchesAnExhaustiveGrid*:*IndexHtmlRendersInHeadlessChromium*:*TargetingFailureExitsWithOne*:*CorrelatedEngineAgreesWhereTheSeedModelFails*}"
+# The augmented Monte Carlo's two statistical draws tests (4000 and 2000 draws, ~0.06 s each in
+# Release) are left out with them: their sampling code is run under ASan by the other
+# AugmentedValidation tests.
+export GTEST_FILTER="${GTEST_FILTER:--*DefaultGeometryMeetsTheAcceptanceAtTheSeedsErrors*:*TwoVariableSubproblemMatchesAnExhaustiveGrid*:*IndexHtmlRendersInHeadlessChromium*:*TargetingFailureExitsWithOne*:*CorrelatedEngineAgreesWhereTheSeedModelFails*:*AugmentedValidation.ConstantBiasDrawsAndResidualsMatchSigma*:*AugmentedValidation.GaussMarkovSequenceHasAutocorrelationExpMinusDtOverTau*}"
 export ASAN_OPTIONS=detect_leaks=1:halt_on_error=1
 export UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
 status=0

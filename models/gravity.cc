@@ -20,6 +20,7 @@ PointMassGravity::PointMassGravity(double gm_central, std::vector<ThirdBody> thi
   }
   moon_then_sun_ = third_bodies_.size() == 2 && third_bodies_[0].body == Body::kMoon &&
                    third_bodies_[1].body == Body::kSun;
+  for (const ThirdBody& b : third_bodies_) has_offset_ = has_offset_ || !b.offset.isZero(0.0);
 }
 
 PointMassGravity PointMassGravity::EarthMoonSun(std::shared_ptr<const EphemerisTable> ephemeris) {
@@ -39,6 +40,9 @@ ThirdBodyPositions PointMassGravity::BodiesAt(double t) const {
     ephemeris_->Positions(t, &b.r[0], &b.r[1]);
   } else {
     for (int i = 0; i < b.count; ++i) b.r[i] = ephemeris_->Position(third_bodies_[i].body, t);
+  }
+  if (has_offset_) {
+    for (int i = 0; i < b.count; ++i) b.r[i] += third_bodies_[i].offset;
   }
   for (int i = 0; i < b.count; ++i) {
     const double rb2 = b.r[i].squaredNorm();

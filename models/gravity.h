@@ -17,6 +17,9 @@ namespace lincov::models {
 struct ThirdBody {
   Body body;
   double gm;  ///< km^3/s^2
+  /// A constant error of the body's ephemeris position, km (central-body frame), added to the
+  /// ephemeris wherever the body's position is used (the Monte Carlos' sampled truth; zero: none).
+  Vector3d offset{Vector3d::Zero()};
 };
 
 /// The third bodies' positions at one time, in PointMassGravity::third_bodies() order: r (km,
@@ -62,6 +65,7 @@ class PointMassGravity {
   std::vector<ThirdBody> third_bodies_;
   std::shared_ptr<const EphemerisTable> ephemeris_;
   bool moon_then_sun_{false};  ///< third_bodies_ is {Moon, Sun}: one EphemerisTable::Positions
+  bool has_offset_{false};     ///< some third body has a nonzero ThirdBody::offset
 };
 
 }  // namespace lincov::models

@@ -533,14 +533,12 @@ AugmentedValidationSetup BuildAugmentedValidationSetup(const LunarReturnScenario
   int next = 0;
   for (const ErrorStateConfig& e : cfg.error_states) {
     const int count = StatesOf(e);
-    if (e.type == ErrorStateType::kAcceleration ||
-        e.parameter == ConsiderParameter::kMoonPosition) {
+    if (e.type == ErrorStateType::kAcceleration) {
       throw std::invalid_argument(fmt::format(
           "validation: error state '{}' (config line {}): the whole-flight Monte Carlo does not "
-          "sample {} yet (measurement biases and GM of the Earth / Moon only)",
-          e.name, e.line,
-          e.type == ErrorStateType::kAcceleration ? "unmodeled accelerations"
-                                                  : "the Moon's position error"));
+          "sample unmodeled accelerations yet (measurement biases, GM of the Earth / Moon and "
+          "the Moon's position only)",
+          e.name, e.line));
     }
     for (int c = 0; c < count; ++c, ++next) {
       if (next >= np || model.error_states[next].source != e.name) {
@@ -556,6 +554,9 @@ AugmentedValidationSetup BuildAugmentedValidationSetup(const LunarReturnScenario
       if (e.type == ErrorStateType::kMeasurementBias) {
         ts.kind = e.process == ErrorProcess::kGaussMarkov ? TruthErrorKind::kGaussMarkovBias
                                                           : TruthErrorKind::kConstantBias;
+      } else if (e.parameter == ConsiderParameter::kMoonPosition) {
+        ts.kind = TruthErrorKind::kMoonPosition;
+        ts.axis = c;
       } else {
         ts.kind = e.parameter == ConsiderParameter::kGmEarth ? TruthErrorKind::kGmEarth
                                                              : TruthErrorKind::kGmMoon;
@@ -661,12 +662,15 @@ Eigen::MatrixXd SampleTruthErrorStates(const AugmentedValidationSetup& setup, Sa
 }
 
 transition::Propagator TruthPropagator(const LunarReturnScenario& sc, double d_gm_earth,
-                                       double d_gm_moon) {
+                                       double d_gm_moon, const Vector3d& moon_offset) {
   const transition::Propagator& nominal = *sc.dynamics.propagator;
   const models::PointMassGravity& g = nominal.gravity();
   std::vector<models::ThirdBody> bodies = g.third_bodies();
   for (models::ThirdBody& b : bodies) {
-    if (b.body == models::Body::kMoon) b.gm += d_gm_moon;
+    if (b.body == models::Body::kMoon) {
+      b.gm += d_gm_moon;
+      b.offset = moon_offset;
+    }
   }
   return transition::Propagator(
       models::PointMassGravity(g.gm_central() + d_gm_earth, bodies, sc.dynamics.ephemeris),
@@ -677,7 +681,12 @@ Vector3d AugmentedMeasuredAngles(const LunarReturnScenario& sc,
                                  const AugmentedValidationSetup& setup, int j, const Vector3d& r,
                                  const Eigen::VectorXd& p, const Vector3d& w) {
   const double t = setup.observation_times.at(static_cast<std::size_t>(j));
-  const Vector3d moon = sc.dynamics.ephemeris->Position(models::Body::kMoon, t);
+  Vector3d moon = sc.dynamics.ephemeris->Position(models::Body::kMoon, t);
+  for (std::size_t s = 0; s < setup.truth.size(); ++s) {
+    if (setup.truth[s].kind == TruthErrorKind::kMoonPosition) {
+      moon(setup.truth[s].axis) += p(static_cast<Eigen::Index>(s));
+    }
+  }
   const models::AngleMeasurement truth =
       models::ObserveChosenBody(sc.observed_bodies[j], r, moon, sc.observation_noise);
   // The observation's event index: the j-th observation among the events.
@@ -699,12 +708,15 @@ ValidationSample RunAugmentedValidationSample(const LunarReturnScenario& sc,
   const Eigen::MatrixXd p = SampleTruthErrorStates(setup, rng);
   double d_gm_earth = 0.0;
   double d_gm_moon = 0.0;
+  Vector3d moon_offset = Vector3d::Zero();
   for (std::size_t s = 0; s < setup.truth.size(); ++s) {
     const Eigen::Index col = static_cast<Eigen::Index>(s);
-    if (setup.truth[s].kind == TruthErrorKind::kGmEarth) d_gm_earth += p(0, col);
-    if (setup.truth[s].kind == TruthErrorKind::kGmMoon) d_gm_moon += p(0, col);
+    const TruthErrorState& ts = setup.truth[s];
+    if (ts.kind == TruthErrorKind::kGmEarth) d_gm_earth += p(0, col);
+    if (ts.kind == TruthErrorKind::kGmMoon) d_gm_moon += p(0, col);
+    if (ts.kind == TruthErrorKind::kMoonPosition) moon_offset(ts.axis) += p(0, col);
   }
-  const transition::Propagator prop = TruthPropagator(sc, d_gm_earth, d_gm_moon);
+  const transition::Propagator prop = TruthPropagator(sc, d_gm_earth, d_gm_moon, moon_offset);
   ValidationSample out;
   out.fta = FlyAugmented(sc, setup, setup.base.gain_fta, false, x0, p, prop, rng);
   out.fls = FlyAugmented(sc, setup, setup.base.gain_fls, true, x0, p, prop, rng);

@@ -72,14 +72,17 @@
 //  - consider parameters GM of the Earth / of the Moon: dmu ~ N(0, sigma^2) drawn once per
 //    flight; the true trajectory is integrated with a models::PointMassGravity whose GM is the
 //    nominal + dmu (TruthPropagator);
+//  - the Moon's ephemeris position error: a constant GCRS offset dr_M ~ N(0, sigma^2 I3) per
+//    flight, added to the Moon's position in the truth's gravity (models::ThirdBody::offset) and
+//    in the measured geometry of every sighting (the true Moon is where the vehicle sees it);
 //  - the onboard filter's state is the setup's filter states X_f = S_f X (the six trajectory
 //    states, then every estimated or considered error state): it is propagated with Phi_f =
 //    S_f Phi S_f^T of the setup's transition (plus the design process noise S_f Q S_f^T in its
 //    covariance), predicts z_ref + H S_f^T X_hat, and updates with the Schmidt gain of its design
 //    covariance (P0_design, R_design; considered rows of K zero), Joseph form; an estimated bias
 //    is thus estimated and removed from its prediction.
-// The Moon's ephemeris position error and unmodeled accelerations are not sampled yet: a config
-// with them is refused (std::invalid_argument, naming the entry).
+// Unmodeled accelerations are not sampled yet: a config with them is refused
+// (std::invalid_argument, naming the entry).
 // Draws: after the six of the initial state, one per error state in the order of p (a constant:
 // its value; a Gauss-Markov bias: its sequence, one deviate per observation), before the flights,
 // so that both laws fly the same truth errors (common random numbers); then, per law, the
@@ -220,11 +223,12 @@ ValidationSample RunValidationSample(const LunarReturnScenario& scenario,
 
 /// How the truth samples one error state p_i of the augmented state (from the config entry and
 /// the setup's state of the same source).
-enum class TruthErrorKind { kConstantBias, kGaussMarkovBias, kGmEarth, kGmMoon };
+enum class TruthErrorKind { kConstantBias, kGaussMarkovBias, kGmEarth, kGmMoon, kMoonPosition };
 struct TruthErrorState {
   TruthErrorKind kind{TruthErrorKind::kConstantBias};
-  double sigma{0.0};  ///< truth sigma, internal unit (rad; km^3/s^2)
+  double sigma{0.0};  ///< truth sigma, internal unit (rad; km^3/s^2; km)
   double tau_s{0.0};  ///< Gauss-Markov time constant, s
+  int axis{0};        ///< the Moon position's GCRS axis (0, 1, 2)
 };
 
 /// The per-case quantities of the augmented Monte Carlo: the 6-state ones (gains, P0's factor,
@@ -250,7 +254,7 @@ struct AugmentedValidationSetup {
 /// events must be the scenario's and whose error states the config's, source by source: each
 /// config entry's states carry the entry's name as ErrorStateInfo::source, in config order).
 /// @throws std::invalid_argument if they do not match, or for an error state the Monte Carlo
-/// does not sample (Moon position, accelerations); as BuildValidationSetup otherwise.
+/// does not sample (accelerations); as BuildValidationSetup otherwise.
 AugmentedValidationSetup BuildAugmentedValidationSetup(const LunarReturnScenario& scenario,
                                                        const std::string& case_id,
                                                        const AugmentedSetup& aug);
@@ -259,16 +263,18 @@ AugmentedValidationSetup BuildAugmentedValidationSetup(const LunarReturnScenario
 /// column is its one value), drawn from `rng` in the order of the file comment.
 Eigen::MatrixXd SampleTruthErrorStates(const AugmentedValidationSetup& setup, SampleStream& rng);
 
-/// The true trajectory's propagator with the GMs moved by d_gm_earth, d_gm_moon (km^3/s^2): the
-/// scenario's PointMassGravity (central body, third bodies, ephemeris) and integrator options
-/// with those GMs (no Moon among the third bodies: d_gm_moon has nothing to move).
+/// The true trajectory's propagator with the GMs moved by d_gm_earth, d_gm_moon (km^3/s^2) and
+/// the Moon's position by moon_offset (km, GCRS): the scenario's PointMassGravity (central body,
+/// third bodies, ephemeris) and integrator options with those changes (no Moon among the third
+/// bodies: d_gm_moon and moon_offset have nothing to move).
 transition::Propagator TruthPropagator(const LunarReturnScenario& scenario, double d_gm_earth,
-                                       double d_gm_moon);
+                                       double d_gm_moon,
+                                       const Vector3d& moon_offset = Vector3d::Zero());
 
-/// The measured angles of observation j (0-based) from true position r (km, GCRS) with bias
-/// values p (n_p, at that observation) and unit normal deviates `w` (3, the noise's): the body's
-/// angles seen from r (models::ObserveChosenBody, App. B sigma of the true geometry) + H_bias p
-/// + sigma w.
+/// The measured angles of observation j (0-based) from true position r (km, GCRS) with error
+/// states p (n_p, at that observation) and unit normal deviates `w` (3, the noise's): the body's
+/// angles seen from r with the Moon at its ephemeris position + the sampled Moon-position states
+/// (models::ObserveChosenBody, App. B sigma of the true geometry) + H_bias p + sigma w.
 Vector3d AugmentedMeasuredAngles(const LunarReturnScenario& scenario,
                                  const AugmentedValidationSetup& setup, int j, const Vector3d& r,
                                  const Eigen::VectorXd& p, const Vector3d& w);

@@ -587,5 +587,55 @@ TEST(AugmentedValidation, SameNumbersForOneAndTwoThreadsAndBadSetupsAreRefused) 
   EXPECT_THROW(BuildAugmentedValidationSetup(sc, "1b", no_states), std::invalid_argument);
 }
 
+TEST(AugmentedValidation, MoonPositionErrorMovesTheSightedMoonAndItsGravity) {
+  const LunarReturnScenario& sc = testing::ShippedScenario();
+  // A hand-made setup: the Moon's position error on its three axes (1 km each, no bias columns).
+  AugmentedValidationSetup as;
+  for (int axis = 0; axis < 3; ++axis) {
+    as.truth.push_back({TruthErrorKind::kMoonPosition, 1.0, 0.0, axis});
+  }
+  for (const Event& e : sc.events) {
+    const bool obs = e.kind == EventKind::kObservation;
+    if (obs) as.observation_times.push_back(e.t);
+    as.H_bias.push_back(obs ? Eigen::MatrixXd::Zero(3, 3) : Eigen::MatrixXd());
+  }
+  int j = 0;
+  while (j < static_cast<int>(sc.observed_bodies.size()) &&
+         sc.observed_bodies[j] != models::BodyChoice::kMoon) {
+    ++j;
+  }
+  ASSERT_LT(j, static_cast<int>(sc.observed_bodies.size()));
+  const double t = as.observation_times[j];
+  const Vector3d r = sc.table->State(t).head<3>();
+  const Vector3d moon = sc.dynamics.ephemeris->Position(models::Body::kMoon, t);
+  const Eigen::Vector3d offset(2.0, -1.0, 0.5);
+  const Vector3d w(0.3, -0.2, 0.1);
+  // Identity oracle: the angles depend on r_M - r only, so moving the Moon by dr_M is moving the
+  // vehicle by -dr_M (to rounding, 1e-12 of the angles' size); the noise enters as sigma w.
+  const Vector3d z = AugmentedMeasuredAngles(sc, as, j, r, offset, w);
+  const models::AngleMeasurement shifted =
+      models::ObserveChosenBody(models::BodyChoice::kMoon, r - offset, moon, sc.observation_noise);
+  const Vector3d expected = shifted.z + std::sqrt(shifted.Q(0, 0)) * w;
+  EXPECT_LT(models::MeasurementResidual(z, expected).norm(), 1e-12);
+  const Vector3d unmoved = AugmentedMeasuredAngles(sc, as, j, r, Eigen::Vector3d::Zero(), w);
+  EXPECT_GT(models::MeasurementResidual(z, unmoved).norm(), 1e-6);  // 2 km at ~1e4 km: ~2e-4
+  // The truth's gravity: over 10 s at TEI (1850 km from the Moon), dr = 1/2 da t^2 with da the
+  // point-mass Moon term's change when the Moon moves by dr_M (formula evaluated here).
+  // Tolerance 3 %: the O(t^3) term, <= v t / d ~ 1.3 %, as for the GM check above.
+  const double t0 = sc.t_tei();
+  const Vector6d x0 = sc.reference.tei_state;
+  const Vector3d rm = sc.dynamics.ephemeris->Position(models::Body::kMoon, t0);
+  auto moon_term = [&](const Vector3d& m) {
+    const Vector3d d = m - x0.head<3>();
+    return Vector3d(constants::kGmMoon * (d / std::pow(d.norm(), 3) - m / std::pow(m.norm(), 3)));
+  };
+  const Vector3d da = moon_term(rm + offset) - moon_term(rm);
+  const double dt = 10.0;
+  const Vector6d a = TruthPropagator(sc, 0.0, 0.0, offset).Propagate(t0, x0, t0 + dt);
+  const Vector6d b = TruthPropagator(sc, 0.0, 0.0).Propagate(t0, x0, t0 + dt);
+  const Vector3d expected_dr = 0.5 * da * dt * dt;
+  EXPECT_LT((a.head<3>() - b.head<3>() - expected_dr).norm(), 0.03 * expected_dr.norm());
+}
+
 }  // namespace
 }  // namespace lincov

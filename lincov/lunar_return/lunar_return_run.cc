@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <stdexcept>
 
 #include <fmt/format.h>
 
@@ -138,6 +139,13 @@ LunarReturnResults RunLunarReturn(const LunarReturnScenario& sc, const RunContex
 
 LunarReturnResults RunLunarReturn(const LunarReturnScenario& sc, const RunContext& context,
                                   const LunarReturnRunOptions& options) {
+  // error_states: / filter: ask for the augmented engine (lincov/engine/augmented_engine.h);
+  // this 6-state run would ignore them, so it refuses them rather than report without them.
+  if (sc.config.augmentation.active()) {
+    throw std::invalid_argument(
+        "error_states: / filter: need the augmented covariance engine, which this run does not "
+        "use yet");
+  }
   const std::atomic<bool>* cancel = context.cancel;
   const long long total = 2 * static_cast<long long>(sc.config.cases.size());
   std::atomic<long long> done{0};

@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <map>
+#include <stdexcept>
 
 #include "tests/baseline.h"
 #include "tests/lincov/lunar_return/scenario_fixture.h"
@@ -193,6 +194,14 @@ TEST(LunarReturnRun, WithoutTheC4MonteCarloTheRestIsUnchanged) {
       EXPECT_EQ(x->perigee_altitude_rms_km_linear, y->perigee_altitude_rms_km_linear);
     }
   }
+}
+
+TEST(LunarReturnRun, ErrorStatesAreRefusedRatherThanIgnored) {
+  // The 6-state run cannot represent error states or a mistuned filter: it refuses them (exit 2
+  // through the invalid_argument mapping) instead of a report without them.
+  const LunarReturnScenario sc =
+      BuildLunarReturn(LoadScenarioConfig("configs/mclean1966_mistuned.yaml"));
+  EXPECT_THROW(RunLunarReturn(sc, 1), std::invalid_argument);
 }
 
 }  // namespace

@@ -32,6 +32,9 @@ struct ThirdBody {
   /// Null: the body's geocentric position from the EphemerisTable (the Earth is the central
   /// body); else the body's position from this source (any central body).
   std::shared_ptr<const BodyPositionSource> position{};
+  /// A constant error of the body's ephemeris position, km (central-body frame), added to the
+  /// ephemeris wherever the body's position is used (the Monte Carlos' sampled truth; zero: none).
+  Vector3d offset{Vector3d::Zero()};
 };
 
 /// The third bodies' positions at one time, in PointMassGravity::third_bodies() order: r (km,
@@ -78,6 +81,7 @@ class PointMassGravity {
   std::vector<ThirdBody> third_bodies_;
   std::shared_ptr<const EphemerisTable> ephemeris_;
   bool moon_then_sun_{false};  ///< third_bodies_ is {Moon, Sun}: one EphemerisTable::Positions
+  bool has_offset_{false};     ///< some third body has a nonzero ThirdBody::offset
 };
 
 }  // namespace lincov::models

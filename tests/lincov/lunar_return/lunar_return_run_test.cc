@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <map>
+#include <stdexcept>
 
 #include "tests/baseline.h"
 #include "tests/lincov/lunar_return/scenario_fixture.h"
@@ -192,6 +193,75 @@ TEST(LunarReturnRun, WithoutTheC4MonteCarloTheRestIsUnchanged) {
       EXPECT_EQ(x->landing_time_deviation_rms_s, y->landing_time_deviation_rms_s);
       EXPECT_EQ(x->perigee_altitude_rms_km_linear, y->perigee_altitude_rms_km_linear);
     }
+  }
+}
+
+TEST(LunarReturnRun, AZeroErrorStateIsTheSixStateExactModel) {
+  // The augmented path end to end (config, transition, setup, engine, summaries) against the
+  // 6-state engine's exact model: an error state of zero sigma adds nothing, so every figure must
+  // be guidance.correction_measurement: correlated's. Tolerance 1e-10 relative: the two engines
+  // order their sums differently (augmented_engine_test: ~1e-13 on W, P), and the entry
+  // Monte Carlo magnifies W's last digits ~100x (0.5e-10 measured on the default's moved
+  // digits). Wiring the 6-state engine instead, or a budget share in place of a total, fails.
+  const LunarReturnScenario exact = BuildLunarReturn(LoadScenarioConfig(
+      "configs/mclean1966.yaml", {"guidance.correction_measurement=correlated"}));
+  const LunarReturnScenario augmented = BuildLunarReturn(LoadScenarioConfig(
+      "configs/mclean1966.yaml",
+      {"error_states=[{name: zero bias, type: measurement_bias, measurements: [subtense], "
+       "unit: arcsec, sigma: 0}]"}));
+  ASSERT_TRUE(augmented.augmented_transition);
+  const LunarReturnResults a = RunLunarReturn(exact, 2);
+  const LunarReturnResults b = RunLunarReturn(augmented, 2);
+  ASSERT_EQ(a.cases.size(), b.cases.size());
+  constexpr double kRel = 1e-10;
+  for (std::size_t i = 0; i < a.cases.size(); ++i) {
+    for (const auto law : {&CaseResult::fta, &CaseResult::fls}) {
+      const LawResult& la = a.cases[i].*law;
+      const LawResult& lb = b.cases[i].*law;
+      ASSERT_FALSE(la.augmented);
+      ASSERT_TRUE(lb.augmented);
+      ASSERT_EQ(la.corrections_rms_mps.size(), lb.corrections_rms_mps.size());
+      for (std::size_t n = 0; n < la.corrections_rms_mps.size(); ++n) {
+        EXPECT_NEAR(lb.corrections_rms_mps[n], la.corrections_rms_mps[n],
+                    kRel * la.corrections_rms_mps[n])
+            << a.cases[i].config.id << " " << la.law << " correction " << n + 1;
+        if (la.previous_correction_error_exact_rms_mps[n]) {
+          EXPECT_NEAR(*lb.previous_correction_error_exact_rms_mps[n],
+                      *la.previous_correction_error_exact_rms_mps[n],
+                      kRel * (*la.previous_correction_error_exact_rms_mps[n]) + 1e-15);
+        }
+      }
+      EXPECT_NEAR(lb.entry.perigee_altitude_rms_km_linear, la.entry.perigee_altitude_rms_km_linear,
+                  kRel * la.entry.perigee_altitude_rms_km_linear);
+      EXPECT_NEAR(lb.entry.crossrange_rms_km_linear, la.entry.crossrange_rms_km_linear,
+                  kRel * la.entry.crossrange_rms_km_linear);
+      // The filter knows every error (design = truth): its claim is the truth.
+      for (const FilterClaim& c : lb.augmented->claims) {
+        EXPECT_NEAR(std::sqrt(c.P_true.trace()), std::sqrt(c.P_claimed.trace()),
+                    kRel * std::sqrt(c.P_claimed.trace()));
+      }
+    }
+  }
+}
+
+TEST(LunarReturnRun, TheMistunedFilterIsOverConfidentAndCostsVelocity) {
+  // configs/mclean1966_mistuned.yaml: the filter assumes half the true observation sigma. Its
+  // estimate then trusts the observations too much: the true estimation error exceeds the claim
+  // (ratio > 1 at every correction) and the corrections, commanded from a worse estimate, grow
+  // against the same config with a tuned filter (correlated, the augmented path's model).
+  const LunarReturnScenario mistuned =
+      BuildLunarReturn(LoadScenarioConfig("configs/mclean1966_mistuned.yaml"));
+  const LunarReturnScenario tuned = BuildLunarReturn(
+      LoadScenarioConfig("configs/mclean1966_mistuned.yaml", {"filter.observation_sigma_scale=1"}));
+  ASSERT_FALSE(tuned.config.augmentation.active());
+  const LunarReturnResults m = RunLunarReturn(mistuned, 2);
+  const LunarReturnResults t = RunLunarReturn(tuned, 2);
+  for (std::size_t i = 0; i < m.cases.size(); ++i) {
+    ASSERT_TRUE(m.cases[i].fta.augmented);
+    for (const FilterClaim& c : m.cases[i].fta.augmented->claims) {
+      EXPECT_GT(c.P_true.topLeftCorner<3, 3>().trace(), c.P_claimed.topLeftCorner<3, 3>().trace());
+    }
+    EXPECT_GT(m.cases[i].fta.total_rms_mps, t.cases[i].fta.total_rms_mps) << m.cases[i].config.id;
   }
 }
 

@@ -151,6 +151,9 @@ ValidationLawSample FlyAugmented(const LunarReturnScenario& sc, const AugmentedV
       } else {
         const Matrix36d& G = gains[e.number - 1];
         const Vector6d xh = xhat.head<6>();
+        const Vector6d err = x - (sc.table->State(t) + xh);  // the true estimation error
+        out.estimation_position_km.push_back(err.head<3>().norm());
+        out.estimation_velocity_kms.push_back(err.tail<3>().norm());
         const Vector3d v_d = G * xh;
         const Vector3d v_a = setup.case_config.mechanization_errors
                                  ? models::ExecutedCorrection(v_d, sc.mechanization, rng.Engine())
@@ -320,6 +323,8 @@ void EncodeLaw(const ValidationLawSample& s, ranks::ByteWriter* w) {
   EncodeDeviations(s.total, w);
   EncodeDeviations(s.deviation, w);
   EncodeDeviations(s.adjustment, w);
+  w->PutDoubles(s.estimation_position_km);
+  w->PutDoubles(s.estimation_velocity_kms);
 }
 
 ValidationLawSample DecodeLaw(ranks::ByteReader* r) {
@@ -330,7 +335,48 @@ ValidationLawSample DecodeLaw(ranks::ByteReader* r) {
   s.total = DecodeDeviations(r);
   s.deviation = DecodeDeviations(r);
   s.adjustment = DecodeDeviations(r);
+  s.estimation_position_km = r->GetDoubles();
+  s.estimation_velocity_kms = r->GetDoubles();
   return s;
+}
+
+/// The filter's claims against the truth at each correction (augmented runs): the linear true
+/// RMS error is judged against the Monte Carlo as every figure is; the claim's ratio to the
+/// Monte Carlo RMS, with the interval's ends, is the over-confidence the flights measure.
+void ClaimChecks(const LawResult& lin, const std::vector<const ValidationLawSample*>& ok,
+                 double confidence, std::vector<FilterClaimCheck>* out) {
+  if (!lin.augmented) return;
+  for (std::size_t n = 0; n < lin.augmented->claims.size(); ++n) {
+    const FilterClaim& c = lin.augmented->claims[n];
+    for (const bool velocity : {false, true}) {
+      FilterClaimCheck k;
+      k.law = lin.law;
+      k.correction = c.number;
+      k.quantity = velocity ? "velocity" : "position";
+      k.unit = velocity ? "m/s" : "km";
+      const double scale = velocity ? kKmsToMps : 1.0;
+      const Eigen::Index at = velocity ? 3 : 0;
+      k.claimed = std::sqrt(std::max(c.P_claimed.block<3, 3>(at, at).trace(), 0.0)) * scale;
+      k.linear_true = std::sqrt(std::max(c.P_true.block<3, 3>(at, at).trace(), 0.0)) * scale;
+      std::vector<double> v;
+      for (const ValidationLawSample* s : ok) {
+        const std::vector<double>& e =
+            velocity ? s->estimation_velocity_kms : s->estimation_position_km;
+        if (n < e.size()) v.push_back(e[n] * scale);
+      }
+      k.monte_carlo = MakeFigure(
+          fmt::format("estimation_{}_rms_{}[{}]", k.quantity, velocity ? "mps" : "km", n), lin.law,
+          k.unit, k.linear_true, k.linear_true, v, confidence);
+      k.monte_carlo.mean = 0.0;  // |error| >= 0: its mean is not a bias
+      Judge(&k.monte_carlo);
+      if (k.claimed > 0.0) {
+        k.ratio = k.monte_carlo.monte_carlo / k.claimed;
+        k.ratio_lo = k.monte_carlo.ci_lo / k.claimed;
+        k.ratio_hi = k.monte_carlo.ci_hi / k.claimed;
+      }
+      out->push_back(k);
+    }
+  }
 }
 
 /// The figures of one law from the samples that succeeded with it.
@@ -831,6 +877,8 @@ ValidationReport RunValidation(const LunarReturnScenario& sc, const ValidationOp
   }
   LawFigures(lin->fta, ok_fta, opt.confidence, &rep.figures);
   LawFigures(lin->fls, ok_fls, opt.confidence, &rep.figures);
+  ClaimChecks(lin->fta, ok_fta, opt.confidence, &rep.claims);
+  ClaimChecks(lin->fls, ok_fls, opt.confidence, &rep.claims);
   rep.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return rep;
 }
@@ -852,6 +900,26 @@ nlohmann::json ValidationJson(const ValidationReport& r) {
   }
   nlohmann::json j;
   j["figures"] = figures;
+  if (!r.claims.empty()) {
+    nlohmann::json claims = nlohmann::json::array();
+    for (const FilterClaimCheck& k : r.claims) {
+      const ValidationFigure& f = k.monte_carlo;
+      claims.push_back(
+          {{"law", k.law},
+           {"correction", k.correction},
+           {"quantity", k.quantity},
+           {"unit", k.unit},
+           {"claimed", k.claimed},
+           {"linear_true", k.linear_true},
+           {"monte_carlo", f.monte_carlo},
+           {"ci95", {f.ci_lo, f.ci_hi}},
+           {"within", f.within},
+           {"true_over_claimed_mc", k.ratio},
+           {"true_over_claimed_mc_ci95", {k.ratio_lo, k.ratio_hi}},
+           {"true_over_claimed_linear", k.claimed > 0 ? k.linear_true / k.claimed : 0.0}});
+    }
+    j["filter_claims"] = claims;
+  }
   j["case"] = r.case_id;
   j["samples"] = r.samples;
   j["seed"] = r.seed;
@@ -886,6 +954,27 @@ std::string ValidationTable(const ValidationReport& r) {
         "{:>+7.2f}% | {:<7} |\n",
         f.law, f.name + " (" + f.unit + ")", f.linear, f.app_d, f.monte_carlo, f.ci_lo, f.ci_hi,
         100.0 * f.rel_diff, f.within ? "ok" : "DIFFERS");
+  }
+  if (!r.claims.empty()) {
+    o << "\nThe filter's claimed RMS estimation error just before each correction against the "
+         "true one (linear) and the flights' (MC); true / claimed > 1: over-confident.\n\n";
+    o << fmt::format(
+        "| {:<4} | {:>4} | {:<8} | {:>10} | {:>10} | {:>10} | {:>23} | {:<7} | {:>7} | "
+        "{:>17} |\n",
+        "law", "corr", "error", "claimed", "linear", "MC", "interval", "verdict", "linear/",
+        "MC / claimed");
+    o << "|------|-----:|----------|-----------:|-----------:|-----------:|------------------------"
+         ":|"
+         "---------|--------:|------------------:|\n";
+    for (const FilterClaimCheck& k : r.claims) {
+      const ValidationFigure& f = k.monte_carlo;
+      o << fmt::format(
+          "| {:<4} | {:>4} | {:<8} | {:>10.4f} | {:>10.4f} | {:>10.4f} | [{:>10.4f}, {:>10.4f}] | "
+          "{:<7} | {:>7.3f} | {:>5.3f} [{:.3f}, {:.3f}] |\n",
+          k.law, k.correction, k.quantity + " " + (k.unit == "km" ? "km" : "m/s"), k.claimed,
+          k.linear_true, f.monte_carlo, f.ci_lo, f.ci_hi, f.within ? "ok" : "DIFFERS",
+          k.claimed > 0 ? k.linear_true / k.claimed : 0.0, k.ratio, k.ratio_lo, k.ratio_hi);
+    }
   }
   return o.str();
 }

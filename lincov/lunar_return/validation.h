@@ -162,8 +162,24 @@ struct ValidationFigure {
   double dof{0.0};          ///< nu = N nu_1 of the interval (0 for the delta-method total)
 };
 
+/// A run on the augmented state: the onboard filter's claimed RMS estimation error against the
+/// linear true one and the Monte Carlo's, just before one correction.
+struct FilterClaimCheck {
+  std::string law;
+  int correction{0};     ///< 1-based
+  std::string quantity;  ///< "position" (km) or "velocity" (m/s)
+  std::string unit;
+  double claimed{0.0};           ///< sqrt(tr) of the filter's own covariance block
+  double linear_true{0.0};       ///< sqrt(tr) of the engine's true estimation error block
+  ValidationFigure monte_carlo;  ///< the sampled RMS |error| with its interval vs linear_true
+  /// The Monte Carlo's true / claimed, and its interval (the over-confidence factor).
+  double ratio{0.0}, ratio_lo{0.0}, ratio_hi{0.0};
+};
+
 struct ValidationReport {
   std::vector<ValidationFigure> figures;
+  /// Augmented runs only: the filter's claims at each correction (FilterClaimCheck).
+  std::vector<FilterClaimCheck> claims;
   std::string case_id;
   int samples{0};             ///< flights simulated (completed, if cancelled)
   int failed_samples{0};      ///< samples (either law) that did not reach entry or threw
@@ -186,6 +202,10 @@ struct ValidationLawSample {
   LandingDeviations total;             ///< true vs reference (App. D)
   LandingDeviations deviation;         ///< FTA: = total; FLS: true vs satisfactory
   LandingDeviations adjustment;        ///< FLS: satisfactory vs reference; FTA: zero
+  /// Augmented flights: |r - r_hat| (km) and |v - v_hat| (km/s) of the onboard estimate just
+  /// before each correction (the true estimation error the filter's claim is checked against).
+  std::vector<double> estimation_position_km;
+  std::vector<double> estimation_velocity_kms;
 };
 
 struct ValidationSample {

@@ -961,7 +961,7 @@ std::string ValidationTable(const ValidationReport& r) {
     o << fmt::format(
         "| {:<4} | {:>4} | {:<8} | {:>10} | {:>10} | {:>10} | {:>23} | {:<7} | {:>7} | "
         "{:>17} |\n",
-        "law", "corr", "error", "claimed", "linear", "MC", "interval", "verdict", "linear/",
+        "law", "corr", "error", "claimed", "linear", "MC", "interval", "verdict", "lin/cl",
         "MC / claimed");
     o << "|------|-----:|----------|-----------:|-----------:|-----------:|------------------------"
          ":|"

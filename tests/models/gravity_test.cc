@@ -141,32 +141,34 @@ TEST_F(GravityTest, ThirdBodyFromItsOwnPositionSource) {
   EXPECT_EQ(g1, g2);
   EXPECT_THROW(PointMassGravity(constants::kGmEarth, {{Body::kSun, constants::kGmSun}}, nullptr),
                std::invalid_argument);
+}
 
-  TEST_F(GravityTest, ThirdBodyOffsetMovesTheBodyAndNothingElse) {
-    // Oracle: the point-mass formula of the file comment evaluated here with the Moon at the
-    // ephemeris position + offset. Tolerance 1e-14 relative: the same terms summed in another
-    // order (a few ulps of the largest, the Earth's).
-    const Vector3d offset(3.0, -2.0, 1.5);  // km
-    const PointMassGravity moved(constants::kGmEarth,
-                                 {{Body::kMoon, constants::kGmMoon, nullptr, offset}}, ephemeris_);
-    const PointMassGravity plain(constants::kGmEarth, {{Body::kMoon, constants::kGmMoon}},
-                                 ephemeris_);
-    const Vector3d r(2.0e5, 1.5e5, -3.0e4);
-    const Vector3d rm = ephemeris_->Position(Body::kMoon, t0_) + offset;
-    const Vector3d d = rm - r;
-    const Vector3d expected =
-        -constants::kGmEarth * r / std::pow(r.norm(), 3) +
-        constants::kGmMoon * (d / std::pow(d.norm(), 3) - rm / std::pow(rm.norm(), 3));
-    const Vector3d a = moved.Acceleration(t0_, r);
-    EXPECT_LT((a - expected).norm(), 1e-14 * expected.norm());
-    // It moved: by ~6e-8 of the total here (the Moon ~2e5 km away), far above rounding (1e-16).
-    EXPECT_GT((a - plain.Acceleration(t0_, r)).norm(), 1e-8 * expected.norm());
-    EXPECT_EQ(moved.BodiesAt(t0_).r[0], rm);
-    // A zero offset is the plain model bit for bit.
-    const PointMassGravity zero(constants::kGmEarth,
-                                {{Body::kMoon, constants::kGmMoon, Vector3d::Zero()}}, ephemeris_);
-    EXPECT_EQ(zero.Acceleration(t0_, r), plain.Acceleration(t0_, r));
-  }
+TEST_F(GravityTest, ThirdBodyOffsetMovesTheBodyAndNothingElse) {
+  // Oracle: the point-mass formula of the file comment evaluated here with the Moon at the
+  // ephemeris position + offset. Tolerance 1e-14 relative: the same terms summed in another
+  // order (a few ulps of the largest, the Earth's).
+  const Vector3d offset(3.0, -2.0, 1.5);  // km
+  const PointMassGravity moved(constants::kGmEarth,
+                               {{Body::kMoon, constants::kGmMoon, nullptr, offset}}, ephemeris_);
+  const PointMassGravity plain(constants::kGmEarth, {{Body::kMoon, constants::kGmMoon}},
+                               ephemeris_);
+  const Vector3d r(2.0e5, 1.5e5, -3.0e4);
+  const Vector3d rm = ephemeris_->Position(Body::kMoon, t0_) + offset;
+  const Vector3d d = rm - r;
+  const Vector3d expected =
+      -constants::kGmEarth * r / std::pow(r.norm(), 3) +
+      constants::kGmMoon * (d / std::pow(d.norm(), 3) - rm / std::pow(rm.norm(), 3));
+  const Vector3d a = moved.Acceleration(t0_, r);
+  EXPECT_LT((a - expected).norm(), 1e-14 * expected.norm());
+  // It moved: by ~6e-8 of the total here (the Moon ~2e5 km away), far above rounding (1e-16).
+  EXPECT_GT((a - plain.Acceleration(t0_, r)).norm(), 1e-8 * expected.norm());
+  EXPECT_EQ(moved.BodiesAt(t0_).r[0], rm);
+  // A zero offset is the plain model bit for bit.
+  const PointMassGravity zero(constants::kGmEarth,
+                              {{Body::kMoon, constants::kGmMoon, nullptr, Vector3d::Zero()}},
+                              ephemeris_);
+  EXPECT_EQ(zero.Acceleration(t0_, r), plain.Acceleration(t0_, r));
+}
 
 }  // namespace
 }  // namespace lincov::models

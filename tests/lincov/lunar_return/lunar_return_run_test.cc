@@ -259,7 +259,9 @@ TEST(LunarReturnRun, TheMistunedFilterIsOverConfidentAndCostsVelocity) {
   for (std::size_t i = 0; i < m.cases.size(); ++i) {
     ASSERT_TRUE(m.cases[i].fta.augmented);
     for (const FilterClaim& c : m.cases[i].fta.augmented->claims) {
-      EXPECT_GT(c.P_true.topLeftCorner<3, 3>().trace(), c.P_claimed.topLeftCorner<3, 3>().trace());
+      const double true_pos = c.P_true.topLeftCorner<3, 3>().trace();
+      const double claimed_pos = c.P_claimed.topLeftCorner<3, 3>().trace();
+      EXPECT_GT(true_pos, claimed_pos) << "correction " << c.number;
     }
     EXPECT_GT(m.cases[i].fta.total_rms_mps, t.cases[i].fta.total_rms_mps) << m.cases[i].config.id;
   }

@@ -7,6 +7,8 @@
 #include <stdexcept>
 
 #include "lincov/engine/central_difference.h"
+#include "lincov/engine/covariance_events.h"
+#include "lincov/engine/covariance_map.h"
 #include "lincov/engine/joint_covariance.h"
 #include "lincov/sampling/psd_check.h"
 #include "models/constants.h"
@@ -76,20 +78,6 @@ double WrapDeg(double a) {
   return a - 180.0;
 }
 
-Matrix6d LocalDiagonal(const Vector6d& x, const double* pos_km, const double* vel_kms) {
-  const Vector3d u_r = x.head<3>().normalized();
-  const Vector3d u_t = x.head<3>().cross(x.tail<3>()).normalized();
-  const Vector3d u_range = u_t.cross(u_r);
-  Matrix3d R;
-  R << u_r, u_range, u_t;
-  Matrix6d m = Matrix6d::Zero();
-  m.topLeftCorner<3, 3>() =
-      R * Vector3d(pos_km[0], pos_km[1], pos_km[2]).cwiseAbs2().asDiagonal() * R.transpose();
-  m.bottomRightCorner<3, 3>() =
-      R * Vector3d(vel_kms[0], vel_kms[1], vel_kms[2]).cwiseAbs2().asDiagonal() * R.transpose();
-  return Symmetrize(m);
-}
-
 }  // namespace
 
 const std::array<const char*, kTerminalQuantities>& TerminalKeys() {
@@ -140,8 +128,17 @@ InitialCovariances CircumlunarInitialCovariances(const CircumlunarScenario& s) {
     pv[i] = e.uncertainty_velocity_mph[i] * mph;
   }
   InitialCovariances ic;
-  ic.W0 = LocalDiagonal(s.reference.tli_state, wp, wv);
-  ic.P0 = LocalDiagonal(s.reference.tli_state, pp, pv);
+  // The (altitude, range, track) axes of the TLI state, in GCRS.
+  const Vector6d& x = s.reference.tli_state;
+  const Vector3d u_r = x.head<3>().normalized();
+  const Vector3d u_t = x.head<3>().cross(x.tail<3>()).normalized();
+  const Vector3d u_range = u_t.cross(u_r);
+  Matrix3d R;
+  R << u_r, u_range, u_t;
+  ic.W0 =
+      LocalDiagonalStateCovariance(R, Vector3d(wp[0], wp[1], wp[2]), Vector3d(wv[0], wv[1], wv[2]));
+  ic.P0 =
+      LocalDiagonalStateCovariance(R, Vector3d(pp[0], pp[1], pp[2]), Vector3d(pv[0], pv[1], pv[2]));
   RequirePsd(ic.W0, "initial_errors deviations (W0)");
   RequirePsd(ic.P0, "initial_errors uncertainties (P0)");
   return ic;
@@ -179,7 +176,7 @@ std::vector<Sighting> PlanSightings(const CircumlunarScenario& s, const InitialC
     const transition::StateAndStm sp = s.dynamics.propagator->PropagateWithStm(t, x, ts);
     t = ts;
     x = sp.x;
-    P = Symmetrize(sp.phi * P * sp.phi.transpose());
+    PropagateCovariance(sp.phi, &P);
     const models::BodyState moon = s.dynamics.ephemeris->State(models::Body::kMoon, ts);
     const models::BodyState sun = s.dynamics.ephemeris->State(models::Body::kSun, ts);
     const bool use_moon = (moon.r - x.head<3>()).norm() < x.head<3>().norm();
@@ -200,8 +197,8 @@ std::vector<Sighting> PlanSightings(const CircumlunarScenario& s, const InitialC
               nav.max_star_horizon_deg * c::kDegToRad, nav.min_sun_angle_deg * c::kDegToRad)) {
         continue;
       }
-      const Vector6d ph = P * m.H.transpose();
-      const double score = ph.head<3>().squaredNorm() / (m.H.dot(ph) + m.sigma * m.sigma);
+      // The position variance the sighting would remove.
+      const double score = ScalarObservationReduction(m.H, m.sigma * m.sigma, P).head<3>().sum();
       if (score > best_score) {
         best_score = score;
         best = i;
@@ -210,9 +207,7 @@ std::vector<Sighting> PlanSightings(const CircumlunarScenario& s, const InitialC
     if (best < 0) continue;
     const Sighting g{ts, use_moon, best};
     const models::StarHorizonMeasurement m = MeasureSighting(s, g, x);
-    const Vector6d K = P * m.H.transpose() / (m.H.dot(P * m.H.transpose()) + m.sigma * m.sigma);
-    const Matrix6d I_KH = Matrix6d::Identity() - K * m.H;
-    P = Symmetrize(I_KH * P * I_KH.transpose() + m.sigma * m.sigma * K * K.transpose());
+    ObserveJosephDirect(m.H, m.sigma * m.sigma, &P);
     plan.push_back(g);
   }
   return plan;
@@ -262,23 +257,21 @@ CircumlunarLinear AnalyseCircumlunarLinear(const CircumlunarScenario& s, const s
     t = e.t;
     x = sp.x;
     PropagateJoint(sp.phi, &Sigma);
-    Pf = Symmetrize(sp.phi * Pf * sp.phi.transpose());
+    PropagateCovariance(sp.phi, &Pf);
     out.event_times.push_back(t);
     out.event_phi.push_back(sp.phi);
     if (e.sighting >= 0) {
       const models::StarHorizonMeasurement m = MeasureSighting(s, plan[e.sighting], x);
       const double var = m.sigma * m.sigma;
-      const Vector6d K = Pf * m.H.transpose() / (m.H.dot(Pf * m.H.transpose()) + var);
-      const Matrix6d I_KH = Matrix6d::Identity() - K * m.H;
+      // The filter's gain from its own P (which it updates), applied to the joint Sigma.
+      const Vector6d K = ObserveJosephDirect(m.H, var, &Pf);
       ObserveJoint<1>(K, m.H, Eigen::Matrix<double, 1, 1>::Constant(var), &Sigma);
-      Pf = Symmetrize(I_KH * Pf * I_KH.transpose() + var * K * K.transpose());
     } else {
       const int k = e.correction;
       const Matrix36d G =
           CircumlunarGuidanceMatrix(s, id, k, t, x, kGuidanceStepKm, kGuidanceStepKms);
       out.G[k] = G;
-      const Matrix6d Sx = EstimateCovariance(Sigma);
-      const Matrix3d Cg = G * Sx * G.transpose();
+      const Matrix3d Cg = CommandedCovariance(G, Sigma);  // G Sx G^T, Sx = cov(dx_hat)
       out.C[k] = Cg;
       const Matrix6d W = JointDispersion(Sigma);
       out.w_position_before_mi[k] =
@@ -293,7 +286,7 @@ CircumlunarLinear AnalyseCircumlunarLinear(const CircumlunarScenario& s, const s
       const Matrix3d S_meas =
           CorrectionErrorCovariance(M, nav.measurement_magnitude, nav.measurement_angle_rad);
       CorrectJoint(G, S_exec, S_meas, &Sigma);
-      Pf.bottomRightCorner<3, 3>() += S_meas;
+      AddVelocityCovariance(S_meas, &Pf);  // (C3): the filter's P gains S_M
       x.tail<3>() += dv;
     }
     Sigma = 0.5 * (Sigma + Sigma.transpose());
@@ -346,7 +339,7 @@ CircumlunarLinear AnalyseCircumlunarLinear(const CircumlunarScenario& s, const s
   const Eigen::Matrix<double, kTerminalQuantities, 12> JF =
       CentralDifference<kTerminalQuantities, 12>(F_unwrapped, Vector12d::Zero(),
                                                  StateSteps<12>(kGuidanceStepKm, kGuidanceStepKms));
-  const TerminalVector var = (JF * out.sigma_last * JF.transpose()).diagonal();
+  const TerminalVector var = MappedVariances(JF, out.sigma_last);
   for (int q = 0; q < kTerminalQuantities; ++q) {
     out.terminal_rms(q) =
         std::sqrt(out.terminal_mean(q) * out.terminal_mean(q) + std::max(0.0, var(q)));

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <exception>
 
+#include "lincov/engine/covariance_events.h"
 #include "lincov/sampling/covariance_root.h"
 #include "lincov/sampling/distributed_for.h"
 #include "lincov/sampling/progress_bar.h"
@@ -148,7 +149,7 @@ CircumlunarSample FlyCircumlunarSample(const CircumlunarScenario& s, const std::
           prop.PropagatePair(t, x, xh, e.t, &step, kSampleStmTolerance);
       x = leg.truth;
       xh = leg.estimate.x;
-      P = Symmetrize(leg.estimate.phi * P * leg.estimate.phi.transpose());
+      PropagateCovariance(leg.estimate.phi, &P);
       t = e.t;
       if (e.sighting >= 0) {
         const Sighting& g = plan[e.sighting];
@@ -156,6 +157,9 @@ CircumlunarSample FlyCircumlunarSample(const CircumlunarScenario& s, const std::
         const double z = truth.theta + rng.Normal() * truth.sigma;
         const models::StarHorizonMeasurement m = MeasureSighting(s, g, xh);
         const double var = m.sigma * m.sigma;
+        // The onboard EKF's own gain and Joseph update (plain form), kept apart from the engine's
+        // ObserveJosephScalar (square-root Gram form) on purpose: the Monte Carlo checks the
+        // linear analysis, so its filter shares no observation algebra with it.
         const Vector6d K = P * m.H.transpose() / (m.H.dot(P * m.H.transpose()) + var);
         xh += K * (z - m.theta);
         const Matrix6d I_KH = Matrix6d::Identity() - K * m.H;
@@ -170,8 +174,10 @@ CircumlunarSample FlyCircumlunarSample(const CircumlunarScenario& s, const std::
         const Vector3d nu = ErrorOf(dv, nav.measurement_magnitude, nav.measurement_angle_rad, rng);
         x.tail<3>() += dv + eps;
         xh.tail<3>() += dv + eps + nu;
-        P.bottomRightCorner<3, 3>() += CorrectionErrorCovariance(
-            dv * dv.transpose(), nav.measurement_magnitude, nav.measurement_angle_rad);
+        AddVelocityCovariance(
+            CorrectionErrorCovariance(dv * dv.transpose(), nav.measurement_magnitude,
+                                      nav.measurement_angle_rad),
+            &P);
       }
     }
     out.z_last << x - nominal.last_event_state, xh - x;

@@ -5,6 +5,7 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 #include "lincov/sampling/psd_check.h"
@@ -93,6 +94,34 @@ Vector6d ObserveJosephScalar(const RowVector6d& H, double variance, Matrix6d* P,
   return ObserveJoseph<1>(H, Eigen::Matrix<double, 1, 1>::Constant(variance), P, gain);
 }
 
+namespace {
+
+/// H P H^T + variance for a scalar measurement, checked.
+double ScalarInnovation(const RowVector6d& H, double variance, const Matrix6d& P) {
+  const double innovation = H.dot(P * H.transpose()) + variance;
+  if (!(innovation > 0.0) || !std::isfinite(innovation)) {
+    throw NumericalError(
+        fmt::format("observation update: innovation variance H P H^T + R = {:.6g} is not positive",
+                    innovation));
+  }
+  return innovation;
+}
+
+}  // namespace
+
+Vector6d ObserveJosephDirect(const RowVector6d& H, double variance, Matrix6d* P) {
+  RequireNotNull(P, "ObserveJosephDirect: P");
+  const Vector6d K = (*P) * H.transpose() / ScalarInnovation(H, variance, *P);
+  const Matrix6d I_KH = Matrix6d::Identity() - K * H;
+  *P = Symmetrize(I_KH * (*P) * I_KH.transpose() + variance * K * K.transpose());
+  return K;
+}
+
+Vector6d ScalarObservationReduction(const RowVector6d& H, double variance, const Matrix6d& P) {
+  const Vector6d ph = P * H.transpose();
+  return ph.cwiseAbs2() / ScalarInnovation(H, variance, P);
+}
+
 void ObserveStandard(const Matrix36d& H, const Matrix3d& Q, Matrix6d* P) {
   RequireNotNull(P, "ObserveStandard: P");
   const Eigen::LLT<Matrix3d> llt = InnovationFactor<3>(H, Q, *P);
@@ -104,6 +133,11 @@ Matrix6d EmbedVelocityCovariance(const Matrix3d& s) {
   Matrix6d m = Matrix6d::Zero();
   m.bottomRightCorner<3, 3>() = s;
   return m;
+}
+
+void AddVelocityCovariance(const Matrix3d& s, Matrix6d* m) {
+  RequireNotNull(m, "AddVelocityCovariance: m");
+  m->bottomRightCorner<3, 3>() += s;
 }
 
 Matrix6d PostCorrectionMap(const Matrix36d& G) {

@@ -89,7 +89,8 @@ void PropagateCovariance(const Matrix6d& phi, Matrix6d* m);
 /// ([(I-KH)L_P, K L_Q][...]^T with P = L_P L_P^T, Q = L_Q L_Q^T), so that rounding cannot make
 /// the result indefinite by more than a few eps x its own largest eigenvalue, however
 /// ill-conditioned P is. The MxM innovation covariance is factored (LLT), never inverted.
-/// W is unchanged by an observation (text after (C2)). The one Joseph update of lincov.
+/// W is unchanged by an observation (text after (C2)). lincov's Joseph update (with the direct
+/// scalar form ObserveJosephDirect below for badly scaled states).
 /// If `gain` is given, it receives what P loses and the estimate's covariance E gains (file
 /// comment), P H^T (H P H^T + Q)^-1 H P with P the prior, as the Gram matrix F^T F,
 /// F = L^-1 H P, L L^T = H P H^T + Q: PSD in any rounding.
@@ -124,6 +125,29 @@ inline Matrix63d ObserveJoseph(const Matrix36d& H, const Matrix3d& Q, Matrix6d* 
 Vector6d ObserveJosephScalar(const RowVector6d& H, double variance, Matrix6d* P,
                              Matrix6d* gain = nullptr);
 
+/// (C2) of 001 for one scalar measurement in the direct Joseph form, entry by entry:
+///   K = P H^T / (H P H^T + variance),
+///   P <- Symmetrize((I - K H) P (I - K H)^T + variance K K^T).
+/// The same update as ObserveJosephScalar in exact arithmetic. ObserveJosephScalar's Gram form
+/// is PSD in any rounding but factors P by its eigen-decomposition, whose absolute error
+/// (~eps x the largest eigenvalue, a position variance in km^2) is ~1e-8 of a velocity variance
+/// (km^2/s^2) when position and velocity differ in scale by 1e4 or more; the direct form keeps
+/// each entry's relative accuracy (products and sums of entries of one scale), at the price of
+/// no PSD guarantee beyond the Joseph form's own (a sum of a congruence of P and a PSD term).
+/// The circumlunar analysis's star-horizon sightings use it (the form of its published numbers).
+/// H: 1x6 partials of the measured quantity w.r.t. [r; v] (e.g. rad/km, velocity columns zero);
+/// variance: the measurement's error variance (e.g. rad^2), > 0; P: 6x6 estimation error
+/// covariance before (in) and after (out). Returns K (6x1, e.g. km/rad).
+/// @throws NumericalError if H P H^T + variance is not positive and finite.
+Vector6d ObserveJosephDirect(const RowVector6d& H, double variance, Matrix6d* P);
+
+/// What one scalar measurement would remove from each variance of P, without updating it: the
+/// diagonal of P H^T (H P H^T + variance)^-1 H P, i.e. (P H^T)_i^2 / (H P H^T + variance) (6x1,
+/// units of P's diagonal), with the K of ObserveJosephDirect. For choosing among candidate
+/// measurements (e.g. the sighting that most reduces the position variance: the sum of the first
+/// three). Arguments and throws as ObserveJosephDirect.
+Vector6d ScalarObservationReduction(const RowVector6d& H, double variance, const Matrix6d& P);
+
 /// (C2) of 001 exactly as printed: P <- P - P H^T (H P H^T + Q)^-1 H P, NOT symmetrised.
 /// Kept as a test oracle for ObserveJoseph and to show why the engine does not use it (on an
 /// ill-conditioned P it loses definiteness). Arguments and throws as ObserveJoseph.
@@ -138,6 +162,13 @@ struct CorrectionInputs {
 
 /// B S B^T: a 3x3 velocity covariance (km^2/s^2) embedded in the 6x6 velocity block, B = [0; I].
 Matrix6d EmbedVelocityCovariance(const Matrix3d& s);
+
+/// The (C3) step of 001 on one covariance alone: m <- m + B s B^T, i.e. s (3x3, km^2/s^2,
+/// GCRS) added to the velocity block of m (6x6). For an onboard filter's P after a correction
+/// measured with error covariance s = S_M, where the dispersions and the estimate are carried
+/// elsewhere (e.g. as the joint Sigma of joint_covariance.h, CorrectJoint). Not symmetrised: s
+/// is added as given (a symmetric s keeps m as symmetric as it was); m must not be null.
+void AddVelocityCovariance(const Matrix3d& s, Matrix6d* m);
 
 /// A = [I 0; G1 (G2 + I)] = I + B G (6x6), the map of the estimated deviation x_hat through a
 /// correction dv = G x_hat: the matrix of (C4) and (C8).

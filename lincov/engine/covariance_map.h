@@ -24,6 +24,15 @@ Eigen::Matrix<double, R, R> MapCovariance(const Eigen::Matrix<double, R, N>& J,
   return J * S * J.transpose();
 }
 
+/// acc <- acc + J S J^T (R x R): the covariance of y = J z added to a sum of independent
+/// contributions (e.g. the commanded adjustments psi* E psi*^T of every correction), formed as
+/// one add-assignment of the product. acc must not be null.
+template <int R, int N>
+void AddMappedCovariance(const Eigen::Matrix<double, R, N>& J, const Eigen::Matrix<double, N, N>& S,
+                         Eigen::Matrix<double, R, R>* acc) {
+  *acc += J * S * J.transpose();
+}
+
 /// The variances of y = J z alone: diag(J S J^T) (R x 1, units of y squared), evaluated as the
 /// diagonal of the product expression (Eigen forms only the R diagonal entries).
 template <int R, int N>
@@ -38,7 +47,9 @@ Eigen::Matrix<double, R, 1> MappedVariances(const Eigen::Matrix<double, R, N>& J
 template <int N>
 Eigen::Matrix<double, N, N> RotateCovariance(const Eigen::Matrix<double, N, N>& R,
                                              const Eigen::Matrix<double, N, N>& C) {
-  return R * C * R.transpose();
+  Eigen::Matrix<double, N, N> out;
+  out = R * C * R.transpose();  // assigned (through a temporary), as a frame change is written
+  return out;
 }
 
 /// A state covariance (6x6, km^2 .. km^2/s^2) with independent errors along the axes of a local

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "lincov/engine/central_difference.h"
+#include "lincov/engine/covariance_map.h"
 #include "lincov/sampling/covariance_root.h"
 #include "lincov/sampling/distributed_for.h"
 #include "lincov/sampling/progress_bar.h"
@@ -247,7 +248,7 @@ EntryStatistics RunEntryMonteCarlo(const LunarReturnScenario& scenario, double t
   }
   out.J = JacobianAgainst(t_final, x_ref, ref, earth, site, kEntryJacobianStepKm,
                           kEntryJacobianStepKms);
-  const Vector4d linear_var = (out.J * W * out.J.transpose()).diagonal();
+  const Vector4d linear_var = MappedVariances(out.J, W);
   EntryStatistic* stats[4] = {&out.perigee_altitude_km, &out.crossrange_km,
                               &out.entry_range_deviation_km, &out.landing_time_deviation_s};
   for (int k = 0; k < 4; ++k) stats[k]->linear = std::sqrt(std::max(linear_var(k), 0.0));

@@ -7,6 +7,7 @@
 #include <exception>
 #include <limits>
 
+#include "lincov/engine/covariance_map.h"
 #include "lincov/engine/engine.h"
 #include "lincov/engine/guidance_law.h"
 #include "lincov/lunar_return/conditioning.h"
@@ -66,7 +67,7 @@ const CaseConfig* FindConfigCase(const ScenarioConfig& cfg, const std::string& i
 
 /// Linearized RMS perigee-altitude error, km, from W (6x6) just after the final correction.
 double PerigeeLinear(const Matrix46d& J, const Matrix6d& W) {
-  return std::sqrt(std::max((J * W * J.transpose())(0, 0), 0.0));
+  return std::sqrt(std::max(MappedVariances(J, W)(0), 0.0));
 }
 
 GeometryPoint RunPoint(const LunarReturnScenario& like, double phi) {

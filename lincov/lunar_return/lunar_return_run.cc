@@ -6,6 +6,7 @@
 
 #include <fmt/format.h>
 
+#include "lincov/engine/covariance_map.h"
 #include "lincov/engine/error_budget.h"
 #include "lincov/lunar_return/entry_phase.h"
 #include "lincov/sampling/parallel_for.h"
@@ -65,7 +66,7 @@ LawResult Summarize(const LunarReturnScenario& /*sc*/, const GuidanceLaw& law,
     // (C4): not W_C4 - (P_o + B S B^T), a difference of two large matrices.
     const CorrectionRecord& last = r.engine.corrections.back();
     const Matrix6d& w1 = last.W1_c4_after.matrix;
-    const Matrix4d zw = (*last.psi_star) * w1 * last.psi_star->transpose();
+    const Matrix4d zw = MapCovariance(*last.psi_star, w1);
     r.entry_range_adjustment_from_w_rms_km = c::kRadiusEarth * std::sqrt(std::max(zw(0, 0), 0.0));
     r.landing_time_adjustment_from_w_rms_s = std::sqrt(std::max(zw(2, 2), 0.0));
     // The adjustment actually commanded at correction n is psi* x_hat, whose covariance is
@@ -76,7 +77,7 @@ LawResult Summarize(const LunarReturnScenario& /*sc*/, const GuidanceLaw& law,
     // tests/lincov/lunar_return/validation_test.cc).
     Matrix4d z_hat = Matrix4d::Zero();
     for (const CorrectionRecord& cr : r.engine.corrections) {
-      z_hat += (*cr.psi_star) * cr.E_before.matrix * cr.psi_star->transpose();
+      AddMappedCovariance(*cr.psi_star, cr.E_before.matrix, &z_hat);
     }
     r.entry_range_adjustment_estimate_rms_km =
         c::kRadiusEarth * std::sqrt(std::max(z_hat(0, 0), 0.0));

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <utility>
 
+#include "lincov/engine/covariance_map.h"
 #include "models/reference_frames.h"
 #include "models/time_scales.h"
 
@@ -19,7 +20,7 @@ reports::OemCovariance OemCovarianceBlock(const StateCovariance& covariance, std
   if (covariance.frame == CovarianceFrame::kGcrs) {  // written as EME2000
     Matrix6d b = Matrix6d::Zero();
     b.topLeftCorner<3, 3>() = b.bottomRightCorner<3, 3>() = models::FrameBiasGcrsToEme2000();
-    matrix = b * covariance.matrix * b.transpose();
+    matrix = RotateCovariance<6>(b, covariance.matrix);
   }
   return {OemEpoch(covariance.epoch_tdb_s), std::string(CcsdsRefFrame(covariance.frame)),
           reports::PackLowerTriangle(matrix), std::move(comment)};

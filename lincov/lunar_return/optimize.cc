@@ -10,6 +10,7 @@
 #include <nlopt.hpp>
 #include <stdexcept>
 
+#include "lincov/engine/covariance_map.h"
 #include "lincov/engine/engine.h"
 #include "lincov/lunar_return/entry_phase.h"
 #include "lincov/lunar_return/lunar_return_run.h"
@@ -378,7 +379,7 @@ Evaluation ScheduleEvaluator::Evaluate(const ScheduleConfig& schedule, double pe
       // Tables IV, V, VII linear values: W just after the final correction, J there.
       const Matrix46d J =
           EntryJacobian(last.t, sc.table->State(last.t), *sc.dynamics.earth, sc.spec.site);
-      const Matrix4d s = J * last.W_after.matrix * J.transpose();
+      const Matrix4d s = MapCovariance(J, last.W_after.matrix);
       ce.perigee_altitude_rms_km = std::sqrt(std::max(s(0, 0), 0.0));
       ce.crossrange_rms_km = std::sqrt(std::max(s(1, 1), 0.0));
       double lt2 = std::max(s(3, 3), 0.0);

@@ -28,6 +28,7 @@ lincov_add_test(lincov/lunar_return config_loader)
 lincov_add_test(lincov/lunar_return bad_configs)
 lincov_add_test(transition propagator)
 lincov_add_test(lincov/engine covariance_events)
+lincov_add_test(lincov/engine covariance_map)
 lincov_add_test(lincov/sampling psd_check)
 lincov_add_test(models arrival_map)
 lincov_add_test(models guidance)
@@ -85,6 +86,11 @@ lincov_add_test(lincov/circumlunar circumlunar_sighting_plan)
 find_program(LINCOV_SYSTEM_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
 add_test(NAME architecture/include_direction
          COMMAND ${LINCOV_SYSTEM_PYTHON} ${CMAKE_SOURCE_DIR}/tests/architecture/include_direction.py
+                 ${CMAKE_SOURCE_DIR})
+
+# No linear covariance algebra outside lincov/engine: a checker with its own self-test (< 1 s).
+add_test(NAME architecture/covariance_algebra
+         COMMAND ${LINCOV_SYSTEM_PYTHON} ${CMAKE_SOURCE_DIR}/tests/architecture/covariance_algebra.py
                  ${CMAKE_SOURCE_DIR})
 
 # The README's two commands in order (main.sh, then test.sh) register every test: configures only,

@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <stdexcept>
 
 #include "lincov/sampling/psd_check.h"
 #include "models/constants.h"
@@ -590,6 +591,109 @@ TEST(CovarianceEventsTest, PreviousCorrectionTermIsTheShareOfSnm1InCn) {
     EXPECT_TRUE(CompareMatrices(cn[1] - cn[0], term, 1e-12 * size))
         << (mode == WUpdate::kC4 ? "(C4)" : "(C5)");
   }
+}
+
+// ---------------------------------------------------------------------------------------------
+// The direct scalar Joseph form, the scalar reduction and the (C3) step on P alone.
+
+/// A badly scaled covariance as a translunar flight's: D S D with D = diag(10 km x 3,
+/// 1e-5 km/s x 3) and S a random SPD "correlation" with eigenvalues in [0.3, 3].
+Matrix6d BadlyScaledP(Vector6d* scale) {
+  *scale << 10.0, 10.0, 10.0, 1e-5, 1e-5, 1e-5;
+  return Symmetrize(scale->asDiagonal() * RandomSpd<6>(0.3, 3.0) * scale->asDiagonal());
+}
+
+TEST(CovarianceEventsTest, DirectJosephEqualsTheSquareRootFormWhenWellConditioned) {
+  SeedTestRandom(71);
+  const Matrix6d p0 = RandomSpd<6>(0.3, 3.0);
+  const RowVector6d H = RandomMatrix<RowVector6d>() * 2.0;
+  const double variance = 0.4;
+  Matrix6d p_direct = p0, p_root = p0;
+  const Vector6d k_direct = ObserveJosephDirect(H, variance, &p_direct);
+  const Vector6d k_root = ObserveJosephScalar(H, variance, &p_root);
+  // Two evaluations of the same update of a condition-10 problem: a few tens of eps relative;
+  // 1e-13 leaves a margin of ~10.
+  EXPECT_TRUE(CompareMatrices(p_direct, p_root, 1e-13, Tolerance::kRelative));
+  EXPECT_TRUE(CompareMatrices(k_direct, k_root, 1e-13, Tolerance::kRelative));
+  EXPECT_EQ((p_direct - p_direct.transpose()).cwiseAbs().maxCoeff(), 0.0);  // symmetrised
+}
+
+TEST(CovarianceEventsTest, DirectJosephKeepsEachEntrysAccuracyOnABadlyScaledState) {
+  SeedTestRandom(72);
+  Vector6d d;
+  const Matrix6d p0 = BadlyScaledP(&d);
+  RowVector6d H = RowVector6d::Zero();  // a star-horizon angle: rad/km, velocity columns zero
+  H.head<3>() = RandomMatrix<Eigen::RowVector3d>() * 1e-4;
+  const double variance = 1e-11;  // (3e-6 rad)^2: an observation that dominates P's position
+  // Oracle: the update in the scaled state y = D^-1 x (P_y = D^-1 P D^-1 of condition ~10,
+  // H_y = H D) in long double, mapped back: P+ = D P_y+ D. Each entry is then known to
+  // ~1e-18 relative to sqrt(P_ii P_jj), whatever the scales.
+  using MatL = Eigen::Matrix<long double, 6, 6>;
+  using VecL = Eigen::Matrix<long double, 6, 1>;
+  const VecL dl = d.cast<long double>();
+  const MatL py =
+      dl.cwiseInverse().asDiagonal() * p0.cast<long double>() * dl.cwiseInverse().asDiagonal();
+  const VecL hy = (H.cast<long double>() * dl.asDiagonal()).transpose();
+  const VecL pyh = py * hy;
+  const MatL py_after = py - pyh * pyh.transpose() / (hy.dot(pyh) + variance);
+  const MatL expected = dl.asDiagonal() * py_after * dl.asDiagonal();
+  Matrix6d p = p0;
+  ObserveJosephDirect(H, variance, &p);
+  // Each entry's error relative to sqrt(P+_ii P+_jj) (the entry's own scale): the direct form
+  // forms products and sums of entries of one scale, a few eps of that scale (measured 1.5e-16);
+  // 1e-14 leaves a margin of ~50. The Gram form of ObserveJosephScalar fails this bound: it
+  // factors P by its eigen-decomposition, whose error ~eps x 1e2 km^2 is up to
+  // ~eps x (10 / 1e-5)^2 of a velocity variance (measured 2.6e-10 here, 1.6e-14 at a scale
+  // ratio of 1e5): the reason the circumlunar sightings use this form.
+  double worst = 0.0;
+  for (int i = 0; i < 6; ++i) {
+    for (int j = 0; j < 6; ++j) {
+      const long double scale = std::sqrt(expected(i, i) * expected(j, j));
+      worst = std::max(worst, static_cast<double>(std::abs(p(i, j) - expected(i, j)) / scale));
+    }
+  }
+  EXPECT_LT(worst, 1e-14);
+}
+
+TEST(CovarianceEventsTest, ScalarReductionIsWhatTheDirectUpdateRemovesFromEachVariance) {
+  SeedTestRandom(73);
+  Vector6d d;
+  const Matrix6d p0 = BadlyScaledP(&d);
+  RowVector6d H = RowVector6d::Zero();
+  H.head<3>() = RandomMatrix<Eigen::RowVector3d>() * 1e-4;
+  const double variance = 1e-9;
+  const Vector6d reduction = ScalarObservationReduction(H, variance, p0);
+  Matrix6d p = p0;
+  ObserveJosephDirect(H, variance, &p);
+  // Oracle: diag(P- - P+) of the update itself (another formula: the Joseph form's sum). Each
+  // component's difference of two variances loses up to their ratio to the reduction; the
+  // reduction is >= 1e-3 of each variance here; 1e-10 relative leaves a margin of ~10.
+  for (int i = 0; i < 6; ++i) {
+    EXPECT_NEAR(reduction(i), p0(i, i) - p(i, i), 1e-10 * reduction(i)) << "component " << i;
+    EXPECT_GE(reduction(i), 0.0);
+  }
+}
+
+TEST(CovarianceEventsTest, DirectJosephRejectsANonPositiveInnovation) {
+  Matrix6d p = Matrix6d::Zero();
+  const RowVector6d H = RowVector6d::Ones();
+  EXPECT_THROW(ObserveJosephDirect(H, 0.0, &p), NumericalError);
+  EXPECT_THROW(ScalarObservationReduction(H, -1.0, p), NumericalError);
+  EXPECT_THROW(ObserveJosephDirect(H, 1.0, nullptr), std::invalid_argument);
+}
+
+TEST(CovarianceEventsTest, AddVelocityCovarianceChangesOnlyTheVelocityBlock) {
+  SeedTestRandom(74);
+  const Matrix6d m0 = RandomSpd<6>(0.3, 3.0);
+  const Matrix3d s = RandomSpd<3>(0.1, 1.0);
+  Matrix6d m = m0;
+  AddVelocityCovariance(s, &m);
+  // B s B^T with B = [0; I]: exact (one addition per entry of the velocity block).
+  Matrix6d expected = m0;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) expected(3 + i, 3 + j) = m0(3 + i, 3 + j) + s(i, j);
+  EXPECT_EQ(m, expected);
+  EXPECT_THROW(AddVelocityCovariance(s, nullptr), std::invalid_argument);
 }
 
 }  // namespace

@@ -7,6 +7,7 @@ add_library(lincov_circumlunar STATIC
   circumlunar_monte_carlo.cc
   circumlunar_geometry.cc
   circumlunar_report.cc
+  circumlunar_figures.cc
   circumlunar_kind.cc
 )
 add_library(lincov::circumlunar ALIAS lincov_circumlunar)

@@ -24,10 +24,10 @@
 
 #include <nlohmann/json.hpp>
 
+#include "lincov/circumlunar/circumlunar_figures.h"  // CircumlunarFigures
 #include "lincov/circumlunar/circumlunar_geometry.h"
 #include "lincov/circumlunar/circumlunar_monte_carlo.h"
 #include "lincov/scenario/scenario.h"
-#include "reports/figure.h"
 #include "reports/table.h"
 
 namespace lincov {
@@ -79,7 +79,5 @@ std::vector<reports::Table> CircumlunarTables(const CircumlunarScenario& s,
 /// The report's scenario section: the geometry given, the choice of the default, the flags.
 std::vector<std::string> CircumlunarScenarioParagraphs(const CircumlunarScenario& s,
                                                        const CircumlunarResults& r);
-std::vector<reports::Figure> CircumlunarFigures(const CircumlunarScenario& s,
-                                                const CircumlunarResults& r);
 
 }  // namespace lincov

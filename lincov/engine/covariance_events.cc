@@ -96,15 +96,10 @@ Vector6d ObserveJosephScalar(const RowVector6d& H, double variance, Matrix6d* P,
 
 namespace {
 
-/// H P H^T + variance for a scalar measurement, checked.
+/// H P H^T + variance for a scalar measurement, as the direct form divides by it (unchecked:
+/// see the header).
 double ScalarInnovation(const RowVector6d& H, double variance, const Matrix6d& P) {
-  const double innovation = H.dot(P * H.transpose()) + variance;
-  if (!(innovation > 0.0) || !std::isfinite(innovation)) {
-    throw NumericalError(
-        fmt::format("observation update: innovation variance H P H^T + R = {:.6g} is not positive",
-                    innovation));
-  }
-  return innovation;
+  return H.dot(P * H.transpose()) + variance;
 }
 
 }  // namespace

@@ -130,22 +130,26 @@ Vector6d ObserveJosephScalar(const RowVector6d& H, double variance, Matrix6d* P,
 ///   P <- Symmetrize((I - K H) P (I - K H)^T + variance K K^T).
 /// The same update as ObserveJosephScalar in exact arithmetic. ObserveJosephScalar's Gram form
 /// is PSD in any rounding but factors P by its eigen-decomposition, whose absolute error
-/// (~eps x the largest eigenvalue, a position variance in km^2) is ~1e-8 of a velocity variance
-/// (km^2/s^2) when position and velocity differ in scale by 1e4 or more; the direct form keeps
+/// (~eps x the largest eigenvalue, a position variance in km^2) is up to eps x (sigma_r /
+/// sigma_v)^2 of a velocity variance (km^2/s^2): 2.6e-10 for 10 km against 1e-5 km/s
+/// (covariance_events_test), and ~1e-8 in the circumlunar flight's figures; the direct form keeps
 /// each entry's relative accuracy (products and sums of entries of one scale), at the price of
 /// no PSD guarantee beyond the Joseph form's own (a sum of a congruence of P and a PSD term).
 /// The circumlunar analysis's star-horizon sightings use it (the form of its published numbers).
 /// H: 1x6 partials of the measured quantity w.r.t. [r; v] (e.g. rad/km, velocity columns zero);
 /// variance: the measurement's error variance (e.g. rad^2), > 0; P: 6x6 estimation error
 /// covariance before (in) and after (out). Returns K (6x1, e.g. km/rad).
-/// @throws NumericalError if H P H^T + variance is not positive and finite.
+/// Unchecked, as the circumlunar analysis has always been: an indefinite P (a law driven far
+/// outside its range, e.g. guidance.time_coefficient near 1) gives a non-positive H P H^T +
+/// variance and a meaningless update rather than an exception; a caller that must refuse it
+/// checks P (RequirePsd, psd_check.h). Throws std::invalid_argument only if P is null.
 Vector6d ObserveJosephDirect(const RowVector6d& H, double variance, Matrix6d* P);
 
 /// What one scalar measurement would remove from each variance of P, without updating it: the
 /// diagonal of P H^T (H P H^T + variance)^-1 H P, i.e. (P H^T)_i^2 / (H P H^T + variance) (6x1,
 /// units of P's diagonal), with the K of ObserveJosephDirect. For choosing among candidate
 /// measurements (e.g. the sighting that most reduces the position variance: the sum of the first
-/// three). Arguments and throws as ObserveJosephDirect.
+/// three). Arguments and (unchecked) behaviour as ObserveJosephDirect.
 Vector6d ScalarObservationReduction(const RowVector6d& H, double variance, const Matrix6d& P);
 
 /// (C2) of 001 exactly as printed: P <- P - P H^T (H P H^T + Q)^-1 H P, NOT symmetrised.

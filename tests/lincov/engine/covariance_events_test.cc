@@ -674,12 +674,8 @@ TEST(CovarianceEventsTest, ScalarReductionIsWhatTheDirectUpdateRemovesFromEachVa
   }
 }
 
-TEST(CovarianceEventsTest, DirectJosephRejectsANonPositiveInnovation) {
-  Matrix6d p = Matrix6d::Zero();
-  const RowVector6d H = RowVector6d::Ones();
-  EXPECT_THROW(ObserveJosephDirect(H, 0.0, &p), NumericalError);
-  EXPECT_THROW(ScalarObservationReduction(H, -1.0, p), NumericalError);
-  EXPECT_THROW(ObserveJosephDirect(H, 1.0, nullptr), std::invalid_argument);
+TEST(CovarianceEventsTest, DirectJosephRejectsANullCovariance) {
+  EXPECT_THROW(ObserveJosephDirect(RowVector6d::Ones(), 1.0, nullptr), std::invalid_argument);
 }
 
 TEST(CovarianceEventsTest, AddVelocityCovarianceChangesOnlyTheVelocityBlock) {

@@ -111,6 +111,29 @@ ScalarObservationMoments ObserveScalarAlong(const Vector6d& a, double q, const V
   return m;
 }
 
+namespace {
+
+/// H P H^T + variance for a scalar measurement, as the direct form divides by it (unchecked:
+/// see the header).
+double ScalarInnovation(const RowVector6d& H, double variance, const Matrix6d& P) {
+  return H.dot(P * H.transpose()) + variance;
+}
+
+}  // namespace
+
+Vector6d ObserveJosephDirect(const RowVector6d& H, double variance, Matrix6d* P) {
+  RequireNotNull(P, "ObserveJosephDirect: P");
+  const Vector6d K = (*P) * H.transpose() / ScalarInnovation(H, variance, *P);
+  const Matrix6d I_KH = Matrix6d::Identity() - K * H;
+  *P = Symmetrize(I_KH * (*P) * I_KH.transpose() + variance * K * K.transpose());
+  return K;
+}
+
+Vector6d ScalarObservationReduction(const RowVector6d& H, double variance, const Matrix6d& P) {
+  const Vector6d ph = P * H.transpose();
+  return ph.cwiseAbs2() / ScalarInnovation(H, variance, P);
+}
+
 void ObserveStandard(const Matrix36d& H, const Matrix3d& Q, Matrix6d* P) {
   RequireNotNull(P, "ObserveStandard: P");
   const Eigen::LLT<Matrix3d> llt = InnovationFactor<3>(H, Q, *P);
@@ -122,6 +145,11 @@ Matrix6d EmbedVelocityCovariance(const Matrix3d& s) {
   Matrix6d m = Matrix6d::Zero();
   m.bottomRightCorner<3, 3>() = s;
   return m;
+}
+
+void AddVelocityCovariance(const Matrix3d& s, Matrix6d* m) {
+  RequireNotNull(m, "AddVelocityCovariance: m");
+  m->bottomRightCorner<3, 3>() += s;
 }
 
 Matrix6d PostCorrectionMap(const Matrix36d& G) {

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <string>
 
+#include "lincov/engine/covariance_map.h"
 #include "lincov/lunar_return/report_common.h"
 #include "models/constants.h"
 
@@ -38,8 +39,8 @@ std::vector<Cell> BudgetCells(const std::vector<Matrix3d>& c, const Matrix6d& w_
   for (std::size_t k = 0; k < n && k < c.size(); ++k) {
     cells[k].emplace<double>(RootShare(c[k].trace()) * kKmsToMps);
   }
-  const Matrix4d terminal = J * w_after_last * J.transpose();
-  for (int i = 0; i < 4; ++i) cells[n + i].emplace<double>(RootShare(terminal(i, i)));
+  const Vector4d terminal = MappedVariances(J, w_after_last);
+  for (int i = 0; i < 4; ++i) cells[n + i].emplace<double>(RootShare(terminal(i)));
   return cells;
 }
 

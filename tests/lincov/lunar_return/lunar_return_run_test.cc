@@ -199,21 +199,24 @@ TEST(LunarReturnRun, WithoutTheC4MonteCarloTheRestIsUnchanged) {
 TEST(LunarReturnRun, AZeroErrorStateIsTheSixStateExactModel) {
   // The augmented path end to end (config, transition, setup, engine, summaries) against the
   // 6-state engine's exact model: an error state of zero sigma adds nothing, so every figure must
-  // be guidance.correction_measurement: correlated's. Tolerance 1e-10 relative: the two engines
-  // order their sums differently (augmented_engine_test: ~1e-13 on W, P), and the entry
-  // Monte Carlo magnifies W's last digits ~100x (0.5e-10 measured on the default's moved
-  // digits). Wiring the 6-state engine instead, or a budget share in place of a total, fails.
+  // be guidance.correction_measurement: correlated's. Tolerance 1e-8 relative: the 6-state
+  // engine's square-root Joseph form is ~3e-9 off an extended-precision replay of the same
+  // recursion in the spherical-injection cases 1c and 3c, the augmented engine within 1e-14
+  // (augmented_engine_test, ExtendedPrecisionReplay), and the two differ by up to 1.8e-9 here.
+  // Wiring the 6-state seed model instead (~1e-3 from the second correction), a bias of nonzero
+  // sigma, or a budget share in place of a total fails by orders of magnitude.
   const LunarReturnScenario exact = BuildLunarReturn(LoadScenarioConfig(
       "configs/mclean1966.yaml", {"guidance.correction_measurement=correlated"}));
   const LunarReturnScenario augmented = BuildLunarReturn(LoadScenarioConfig(
       "configs/mclean1966.yaml",
-      {"error_states=[{name: zero bias, type: measurement_bias, measurements: [subtense], "
+      {"guidance.correction_measurement=correlated",
+       "error_states=[{name: zero bias, type: measurement_bias, measurements: [subtense], "
        "unit: arcsec, sigma: 0}]"}));
   ASSERT_TRUE(augmented.augmented_transition);
   const LunarReturnResults a = RunLunarReturn(exact, 2);
   const LunarReturnResults b = RunLunarReturn(augmented, 2);
   ASSERT_EQ(a.cases.size(), b.cases.size());
-  constexpr double kRel = 1e-10;
+  constexpr double kRel = 1e-8;
   for (std::size_t i = 0; i < a.cases.size(); ++i) {
     for (const auto law : {&CaseResult::fta, &CaseResult::fls}) {
       const LawResult& la = a.cases[i].*law;

@@ -4,6 +4,8 @@
 // draw), so agreement within sampling bounds checks both.
 #include "lincov/lunar_return/validation.h"
 
+#include "lincov/lunar_return/augmented_setup.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -575,9 +577,22 @@ TEST(AugmentedValidation, SameNumbersForOneAndTwoThreadsAndBadSetupsAreRefused) 
   const ValidationSample without =
       RunValidationSample(sc, BuildValidationSetup(sc, "1b"), kSeed, 0);
   EXPECT_NE(with.fta.total.entry_range_km, without.fta.total.entry_range_km);
-  // Without the setup, and with one that is not the config's, the run is refused.
+  // Without a setup the run flies the case's own, from the scenario's augmented transition:
+  // the same numbers as that setup given explicitly (a run that flew the 6-state Monte Carlo
+  // instead, or another case's setup, differs).
+  ASSERT_TRUE(sc.augmented_transition);
+  const AugmentedSetup own = BuildAugmentedSetup(sc, sc.config.cases[3], WUpdate::kC4,
+                                                 sc.config.augmentation, *sc.augmented_transition);
+  ASSERT_EQ(sc.config.cases[3].id, "1b");
+  opt.augmented = &own;
+  const ValidationReport given = RunValidation(sc, opt, &Linear());
   opt.augmented = nullptr;
-  EXPECT_THROW(RunValidation(sc, opt, &Linear()), std::invalid_argument);
+  const ValidationReport built = RunValidation(sc, opt, &Linear());
+  ASSERT_EQ(given.figures.size(), built.figures.size());
+  for (std::size_t f = 0; f < given.figures.size(); ++f) {
+    EXPECT_EQ(given.figures[f].monte_carlo, built.figures[f].monte_carlo) << given.figures[f].name;
+  }
+  // A setup that is not the config's is refused.
   AugmentedSetup wrong = aug;
   wrong.model.error_states[3].source = "something else";
   EXPECT_THROW(BuildAugmentedValidationSetup(sc, "1b", wrong), std::invalid_argument);

@@ -144,7 +144,10 @@ ValidationLawSample FlyAugmented(const LunarReturnScenario& sc, const AugmentedV
       if (e.kind == EventKind::kObservation) {
         const int j = e.number - 1;
         const Vector3d w = Normal3(rng);
-        const Vector3d z = AugmentedMeasuredAngles(sc, as, j, x.head<3>(), p.row(j).transpose(), w);
+        // p has no columns without error states: no row view of its (null) data (UBSan).
+        const Eigen::VectorXd p_j =
+            p.cols() > 0 ? Eigen::VectorXd(p.row(j).transpose()) : Eigen::VectorXd();
+        const Vector3d z = AugmentedMeasuredAngles(sc, as, j, x.head<3>(), p_j, w);
         const Vector3d innovation =
             models::MeasurementResidual(z, sc.measurements[j].z) - as.H_f[k] * xhat;
         xhat += as.kalman_gain[k] * innovation;

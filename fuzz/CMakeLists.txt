@@ -22,6 +22,7 @@ add_executable(config_loader_fuzzer config_loader_fuzzer.cc
                                     ${PROJECT_SOURCE_DIR}/lincov/config/yaml_source.cc
                                     ${PROJECT_SOURCE_DIR}/lincov/config/schema.cc
                                     ${PROJECT_SOURCE_DIR}/lincov/lunar_return/config_loader.cc
+                                    ${PROJECT_SOURCE_DIR}/lincov/scenario/error_states_schema.cc
                                     $<TARGET_OBJECTS:lincov_fuzz_oem>)
 target_include_directories(config_loader_fuzzer PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(config_loader_fuzzer PRIVATE yaml-cpp fmt::fmt Eigen3::Eigen erfa::erfa
